@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(kytoon VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Stability laboratory for a balloon tethered in a wind")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(KYTOON_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(KYTOON_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+
+# Warnings for every kytoon target (not for third-party headers, which come in as SYSTEM).
+add_library(kytoon_warnings INTERFACE)
+target_compile_options(kytoon_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wconversion -Wno-sign-conversion $<$<BOOL:${KYTOON_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)            # Boost.Math is header-only
+find_package(tomlplusplus 3 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# Where the shared reference tables live (read in place by the tests).
+set(KYTOON_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference" CACHE PATH
+    "Folder holding the printed tables of the seed documents as CSV")
+
+add_subdirectory(models)
+add_subdirectory(linear)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest 1.12 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(KYTOON_BUILD_BENCHMARKS)
+  find_package(benchmark 1.7 REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,71 @@
+#include "linear/quadratic_eigen.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+
+#include "models/errors.h"
+
+namespace kytoon::linear {
+
+double turing_condition(const Eigen::MatrixXd& m) {
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+  if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();
+  return m.norm() * lu.inverse().norm() / static_cast<double>(m.rows());
+}
+
+QuadraticEigenSolution solve_quadratic_eigen(const SecondOrderSystem& s) {
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(s.A);
+  QuadraticEigenSolution out;
+  const Eigen::Matrix3d Ainv = lu.inverse();
+  out.cond_mass = s.A.norm() * Ainv.norm() / 3.0;
+  if (!std::isfinite(out.cond_mass) || lu.determinant() == 0.0)
+    throw NumericalError("the mass matrix A is singular");
+
+  Eigen::Matrix<double, 6, 6> E = Eigen::Matrix<double, 6, 6>::Zero();
+  E.topLeftCorner<3, 3>() = -Ainv * s.B;
+  E.topRightCorner<3, 3>() = -Ainv * s.C;
+  E.bottomLeftCorner<3, 3>().setIdentity();
+  out.cond_companion = turing_condition(E);
+
+  Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> solver(E, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success)
+    throw NumericalError("the QR iteration for the eigenvalues did not converge");
+  for (int i = 0; i < 6; ++i) out.roots[i] = solver.eigenvalues()[i];
+  std::sort(out.roots.begin(), out.roots.end(), [](Complex a, Complex b) {
+    return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
+  });
+  return out;
+}
+
+Eigen::Vector3cd modal_ratios(const SecondOrderSystem& s, Complex lambda) {
+  const Eigen::Matrix3cd M = s.A.cast<Complex>() * (lambda * lambda) +
+                             s.B.cast<Complex>() * lambda + s.C.cast<Complex>();
+  const double third_per_degree = std::numbers::pi / 180.0;
+  const Eigen::Vector2cd rhs = -M.block<2, 1>(0, 2) * third_per_degree;
+  // Cramer's rule on the 2 x 2 block, as small and as exact as the report's CXINV.
+  const Complex det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+  const Eigen::Vector2cd r((rhs(0) * M(1, 1) - M(0, 1) * rhs(1)) / det,
+                           (M(0, 0) * rhs(1) - M(1, 0) * rhs(0)) / det);
+  if (det == 0.0 || !r.allFinite())
+    throw NumericalError(fmt::format(
+        "modal ratios of root {:.6g}{:+.6g}i: the mode has no component in the third "
+        "coordinate to normalise by",
+        lambda.real(), lambda.imag()));
+  return {r(0), r(1), Complex(1.0, 0.0)};
+}
+
+std::array<Complex, 6> uncoupled_roots(const SecondOrderSystem& s) {
+  std::array<Complex, 6> r;
+  for (int m = 0; m < 3; ++m) {
+    const double b = s.B(m, m) / s.A(m, m), c = s.C(m, m) / s.A(m, m);
+    const Complex rad = std::sqrt(Complex(0.25 * b * b - c, 0.0));
+    r[2 * m] = -0.5 * b + rad;
+    r[2 * m + 1] = -0.5 * b - rad;
+  }
+  return r;
+}
+
+}  // namespace kytoon::linear

@@ -1,0 +1,9 @@
+add_library(kytoon_models
+  balloon_parameters.cc
+  aero_coefficients.cc
+  neumark_cable.cc
+  trim.cc
+  equilibrium.cc)
+add_library(kytoon::models ALIAS kytoon_models)
+target_include_directories(kytoon_models PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt PRIVATE kytoon_warnings)
