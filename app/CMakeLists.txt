@@ -1,0 +1,18 @@
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h @ONLY)
+
+add_library(kytoon_app
+  case_config.cc
+  namelist_deck.cc
+  scenario_file.cc
+  output_files.cc
+  classic_listing.cc
+  sweep_report.cc
+  sweep_command.cc)
+add_library(kytoon::app ALIAS kytoon_app)
+target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(kytoon_app
+  PUBLIC kytoon::linear nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus kytoon_warnings)
+
+add_executable(kytoon main.cc)
+target_link_libraries(kytoon PRIVATE kytoon::app CLI11::CLI11 kytoon_warnings)

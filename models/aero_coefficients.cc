@@ -151,6 +151,10 @@ const std::vector<std::string_view>& AeroModel::names() {
   return n;
 }
 
+const Coefficient* AeroModel::find(std::string_view name) const {
+  return const_cast<AeroModel*>(this)->find(name);
+}
+
 Coefficient* AeroModel::find(std::string_view name) {
   Coefficient* all[] = {&CD,  &CL,  &CMR, &CLB, &CLBD, &CLP, &CLR, &CNB,
                         &CNBD, &CNP, &CNR, &CYB, &CYBD, &CYP, &CYR};

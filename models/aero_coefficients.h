@@ -74,6 +74,7 @@ struct AeroModel {
 
   // Access by the report's short name ("CD", "CL", "CMR", "CLB", ... "CYR"); nullptr if none.
   Coefficient* find(std::string_view name);
+  const Coefficient* find(std::string_view name) const;
   static const std::vector<std::string_view>& names();
 };
 

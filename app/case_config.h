@@ -1,0 +1,39 @@
+// One case to run, as read from a scenario file (TOML) or a card deck of the report, before
+// the command line's --set overrides. Filled by the readers, checked by validate_case().
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "linear/axis_model.h"
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+
+namespace kytoon::app {
+
+struct CaseConfig {
+  std::string title;   // the identification card, or the scenario's title
+  std::string source;  // the file the case came from
+  int line = 0;        // line of that file where the case starts
+  models::BalloonParameters params;                         // report defaults, then input
+  models::AeroModel aero = models::AeroModel::lrc_reference();
+  std::optional<std::vector<double>> speed_list;            // explicit speeds, m/s
+  std::vector<linear::Axis> axes;                           // axes the input asks for
+  linear::LinearOptions options;
+  // Where each parameter given by the input was set: NAMELIST name -> line (for messages).
+  std::map<std::string, int> set_at;
+  // Source of each coefficient that is not the report's curve fit: name -> description.
+  std::map<std::string, std::string> aero_overrides;
+};
+
+// The wind speeds of a case: the explicit list if given, else VMIN + i DELV, i < NVEL.
+std::vector<double> case_speeds(const CaseConfig& c);
+
+// Checks what the models cannot run with (throws InputError naming file, line and key):
+// NVEL <= 0, speeds <= 0, cable weight, drag coefficient or diameter <= 0 (report
+// limitation 5), non-positive length, area, density, masses or inertias.
+void validate_case(const CaseConfig& c);
+
+}  // namespace kytoon::app

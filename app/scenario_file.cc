@@ -1,0 +1,293 @@
+#include "app/scenario_file.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "app/namelist_deck.h"
+#include "models/errors.h"
+
+namespace kytoon::app {
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+
+int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+std::string type_name(const toml::node& n) {
+  std::ostringstream os;
+  os << n.type();
+  return os.str();
+}
+
+struct Reader {
+  const std::string& file;
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
+    throw InputError(file, line_of(n), key, what);
+  }
+
+  // Every key of `t` must be one of `allowed`.
+  void check_keys(const toml::table& t, const std::string& where,
+                  std::initializer_list<std::string_view> allowed) const {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (auto a : allowed) ok = ok || a == k.str();
+      if (!ok) {
+        const std::vector<std::string_view> names(allowed);
+        throw InputError(file, static_cast<int>(k.source().begin.line),
+                         where.empty() ? std::string(k.str()) : where + "." + std::string(k.str()),
+                         fmt::format("unknown key; did you mean '{}'? (valid here: {})",
+                                     models::nearest_word(k.str(), names), fmt::join(names, ", ")));
+      }
+    }
+  }
+
+  double number(const toml::node& n, const std::string& key) const {
+    if (auto v = n.value_exact<double>()) return *v;
+    if (auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
+    fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
+  }
+
+  std::vector<double> numbers(const toml::node& n, const std::string& key) const {
+    const auto* a = n.as_array();
+    if (!a) fail(n, key, fmt::format("expected an array of numbers, got {}", type_name(n)));
+    std::vector<double> v;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      v.push_back(number(*a->get(i), fmt::format("{}[{}]", key, i)));
+    return v;
+  }
+
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (auto s = n.value_exact<std::string>()) return *s;
+    fail(n, key, fmt::format("expected a string, got {}", type_name(n)));
+  }
+
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    if (const auto* t = n.as_table()) return *t;
+    fail(n, key, fmt::format("expected a table, got {}", type_name(n)));
+  }
+
+  void read_parameters(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    for (auto&& [k, v] : t) {
+      const std::string name(k.str());
+      const auto* info = models::find_parameter(name);
+      if (!info)
+        throw InputError(file, static_cast<int>(k.source().begin.line), where + "." + name,
+                         fmt::format("unknown NAMELIST variable; did you mean '{}'?",
+                                     models::nearest_parameter_name(name)));
+      const double x = number(v, where + "." + name);
+      if (std::holds_alternative<int models::BalloonParameters::*>(info->member) &&
+          x != std::floor(x))
+        fail(v, where + "." + name, fmt::format("expected an integer, got {}", x));
+      models::set_parameter(c.params, *info, x);
+      c.set_at[std::string(info->name)] = line_of(v);
+    }
+  }
+
+  void read_speeds(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    check_keys(t, where, {"vmin", "delv", "nvel", "list"});
+    const bool has_range = t.contains("vmin") || t.contains("delv") || t.contains("nvel");
+    if (const auto* l = t.get("list")) {
+      if (has_range)
+        fail(*l, where + ".list", "give either list or vmin/delv/nvel, not both");
+      c.speed_list = numbers(*l, where + ".list");
+      c.set_at["speeds.list"] = line_of(*l);
+      return;
+    }
+    c.speed_list.reset();
+    for (auto [key, name] : {std::pair{"vmin", "VMIN"}, std::pair{"delv", "DELV"},
+                             std::pair{"nvel", "NVEL"}})
+      if (const auto* n = t.get(key)) {
+        const double x = number(*n, where + "." + key);
+        if (std::string_view(name) == "NVEL" && x != std::floor(x))
+          fail(*n, where + ".nvel", fmt::format("expected an integer number of speeds, got {}", x));
+        models::set_parameter(c.params, *models::find_parameter(name), x);
+        c.set_at[name] = line_of(*n);
+      }
+  }
+
+  void read_options(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    check_keys(t, where, {"cm_alphadot"});
+    if (const auto* n = t.get("cm_alphadot")) {
+      const std::string s = string(*n, where + ".cm_alphadot");
+      if (s == "listing")
+        c.options.cm_alphadot = linear::CmAlphadotFactor::listing;
+      else if (s == "equation")
+        c.options.cm_alphadot = linear::CmAlphadotFactor::equation;
+      else
+        fail(*n, where + ".cm_alphadot",
+             fmt::format("expected \"listing\" (the report's program, default) or \"equation\" "
+                         "(eq. 3 as printed), got \"{}\"",
+                         s));
+    }
+  }
+
+  // alpha0 in rad, or alpha0_deg in degrees (same for arrays: alpha / alpha_deg).
+  double angle(const toml::table& t, const std::string& where, const char* rad_key) const {
+    const std::string deg_key = std::string(rad_key) + "_deg";
+    const auto* r = t.get(rad_key);
+    const auto* d = t.get(deg_key);
+    if (r && d) fail(*d, where + "." + deg_key, fmt::format("give {} or {}, not both", rad_key, deg_key));
+    if (r) return number(*r, where + "." + rad_key);
+    if (d) return number(*d, where + "." + deg_key) * kRad;
+    return 0.0;
+  }
+
+  void read_aero(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    for (auto&& [k, v] : t) {
+      const std::string name(k.str()), key = where + "." + name;
+      models::Coefficient* coef = c.aero.find(name);
+      if (!coef)
+        throw InputError(file, static_cast<int>(k.source().begin.line), key,
+                         fmt::format("unknown coefficient; did you mean '{}'? (valid: {})",
+                                     models::nearest_word(name, models::AeroModel::names()),
+                                     fmt::join(models::AeroModel::names(), ", ")));
+      const toml::table& ct = table(v, key);
+      const auto* kind_node = ct.get("kind");
+      if (!kind_node) fail(v, key + ".kind", "missing: expected \"polynomial\", \"sine\" or \"table\"");
+      const std::string kind = string(*kind_node, key + ".kind");
+      if (kind == "polynomial") {
+        check_keys(ct, key, {"kind", "alpha0", "alpha0_deg", "coefficients"});
+        const auto* cs = ct.get("coefficients");
+        if (!cs) fail(ct, key + ".coefficients", "missing: expected an array of numbers (per rad^k)");
+        *coef = models::Coefficient::polynomial(angle(ct, key, "alpha0"),
+                                                numbers(*cs, key + ".coefficients"));
+      } else if (kind == "sine") {
+        check_keys(ct, key, {"kind", "offset", "amplitude", "multiple"});
+        const auto get = [&](const char* n, double dflt) {
+          const auto* x = ct.get(n);
+          return x ? number(*x, key + "." + n) : dflt;
+        };
+        *coef = models::Coefficient::sine(get("offset", 0.0), get("amplitude", 0.0),
+                                          get("multiple", 1.0));
+      } else if (kind == "table") {
+        check_keys(ct, key, {"kind", "alpha", "alpha_deg", "values", "interpolant"});
+        const auto* a = ct.get("alpha");
+        const auto* ad = ct.get("alpha_deg");
+        const auto* vals = ct.get("values");
+        if (!(a || ad)) fail(ct, key + ".alpha_deg", "missing: expected the table's angles");
+        if (a && ad) fail(*ad, key + ".alpha_deg", "give alpha or alpha_deg, not both");
+        if (!vals) fail(ct, key + ".values", "missing: expected the table's values");
+        std::vector<double> alpha = a ? numbers(*a, key + ".alpha") : numbers(*ad, key + ".alpha_deg");
+        if (ad)
+          for (double& x : alpha) x *= kRad;
+        auto interpolant = models::Interpolant::makima;
+        if (const auto* in = ct.get("interpolant")) {
+          const std::string s = string(*in, key + ".interpolant");
+          if (s == "pchip")
+            interpolant = models::Interpolant::pchip;
+          else if (s != "makima")
+            fail(*in, key + ".interpolant",
+                 fmt::format("expected \"makima\" or \"pchip\", got \"{}\"", s));
+        }
+        try {
+          *coef = models::Coefficient::table(std::move(alpha), numbers(*vals, key + ".values"),
+                                             interpolant);
+        } catch (const std::invalid_argument& e) {
+          fail(v, key, e.what());
+        }
+      } else {
+        fail(*kind_node, key + ".kind",
+             fmt::format("expected \"polynomial\", \"sine\" or \"table\", got \"{}\"", kind));
+      }
+      c.aero_overrides[name] = coef->describe();
+    }
+  }
+
+  void read_axes(const toml::node& n, const std::string& key, CaseConfig& c) const {
+    const auto* a = n.as_array();
+    std::vector<std::string> names;
+    if (a) {
+      for (std::size_t i = 0; i < a->size(); ++i)
+        names.push_back(string(*a->get(i), fmt::format("{}[{}]", key, i)));
+    } else {
+      names.push_back(string(n, key));
+    }
+    c.axes.clear();
+    for (const auto& s : names) {
+      if (s == "longitudinal")
+        c.axes.push_back(linear::Axis::longitudinal);
+      else if (s == "lateral")
+        c.axes.push_back(linear::Axis::lateral);
+      else if (s == "both") {
+        c.axes.push_back(linear::Axis::longitudinal);
+        c.axes.push_back(linear::Axis::lateral);
+      } else {
+        fail(n, key, fmt::format("expected \"longitudinal\", \"lateral\" or \"both\", got \"{}\"", s));
+      }
+    }
+  }
+
+  // The settings common to the top level and to each [[case]].
+  void read_settings(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    const auto sub = [&](const char* k) { return where.empty() ? std::string(k) : where + "." + k; };
+    if (const auto* n = t.get("title")) c.title = string(*n, sub("title"));
+    if (const auto* n = t.get("axes")) read_axes(*n, sub("axes"), c);
+    if (const auto* n = t.get("parameters")) read_parameters(table(*n, sub("parameters")), sub("parameters"), c);
+    if (const auto* n = t.get("speeds")) read_speeds(table(*n, sub("speeds")), sub("speeds"), c);
+    if (const auto* n = t.get("options")) read_options(table(*n, sub("options")), sub("options"), c);
+    if (const auto* n = t.get("aero")) read_aero(table(*n, sub("aero")), sub("aero"), c);
+  }
+};
+
+}  // namespace
+
+std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(file, static_cast<int>(e.source().begin.line), "",
+                     fmt::format("TOML syntax: {}", e.description()));
+  }
+  const Reader r{file};
+  r.check_keys(root, "", {"title", "axes", "parameters", "speeds", "options", "aero", "case"});
+  CaseConfig base;
+  base.source = file;
+  base.line = 1;
+  base.axes = {linear::Axis::longitudinal, linear::Axis::lateral};
+  r.read_settings(root, "", base);
+  if (base.title.empty()) base.title = file;
+
+  const auto* cases = root.get("case");
+  if (!cases) {
+    validate_case(base);
+    return {base};
+  }
+  const auto* arr = cases->as_array();
+  if (!arr || !arr->is_array_of_tables())
+    r.fail(*cases, "case", "expected an array of tables: write each case as [[case]]");
+  std::vector<CaseConfig> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const auto& t = *arr->get(i)->as_table();
+    const std::string where = fmt::format("case[{}]", i + 1);
+    r.check_keys(t, where, {"title", "axes", "parameters", "speeds", "options", "aero"});
+    CaseConfig c = base;
+    c.line = line_of(t);
+    c.title = fmt::format("{} - case {}", base.title, i + 1);
+    r.read_settings(t, where, c);
+    validate_case(c);
+    out.push_back(std::move(c));
+  }
+  if (out.empty()) r.fail(*cases, "case", "the [[case]] array is empty");
+  return out;
+}
+
+std::vector<CaseConfig> load_input(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the input file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const bool toml = path.size() >= 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
+  std::vector<CaseConfig> cases = toml ? read_scenario(text, path) : read_card_deck(text, path);
+  if (!toml)
+    for (const auto& c : cases) validate_case(c);
+  return cases;
+}
+
+}  // namespace kytoon::app

@@ -1,0 +1,109 @@
+#include "app/sweep_command.h"
+
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "app/namelist_deck.h"
+#include "app/output_files.h"
+#include "app/scenario_file.h"
+#include "app/sweep_report.h"
+#include "linear/stability_boundary.h"
+#include "models/errors.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void apply_set(const std::string& assignment, CaseConfig& c) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set", 0, assignment, "expected NAME=VALUE, e.g. --set CLC=100.");
+  const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  const auto* info = models::find_parameter(name);
+  if (!info)
+    throw InputError("--set", 0, name,
+                     fmt::format("unknown NAMELIST variable; did you mean '{}'?",
+                                 models::nearest_parameter_name(name)));
+  double value = 0.0;
+  if (!parse_fortran_real(text, value))
+    throw InputError("--set", 0, name,
+                     fmt::format("expected a number such as 1., .5, 0.1E+01 or 1.D0, got '{}'", text));
+  if (std::holds_alternative<int models::BalloonParameters::*>(info->member) &&
+      value != std::floor(value))
+    throw InputError("--set", 0, name, fmt::format("expected an integer, got '{}'", text));
+  models::set_parameter(c.params, *info, value);
+  const std::string canonical(info->name);
+  if (canonical == "VMIN" || canonical == "DELV" || canonical == "NVEL") c.speed_list.reset();
+  c.set_at[canonical] = 0;
+}
+
+std::vector<linear::Axis> parse_axis(const std::string& s) {
+  if (s == "longitudinal") return {linear::Axis::longitudinal};
+  if (s == "lateral") return {linear::Axis::lateral};
+  if (s == "both") return {linear::Axis::longitudinal, linear::Axis::lateral};
+  throw InputError("--axis", 0, "--axis",
+                   fmt::format("expected longitudinal, lateral or both, got '{}'", s));
+}
+
+CaseRun run_case(CaseConfig config) {
+  CaseRun run;
+  run.speeds = case_speeds(config);
+  try {
+    run.sweep = linear::run_sweep(config.params, config.aero, run.speeds, config.axes,
+                                  config.options);
+    for (const auto& ax : run.sweep.axes) {
+      auto c = linear::find_critical_speeds(ax, config.params, config.aero, config.options);
+      run.critical.insert(run.critical.end(), c.begin(), c.end());
+    }
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    // A limitation met at some speed (drag or net lift): name the case's file and the key.
+    const auto it = config.set_at.find(e.key());
+    const std::string what = e.what();
+    throw InputError(config.source, it == config.set_at.end() ? config.line : it->second,
+                     e.key(), what.substr(what.find(": ", what.find(": ") + 2) + 2));
+  } catch (const NumericalError& e) {
+    throw NumericalError(fmt::format("{} (case '{}' of {})", e.what(), config.title, config.source));
+  }
+  run.config = std::move(config);
+  return run;
+}
+
+}  // namespace
+
+void run_sweep_command(const SweepRequest& request, std::ostream& out) {
+  std::vector<CaseConfig> cases = load_input(request.input);
+  for (auto& c : cases) {
+    for (const auto& s : request.sets) apply_set(s, c);
+    if (request.axis) c.axes = parse_axis(*request.axis);
+    validate_case(c);
+  }
+  const fs::path dir = request.out ? fs::path(*request.out)
+                                   : fs::path("kytoon-results") / fs::path(request.input).stem();
+  check_replaceable(dir);  // before any work: a bad --out is bad input
+
+  std::vector<CaseRun> runs;
+  for (auto& c : cases) runs.push_back(run_case(std::move(c)));
+
+  StagedDirectory staged(dir);
+  nlohmann::json index = nlohmann::json::array();
+  std::vector<fs::path> case_dirs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const fs::path rel = runs.size() == 1 ? fs::path() : fs::path(fmt::format("case-{}", i + 1));
+    fs::create_directories(staged.path() / rel);
+    write_case(runs[i], staged.path() / rel, request.classic);
+    case_dirs.push_back(rel.empty() ? dir : dir / rel);
+    index.push_back({{"folder", rel.string()}, {"title", runs[i].config.title},
+                     {"source", runs[i].config.source}, {"line", runs[i].config.line}});
+  }
+  if (runs.size() > 1)
+    write_text_file(staged.path() / "summary.json",
+                    nlohmann::json{{"cases", index}}.dump(2) + "\n");
+  staged.commit();
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    out << terminal_summary(runs[i], case_dirs[i].lexically_normal());
+}
+
+}  // namespace kytoon::app

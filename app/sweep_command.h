@@ -1,0 +1,24 @@
+// `kytoon sweep INPUT`: composition of the readers, the linear sweep, the critical-speed
+// search and the writers. No physics here.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace kytoon::app {
+
+struct SweepRequest {
+  std::string input;                // scenario (.toml) or card deck
+  std::optional<std::string> axis;  // "longitudinal", "lateral" or "both"; default: the input's
+  std::optional<std::string> out;   // result folder; default kytoon-results/<input stem>
+  std::vector<std::string> sets;    // NAME=VALUE overrides of NAMELIST variables
+  bool classic = false;             // also write the tape-style listings
+};
+
+// Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
+// or NumericalError (exit 1); writes nothing unless every case succeeded.
+void run_sweep_command(const SweepRequest& request, std::ostream& out);
+
+}  // namespace kytoon::app

@@ -1,0 +1,203 @@
+#include "app/sweep_report.h"
+
+#include <Eigen/Core>
+#include <boost/version.hpp>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+
+#include "app/classic_listing.h"
+#include "app/output_files.h"
+#include "app/version.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+using linear::Axis;
+using linear::Complex;
+
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::vector<std::string> with_v(const std::vector<std::string_view>& names) {
+  std::vector<std::string> c{"V"};
+  for (auto n : names) c.emplace_back(n);
+  return c;
+}
+
+void write_axis(const CaseRun& run, const linear::AxisSweep& ax, const fs::path& dir) {
+  const auto& coords = linear::coordinates(ax.axis);
+  const std::string q1(coords[0]), q2(coords[1]);
+  // Lateral phi/psi is written in deg/deg (the tape-8 number is rad/deg, see docs).
+  const double second_scale = ax.axis == Axis::lateral ? kDeg : 1.0;
+
+  CsvTable roots(dir / "roots.csv", {"V", "re", "im"});
+  CsvTable modes(dir / "modes.csv",
+                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im"});
+  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
+  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
+  CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
+  CsvTable tether(dir / "tether.csv",
+                  {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
+  for (std::size_t i = 0; i < ax.points.size(); ++i) {
+    const auto& pt = ax.points[i];
+    const auto& eq = run.sweep.equilibria[i];
+    for (const Complex r : pt.eigen.roots) {
+      roots.number(pt.V).number(r.real()).number(r.imag());
+      roots.end_row();
+    }
+    for (const auto& m : pt.modes) {
+      modes.number(pt.V).number(m.root.real()).number(m.root.imag());
+      modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
+      modes.number(m.ratio(1).real() * second_scale).number(m.ratio(1).imag() * second_scale);
+      modes.end_row();
+    }
+    aero.number(pt.V);
+    for (double v : pt.model.aero) aero.number(v);
+    aero.end_row();
+    springs.number(pt.V);
+    for (double v : pt.model.springs) springs.number(v);
+    springs.end_row();
+    for (std::size_t k = 0; k < 6; ++k) {
+      uncoupled.number(pt.V).text(coords[k / 2]);
+      uncoupled.number(pt.uncoupled[k].real()).number(pt.uncoupled[k].imag());
+      uncoupled.end_row();
+    }
+    const auto& t = eq.tether;
+    tether.number(pt.V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
+    tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
+    tether.end_row();
+  }
+  for (const CsvTable* t : {&roots, &modes, &aero, &springs, &uncoupled, &tether}) t->write();
+}
+
+nlohmann::json complex_json(Complex c) { return {{"re", c.real()}, {"im", c.imag()}}; }
+
+}  // namespace
+
+nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
+  using nlohmann::json;
+  const CaseConfig& c = run.config;
+  json j;
+  j["kytoon"] = {{"version", kVersion},
+                 {"eigen", fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
+                                       EIGEN_MINOR_VERSION)},
+                 {"boost", fmt::format("{}.{}.{}", BOOST_VERSION / 100000,
+                                       BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)}};
+  j["case"] = {{"title", c.title}, {"source", c.source}, {"line", c.line}};
+  json params = json::object();
+  for (const auto& info : models::parameter_table())
+    params[std::string(info.name)] = {{"value", models::get_parameter(c.params, info)},
+                                      {"unit", info.unit},
+                                      {"given", c.set_at.count(std::string(info.name)) > 0}};
+  json aero = json::object();
+  for (auto name : models::AeroModel::names()) {
+    const std::string n(name);
+    aero[n] = {{"function", c.aero.find(name)->describe()},
+               {"given", c.aero_overrides.count(n) > 0}};
+  }
+  j["inputs"] = {
+      {"parameters", params},
+      {"aero_about_reference_point", aero},
+      {"speeds", run.speeds},
+      {"options",
+       {{"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing
+                            ? "listing"
+                            : "equation"}}}};
+  json axes = json::array();
+  for (const auto& a : run.sweep.axes)
+    if (!axis || a.axis == *axis) axes.push_back(linear::axis_name(a.axis));
+  j["axes"] = axes;
+
+  // Trim range over the sweep.
+  std::size_t imin = 0, imax = 0;
+  const auto& eqs = run.sweep.equilibria;
+  for (std::size_t i = 0; i < eqs.size(); ++i) {
+    if (eqs[i].trim.alpha < eqs[imin].trim.alpha) imin = i;
+    if (eqs[i].trim.alpha > eqs[imax].trim.alpha) imax = i;
+  }
+  if (!eqs.empty())
+    j["trim"] = {{"alpha_min_deg", eqs[imin].trim.alpha * kDeg}, {"V_at_min", eqs[imin].V},
+                 {"alpha_max_deg", eqs[imax].trim.alpha * kDeg}, {"V_at_max", eqs[imax].V}};
+
+  json least = json::object();
+  for (const auto& a : run.sweep.axes) {
+    if (axis && a.axis != *axis) continue;
+    const linear::SpeedPoint* best_pt = nullptr;
+    Complex best;
+    for (const auto& pt : a.points)
+      for (const auto& m : pt.modes)
+        if (!best_pt || m.root.real() > best.real()) best_pt = &pt, best = m.root;
+    if (best_pt)
+      least[std::string(linear::axis_name(a.axis))] = {{"V", best_pt->V},
+                                                       {"root", complex_json(best)}};
+  }
+  j["least_stable_root"] = least;
+
+  json crit = json::array();
+  for (const auto& cs : run.critical)
+    if (!axis || cs.axis == *axis)
+      crit.push_back({{"axis", linear::axis_name(cs.axis)},
+                      {"V", cs.V},
+                      {"root", complex_json(cs.root)},
+                      {"kind", cs.oscillatory ? "oscillatory" : "divergence"},
+                      {"direction", cs.onset ? "unstable above" : "stable above"}});
+  j["critical_speeds"] = crit;
+
+  json diags = json::array();
+  for (const auto& d : run.sweep.diagnostics)
+    if (!axis || d.axis.empty() || d.axis == linear::axis_name(*axis))
+      diags.push_back({{"code", d.code}, {"axis", d.axis}, {"V", d.speed}, {"message", d.message}});
+  j["diagnostics"] = diags;
+  return j;
+}
+
+void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
+  for (const auto& ax : run.sweep.axes) {
+    const fs::path sub = dir / std::string(linear::axis_name(ax.axis));
+    fs::create_directories(sub);
+    write_axis(run, ax, sub);
+    write_text_file(sub / "summary.json", case_summary(run, &ax.axis).dump(2) + "\n");
+    if (classic) write_classic_listings(run.config, run.sweep, ax, sub);
+  }
+  write_text_file(dir / "summary.json", case_summary(run, nullptr).dump(2) + "\n");
+}
+
+std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
+  std::string s = fmt::format("{}\n  input {}; results in {}/\n", run.config.title,
+                              run.config.source, dir.string());
+  const auto j = case_summary(run, nullptr);
+  if (!run.speeds.empty())
+    s += fmt::format("  {} wind speeds, {:g} .. {:g} m/s\n", run.speeds.size(), run.speeds.front(),
+                     run.speeds.back());
+  if (j.contains("trim"))
+    s += fmt::format("  trim angle of attack {:.3f} deg (V = {:g} m/s) .. {:.3f} deg (V = {:g} m/s)\n",
+                     j["trim"]["alpha_min_deg"].get<double>(), j["trim"]["V_at_min"].get<double>(),
+                     j["trim"]["alpha_max_deg"].get<double>(), j["trim"]["V_at_max"].get<double>());
+  for (const auto& ax : run.sweep.axes) {
+    const std::string name(linear::axis_name(ax.axis));
+    const auto& l = j["least_stable_root"][name];
+    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s at V = {:g} m/s", name,
+                     l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
+                     l["V"].get<double>());
+    std::string crit;
+    for (const auto& c : run.critical)
+      if (c.axis == ax.axis)
+        crit += fmt::format("{}critical speed {:.6f} m/s ({}, Im = {:.5g} rad/s, {})",
+                            crit.empty() ? "" : "; ", c.V,
+                            c.oscillatory ? "oscillatory" : "divergence", c.root.imag(),
+                            c.onset ? "unstable above" : "stable above");
+    if (crit.empty())
+      s += l["root"]["re"].get<double>() < 0.0 ? "; stable over the whole sweep\n"
+                                               : "; unstable over the whole sweep\n";
+    else
+      s += "\n    " + crit + "\n";
+  }
+  if (!run.sweep.diagnostics.empty())
+    s += fmt::format("  {} diagnostic message(s): see summary.json (first: {})\n",
+                     run.sweep.diagnostics.size(), run.sweep.diagnostics.front().message);
+  return s;
+}
+
+}  // namespace kytoon::app

@@ -1,0 +1,37 @@
+// The result files of a sweep (a contract: later tools and users read them; docs/outputs.md)
+// and the short summary printed for the user.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/case_config.h"
+#include "linear/stability_boundary.h"
+#include "linear/sweep.h"
+
+namespace kytoon::app {
+
+struct CaseRun {
+  CaseConfig config;                              // as used (after --set)
+  std::vector<double> speeds;                     // m/s
+  linear::SweepResult sweep;
+  std::vector<linear::CriticalSpeed> critical;    // every axis
+};
+
+// Writes `dir`/longitudinal/ and `dir`/lateral/ (those computed), each with roots.csv,
+// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json, and with
+// `classic` the tape-style listings (tape11.txt, tape8.txt, tape30.txt ... tape33.txt).
+// `dir` exists. Throws NumericalError if a value to be written is not finite.
+void write_case(const CaseRun& run, const std::filesystem::path& dir, bool classic);
+
+// summary.json of one axis (or of the whole case when axis is null): inputs as used,
+// versions, speeds, diagnostics, critical speeds, trim range, least-stable root.
+nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
+
+// A few lines for the terminal: where the results went, trim range, least-stable root and
+// critical speed of each axis, number of diagnostics.
+std::string terminal_summary(const CaseRun& run, const std::filesystem::path& dir);
+
+}  // namespace kytoon::app
