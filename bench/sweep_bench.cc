@@ -1,0 +1,55 @@
+// Benchmarks of the linear sweep: the report's full sample case (51 speeds, both axes),
+// its parts, and the critical-speed refinement. Figures: docs/performance.md.
+#include <benchmark/benchmark.h>
+
+#include <numeric>
+
+#include "linear/stability_boundary.h"
+#include "linear/sweep.h"
+
+namespace {
+
+using namespace kytoon;
+
+std::vector<double> sample_speeds() {
+  std::vector<double> v(51);
+  std::iota(v.begin(), v.end(), 1.0);
+  return v;
+}
+
+void BM_SampleCaseBothAxes(benchmark::State& state) {
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  const auto speeds = sample_speeds();
+  for (auto _ : state) {
+    auto r = linear::run_sweep(p, aero, speeds, {linear::Axis::longitudinal, linear::Axis::lateral},
+                               {});
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetItemsProcessed(state.iterations() * 51);
+}
+BENCHMARK(BM_SampleCaseBothAxes)->Unit(benchmark::kMillisecond);
+
+void BM_EquilibriumOnly(benchmark::State& state) {
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  const auto speeds = sample_speeds();
+  for (auto _ : state) {
+    Diagnostics d;
+    for (double V : speeds) benchmark::DoNotOptimize(models::solve_equilibrium(p, aero, V, d));
+  }
+}
+BENCHMARK(BM_EquilibriumOnly)->Unit(benchmark::kMicrosecond);
+
+void BM_CriticalSpeedLongitudinal(benchmark::State& state) {
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  const auto r = linear::run_sweep(p, aero, sample_speeds(), {linear::Axis::longitudinal}, {});
+  for (auto _ : state)
+    benchmark::DoNotOptimize(linear::find_critical_speeds(r.axes[0], p, aero, {}));
+}
+BENCHMARK(BM_CriticalSpeedLongitudinal)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,297 @@
+// Tests `kytoon sweep` end to end: the output contract, scenario files, --set/--axis, the
+// report's warnings, and that bad input is an InputError naming file, line and key that
+// leaves no result folder behind.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <set>
+#include <unistd.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/scenario_file.h"
+#include "app/sweep_command.h"
+#include "models/errors.h"
+#include "support/reference_table.h"
+
+namespace kytoon::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kScenarios = std::string(KYTOON_SOURCE_DIR) + "/scenarios/";
+
+class SweepCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           fmt::format("kytoon-test-{}-{}", ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                       ::getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string run(SweepRequest r) {
+    std::ostringstream out;
+    run_sweep_command(r, out);
+    return out.str();
+  }
+  // Runs a request that must fail as bad input; returns the message.
+  std::string bad_input(SweepRequest r) {
+    try {
+      run(r);
+    } catch (const InputError& e) {
+      EXPECT_FALSE(fs::exists(*r.out)) << "a failed run left " << *r.out;
+      return e.what();
+    }
+    ADD_FAILURE() << "expected an InputError";
+    return "";
+  }
+  fs::path dir_;
+};
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(SweepCommand, DefaultScenarioWritesTheOutputContract) {
+  const fs::path out = dir_ / "res";
+  const std::string text = run({kScenarios + "lrc-reference.toml", {}, out.string(), {}, false});
+  EXPECT_NE(text.find("critical speed 22.36"), std::string::npos) << text;
+  for (const char* axis : {"longitudinal", "lateral"})
+    for (const char* f : {"roots.csv", "modes.csv", "tether.csv", "aero.csv", "springs.csv",
+                          "uncoupled.csv", "summary.json"})
+      EXPECT_TRUE(fs::exists(out / axis / f)) << axis << "/" << f;
+  const auto roots = testing::read_reference_table((out / "longitudinal/roots.csv").string());
+  EXPECT_EQ(roots.columns, (std::vector<std::string>{"V", "re", "im"}));
+  EXPECT_EQ(roots.rows.size(), 51u * 6u);  // all 2n roots at every speed
+  const auto modes = testing::read_reference_table((out / "lateral/modes.csv").string());
+  EXPECT_EQ(modes.columns,
+            (std::vector<std::string>{"V", "re", "im", "y_re", "y_im", "phi_re", "phi_im"}));
+  const auto tether = testing::read_reference_table((out / "lateral/tether.csv").string());
+  EXPECT_EQ(tether.columns, (std::vector<std::string>{"V", "x1", "z1", "gamma0_deg", "T0",
+                                                      "gamma1_deg", "T1", "cable_drag"}));
+  const auto unc = testing::read_reference_table((out / "longitudinal/uncoupled.csv").string());
+  EXPECT_EQ(unc.columns, (std::vector<std::string>{"V", "eq", "re", "im"}));
+  EXPECT_EQ(unc.text[0][1], "x");
+
+  // The report's critical speed, 22.362 m/s at Im = 1.1406 rad/s (README of the reference
+  // tables): compared to those printed digits.
+  const auto s = read_json(out / "longitudinal/summary.json");
+  ASSERT_EQ(s["critical_speeds"].size(), 1u);
+  EXPECT_NEAR(s["critical_speeds"][0]["V"].get<double>(), 22.362, 5e-4);
+  EXPECT_NEAR(s["critical_speeds"][0]["root"]["im"].get<double>(), 1.1406, 5e-5);
+  EXPECT_EQ(s["critical_speeds"][0]["kind"], "oscillatory");
+  EXPECT_EQ(s["inputs"]["parameters"]["SHR"]["value"].get<double>(), 0.38);
+  EXPECT_TRUE(s["inputs"]["parameters"]["SHR"]["given"].get<bool>());
+  // Lateral: stable throughout, closest to neutral at V ~ 3 m/s.
+  const auto lat = read_json(out / "lateral/summary.json");
+  EXPECT_TRUE(lat["critical_speeds"].empty());
+  EXPECT_EQ(lat["least_stable_root"]["lateral"]["V"].get<double>(), 3.0);
+}
+
+TEST_F(SweepCommand, LateralPhiPerPsiIsWrittenInDegreesPerDegree) {
+  const fs::path out = dir_ / "res";
+  run({kScenarios + "lrc-reference.toml", "lateral", out.string(), {"NVEL=1"}, true});
+  const auto modes = testing::read_reference_table((out / "lateral/modes.csv").string());
+  // Roll mode at V = 1: tape 8 prints phi/psi = -.12250 (rad/deg) = -7.0187 deg/deg.
+  const auto& roll = modes.rows.back();
+  EXPECT_NEAR(roll[5], -0.12250 * 180.0 / M_PI, 0.00001 * 180.0 / M_PI);
+  // --classic keeps the printed tape-8 number.
+  std::ifstream t8(out / "lateral/tape8.txt");
+  const std::string text((std::istreambuf_iterator<char>(t8)), {});
+  EXPECT_NE(text.find("-.12250"), std::string::npos) << text;
+}
+
+TEST_F(SweepCommand, ClassicListingsUseTheReportsFormats) {
+  const fs::path out = dir_ / "res";
+  run({kScenarios + "lrc-reference.toml", "longitudinal", out.string(), {"NVEL=10"}, true});
+  std::ifstream t11(out / "longitudinal/tape11.txt");
+  const std::string text((std::istreambuf_iterator<char>(t11)), {});
+  // Tape 11, V = 1: -1.269233E-02 .238376 ... as printed in the report.
+  EXPECT_NE(text.find("-1.269233E-02"), std::string::npos) << text;
+  EXPECT_NE(text.find(".238376"), std::string::npos);
+  EXPECT_NE(text.find("CIRCLE"), std::string::npos);  // the tenth speed's symbol
+  for (const char* f : {"tape8.txt", "tape30.txt", "tape31.txt", "tape32.txt", "tape33.txt"})
+    EXPECT_TRUE(fs::exists(out / "longitudinal" / f)) << f;
+}
+
+TEST_F(SweepCommand, CardDeckRunsItsOwnAxis) {
+  const fs::path out = dir_ / "res";
+  run({kScenarios + "lrc-longitudinal.deck", {}, out.string(), {}, false});
+  EXPECT_TRUE(fs::exists(out / "longitudinal/roots.csv"));
+  EXPECT_FALSE(fs::exists(out / "lateral"));
+  const auto s = read_json(out / "summary.json");
+  EXPECT_EQ(s["inputs"]["speeds"].size(), 51u);
+}
+
+TEST_F(SweepCommand, SeveralCasesGetOneFolderEach) {
+  const fs::path in = write("two.toml", R"(
+title = "LRC"
+axes = "longitudinal"
+speeds = { list = [10.0, 20.0, 30.0] }
+[[case]]
+title = "short cable"
+parameters = { CLC = 30.0 }
+[[case]]
+parameters = { CLC = 120.0 }
+)");
+  const fs::path out = dir_ / "res";
+  run({in.string(), {}, out.string(), {}, false});
+  EXPECT_TRUE(fs::exists(out / "case-1/longitudinal/roots.csv"));
+  EXPECT_TRUE(fs::exists(out / "case-2/longitudinal/roots.csv"));
+  const auto index = read_json(out / "summary.json");
+  EXPECT_EQ(index["cases"][0]["title"], "short cable");
+  EXPECT_EQ(index["cases"][1]["title"], "LRC - case 2");
+  const auto t1 = testing::read_reference_table((out / "case-1/longitudinal/tether.csv").string());
+  const auto t2 = testing::read_reference_table((out / "case-2/longitudinal/tether.csv").string());
+  EXPECT_LT(t1.rows[0][2], 30.0);   // z1 below the cable length
+  EXPECT_GT(t2.rows[0][2], 60.0);
+}
+
+TEST_F(SweepCommand, UserDefinedCoefficientsReplaceTheCurveFits) {
+  // The report's C_D fit given as a table of itself: the roots must not move beyond the
+  // interpolation error of a makima table at 0.25 deg spacing.
+  std::string alpha, values;
+  for (int i = 0; i <= 60; ++i) {
+    const double a = (i * 0.25) * M_PI / 180.0, x = a - 0.023;
+    alpha += fmt::format("{}{}", i ? ", " : "", i * 0.25);
+    values += fmt::format("{}{}", i ? ", " : "", 0.0487 + 186.2 * std::pow(x, 6));
+  }
+  const fs::path in = write("table.toml", fmt::format(R"(
+axes = ["longitudinal"]
+speeds = {{ list = [22.0] }}
+[aero.CD]
+kind = "table"
+alpha_deg = [{}]
+values = [{}]
+[aero.CMR]
+kind = "polynomial"
+coefficients = [-0.0106, 0.1435]
+)", alpha, values));
+  const fs::path out = dir_ / "res";
+  run({in.string(), {}, out.string(), {}, false});
+  const auto s = read_json(out / "summary.json");
+  EXPECT_TRUE(s["inputs"]["aero_about_reference_point"]["CD"]["given"].get<bool>());
+  const auto aero = testing::read_reference_table((out / "longitudinal/aero.csv").string());
+  // Printed C_D at V = 22 is 0.058751 (tape 30): the table reproduces it within 0.75 units
+  // of the printed digit, as the curve fit does (makima error at this spacing ~1e-9).
+  EXPECT_NEAR(aero.rows[0][2], 0.058751, 0.75e-6);
+}
+
+TEST_F(SweepCommand, SetAndAxisOverrideTheInput) {
+  const fs::path out = dir_ / "res";
+  run({kScenarios + "lrc-reference.toml", "lateral", out.string(), {"CLC=100.", "NVEL=3"}, false});
+  EXPECT_FALSE(fs::exists(out / "longitudinal"));
+  const auto s = read_json(out / "lateral/summary.json");
+  EXPECT_EQ(s["inputs"]["parameters"]["CLC"]["value"].get<double>(), 100.0);
+  EXPECT_EQ(s["inputs"]["speeds"].size(), 3u);
+}
+
+TEST_F(SweepCommand, LowSpeedAndCableOnTheGroundAreDiagnostics) {
+  const fs::path out = dir_ / "res";
+  run({kScenarios + "lrc-reference.toml", "longitudinal", out.string(),
+       {"VMIN=.3", "NVEL=1", "CLC=400."}, false});
+  const auto s = read_json(out / "summary.json");
+  std::set<std::string> codes;
+  for (const auto& d : s["diagnostics"]) codes.insert(d["code"].get<std::string>());
+  EXPECT_TRUE(codes.count("low-speed"));
+  EXPECT_TRUE(codes.count("cable-on-ground"));  // 400 m of cable weighs 137 N > 82 N of lift
+}
+
+TEST_F(SweepCommand, BadInputNamesFileLineAndKey) {
+  const std::string out = (dir_ / "res").string();
+  auto msg = bad_input({write("a.toml", "title = \"x\"\n[parameters]\nSHRR = 0.4\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("a.toml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("SHRR"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'SHR'"), std::string::npos) << msg;
+
+  msg = bad_input({write("b.toml", "title = \"x\"\n[speedz]\nvmin = 1\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("b.toml:2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'speeds'"), std::string::npos) << msg;
+
+  msg = bad_input({write("c.toml", "[speeds]\nnvel = 0\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("c.toml:2: NVEL"), std::string::npos) << msg;
+
+  msg = bad_input({write("d.toml", "[speeds]\nlist = [1.0, -2.0]\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("speeds.list"), std::string::npos) << msg;
+
+  msg = bad_input({write("e.toml", "[parameters]\nWC = 0.0\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("e.toml:2: WC"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("limitation 5"), std::string::npos) << msg;
+
+  msg = bad_input({write("f.toml", "[parameters]\nCDINS = -0.2\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("CD"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("limitation 6"), std::string::npos) << msg;
+
+  msg = bad_input({write("g.toml", "[parameters]\nBUOY = 100.0\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("g.toml:2: BUOY"), std::string::npos) << msg;
+
+  msg = bad_input({write("h.toml", "[parameters\nS = 1\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("h.toml:1"), std::string::npos) << msg;
+
+  msg = bad_input({write("i.deck", "ID CARD\n $LONGDTA CLC=6O.$\n").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("i.deck:2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("CLC"), std::string::npos) << msg;
+
+  msg = bad_input({kScenarios + "lrc-reference.toml", {}, out, {"CLQ=1"}, false});
+  EXPECT_NE(msg.find("--set"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'CLQR'"), std::string::npos) << msg;
+
+  msg = bad_input({kScenarios + "lrc-reference.toml", {}, out, {"CLC=lots"}, false});
+  EXPECT_NE(msg.find("CLC"), std::string::npos) << msg;
+
+  msg = bad_input({(dir_ / "missing.toml").string(), {}, out, {}, false});
+  EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
+}
+
+TEST_F(SweepCommand, NeverReplacesAFolderItDidNotWrite) {
+  const fs::path out = dir_ / "precious";
+  fs::create_directories(out);
+  std::ofstream(out / "thesis.tex") << "...";
+  EXPECT_THROW(run({kScenarios + "lrc-reference.toml", {}, out.string(), {"NVEL=2"}, false}),
+               InputError);
+  EXPECT_TRUE(fs::exists(out / "thesis.tex"));
+  // An earlier kytoon result is replaced whole.
+  const fs::path res = dir_ / "res";
+  run({kScenarios + "lrc-reference.toml", {}, res.string(), {"NVEL=2"}, false});
+  run({kScenarios + "lrc-reference.toml", "lateral", res.string(), {"NVEL=2"}, false});
+  EXPECT_FALSE(fs::exists(res / "longitudinal"));
+  EXPECT_TRUE(fs::exists(res / "lateral/roots.csv"));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
+}
+
+TEST_F(SweepCommand, CommandLineExitCodes) {
+  const std::string exe = KYTOON_EXECUTABLE;
+  const auto status = [&](const std::string& args) {
+    const int s = std::system((exe + " " + args + " >" + (dir_ / "o.txt").string() + " 2>" +
+                               (dir_ / "e.txt").string())
+                                  .c_str());
+    return WEXITSTATUS(s);
+  };
+  EXPECT_EQ(status("--help"), 0);
+  EXPECT_EQ(status("sweep --help"), 0);
+  std::ifstream help(dir_ / "o.txt");
+  const std::string h((std::istreambuf_iterator<char>(help)), {});
+  for (const char* word : {"--axis", "--out", "--set", "--classic", "INPUT"})
+    EXPECT_NE(h.find(word), std::string::npos) << word;
+  EXPECT_EQ(status("sweep " + (dir_ / "nope.toml").string()), 2);
+  EXPECT_EQ(status("sweep --axis sideways " + kScenarios + "lrc-reference.toml"), 2);
+  EXPECT_EQ(status("frobnicate"), 2);
+  EXPECT_EQ(status("sweep " + kScenarios + "lrc-reference.toml --set NVEL=2 --out " +
+                   (dir_ / "ok").string()),
+            0);
+}
+
+}  // namespace
+}  // namespace kytoon::app
