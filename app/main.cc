@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
                   "is empty or an earlier kytoon result");
   cmd->add_option("--set", sweep.sets,
                   "NAME=VALUE: override a NAMELIST variable of the report for every case,\n"
-                  "e.g. --set CLC=100. --set SHR=.36 (repeatable)");
+                  "e.g. --set CLC=100. --set SHR=.36 (repeatable)")
+      ->allow_extra_args(false);
   cmd->add_flag("--classic", sweep.classic,
                 "also write the report's tape-style listings (tape11.txt, tape8.txt,\n"
                 "tape30.txt ... tape33.txt) in each axis folder");

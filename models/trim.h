@@ -3,7 +3,8 @@
 // with h_k1, h_k2 of eqs. (8) and M_s2 of eq. (9), all functions of the trim angle alpha_t,
 // and the static coefficients transferred from the reference point to the c.m. (eqs. 10b, 10d).
 // As in subroutine TRIM: start at alpha = 0.05 rad, stop when a Newton step is at most
-// 1e-6 rad (at most 100 steps), and return the coefficients at the last iterate evaluated.
+// 1e-6 rad, give up as the listing does when the step count exceeds 100 (ITC > ITCMAX), and
+// return the coefficients at the last iterate evaluated.
 // C_m and C_m,alpha are formed with C_D before CDINS and DELCD are added; C_D, C_L and C_m
 // then include their constant increments (DELCD + CDINS, DELCL, DELCM).
 #pragma once

@@ -10,7 +10,7 @@ function(kytoon_test name)
     KYTOON_REFERENCE_DIR="${KYTOON_REFERENCE_DIR}"
     KYTOON_TEST_DATA_DIR="${KYTOON_TEST_DATA_DIR}"
     KYTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
 set(KYTOON_TEST_LIBS kytoon::linear)
