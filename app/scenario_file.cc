@@ -254,10 +254,7 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   if (base.title.empty()) base.title = file;
 
   const auto* cases = root.get("case");
-  if (!cases) {
-    validate_case(base);
-    return {base};
-  }
+  if (!cases) return {base};
   const auto* arr = cases->as_array();
   if (!arr || !arr->is_array_of_tables())
     r.fail(*cases, "case", "expected an array of tables: write each case as [[case]]");
@@ -270,7 +267,6 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
     c.line = line_of(t);
     c.title = fmt::format("{} - case {}", base.title, i + 1);
     r.read_settings(t, where, c);
-    validate_case(c);
     out.push_back(std::move(c));
   }
   if (out.empty()) r.fail(*cases, "case", "the [[case]] array is empty");
@@ -284,10 +280,7 @@ std::vector<CaseConfig> load_input(const std::string& path) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   const bool toml = path.size() >= 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
-  std::vector<CaseConfig> cases = toml ? read_scenario(text, path) : read_card_deck(text, path);
-  if (!toml)
-    for (const auto& c : cases) validate_case(c);
-  return cases;
+  return toml ? read_scenario(text, path) : read_card_deck(text, path);
 }
 
 }  // namespace kytoon::app

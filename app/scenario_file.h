@@ -17,7 +17,8 @@ namespace kytoon::app {
 std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& file);
 
 // Reads INPUT: a TOML scenario if its name ends in .toml, else a card deck of the report.
-// Throws InputError if the file cannot be read or parsed.
+// Throws InputError if the file cannot be read or parsed. The cases are not yet checked
+// with validate_case(): command-line overrides come first.
 std::vector<CaseConfig> load_input(const std::string& path);
 
 }  // namespace kytoon::app

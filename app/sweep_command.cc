@@ -1,5 +1,6 @@
 #include "app/sweep_command.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -61,9 +62,8 @@ CaseRun run_case(CaseConfig config) {
     if (!e.file().empty()) throw;
     // A limitation met at some speed (drag or net lift): name the case's file and the key.
     const auto it = config.set_at.find(e.key());
-    const std::string what = e.what();
     throw InputError(config.source, it == config.set_at.end() ? config.line : it->second,
-                     e.key(), what.substr(what.find(": ", what.find(": ") + 2) + 2));
+                     e.key(), e.detail());
   } catch (const NumericalError& e) {
     throw NumericalError(fmt::format("{} (case '{}' of {})", e.what(), config.title, config.source));
   }

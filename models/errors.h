@@ -13,10 +13,11 @@ class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string key, const std::string& what)
       : std::runtime_error(compose(file, line, key, what)),
-        file_(std::move(file)), line_(line), key_(std::move(key)) {}
+        file_(std::move(file)), line_(line), key_(std::move(key)), detail_(what) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }
+  const std::string& detail() const { return detail_; }  // what was expected, without place
 
  private:
   static std::string compose(const std::string& file, int line, const std::string& key,
@@ -31,6 +32,7 @@ class InputError : public std::runtime_error {
   std::string file_;
   int line_;
   std::string key_;
+  std::string detail_;
 };
 
 // A computation that did not succeed on valid input (no convergence, singular matrix,

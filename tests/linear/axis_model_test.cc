@@ -1,0 +1,82 @@
+// Tests the options and invariants of the longitudinal and lateral models and the
+// critical-speed search.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "linear/stability_boundary.h"
+#include "linear/sweep.h"
+
+namespace kytoon::linear {
+namespace {
+
+const models::BalloonParameters kParams;
+const models::AeroModel kAero = models::AeroModel::lrc_reference();
+
+models::Equilibrium equilibrium(double V) {
+  Diagnostics d;
+  return models::solve_equilibrium(kParams, kAero, V, d);
+}
+
+TEST(AxisModel, CmAlphadotOptionHalvesTheAccelerationTermOfEquation3) {
+  const auto eq = equilibrium(20.0);
+  const auto listing = longitudinal_model(kParams, kAero, eq, {CmAlphadotFactor::listing});
+  const auto equation = longitudinal_model(kParams, kAero, eq, {CmAlphadotFactor::equation});
+  // -rho S cbar^2 Cmad / (2 Iy) against / (4 Iy): exactly a factor 2 (power of two).
+  EXPECT_EQ(listing.system.A(2, 1), 2.0 * equation.system.A(2, 1));
+  EXPECT_NE(listing.system.A(2, 1), 0.0);
+  EXPECT_TRUE((listing.system.B - equation.system.B).isZero(0.0));
+  EXPECT_TRUE((listing.system.C - equation.system.C).isZero(0.0));
+  // Only that term differs, and it moves the roots (the tables need the listing's 2).
+  const auto r1 = solve_quadratic_eigen(listing.system).roots;
+  const auto r2 = solve_quadratic_eigen(equation.system).roots;
+  double moved = 0.0;
+  for (int i = 0; i < 6; ++i) moved = std::max(moved, std::abs(r1[i] - r2[i]) / std::abs(r1[i]));
+  EXPECT_GT(moved, 1e-3);
+}
+
+TEST(AxisModel, LateralInertiaCouplingIsTheProductOfInertia) {
+  const auto eq = equilibrium(15.0);
+  const auto m = lateral_model(kParams, kAero, eq, {});
+  const double sa = eq.trim.sin_alpha, ca = eq.trim.cos_alpha;
+  const double Ix = kParams.XXOI * ca * ca + kParams.ZZOI * sa * sa;
+  const double Iz = kParams.ZZOI * ca * ca + kParams.XXOI * sa * sa;
+  const double Ixz = (kParams.XXOI - kParams.ZZOI) * sa * ca;
+  // A(2,3) = -Ixz/Ix and A(3,2) = -Ixz/Iz (eqs. 20, 21), to rounding.
+  EXPECT_NEAR(m.system.A(1, 2), -Ixz / Ix, 1e-15 * std::abs(Ixz / Ix));
+  EXPECT_NEAR(m.system.A(2, 1), -Ixz / Iz, 1e-15 * std::abs(Ixz / Iz));
+  // The tether springs about the c.m. are k_yy times the attachment arms (eqs. 22).
+  const double kyy = m.springs[0], hk1 = eq.trim.hk1, hk2 = eq.trim.hk2;
+  EXPECT_DOUBLE_EQ(m.springs[1], -hk2 * kyy);
+  EXPECT_DOUBLE_EQ(m.springs[3], hk2 * hk2 * kyy);
+  EXPECT_DOUBLE_EQ(m.springs[5], hk1 * hk1 * kyy);
+}
+
+TEST(AxisModel, RatiokyScalesTheLateralSpring) {
+  auto p = kParams;
+  p.RATIOKY = 2.5;
+  const auto eq = equilibrium(10.0);
+  EXPECT_DOUBLE_EQ(lateral_model(p, kAero, eq, {}).springs[0],
+                   2.5 * lateral_model(kParams, kAero, eq, {}).springs[0]);
+}
+
+TEST(CriticalSpeed, LongitudinalReferenceConfigurationLosesDampingAt22362) {
+  std::vector<double> speeds(51);
+  std::iota(speeds.begin(), speeds.end(), 1.0);
+  const auto sweep = run_sweep(kParams, kAero, speeds, {Axis::longitudinal, Axis::lateral}, {});
+  const auto lon = find_critical_speeds(sweep.axes[0], kParams, kAero, {});
+  ASSERT_EQ(lon.size(), 1u);
+  // The report's values, 22.362 m/s and 1.1406 rad/s, to their printed digits.
+  EXPECT_NEAR(lon[0].V, 22.362, 5e-4);
+  EXPECT_NEAR(lon[0].root.imag(), 1.1406, 5e-5);
+  EXPECT_TRUE(lon[0].oscillatory);
+  EXPECT_TRUE(lon[0].onset);
+  // At the refined speed the crossing root is neutral: over the 1e-6 m/s bracket Re moves
+  // by dRe/dV * 1e-6 ~ 2e-8 1/s.
+  EXPECT_LT(std::abs(lon[0].root.real()), 1e-7);
+  EXPECT_TRUE(find_critical_speeds(sweep.axes[1], kParams, kAero, {}).empty());
+}
+
+}  // namespace
+}  // namespace kytoon::linear
