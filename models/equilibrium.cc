@@ -31,6 +31,20 @@ Equilibrium solve_equilibrium(const BalloonParameters& p, const AeroModel& aero,
                        "table's end tangent is used",
                        t.alpha * deg, V, name)});
 
+  if (!(std::abs(t.alpha) < 0.5 * std::numbers::pi)) {
+    // No trim in -90 .. 90 deg (limitation 2). With no net buoyancy, that is a balloon whose
+    // lift at this speed cannot raise the cable (limitation 3).
+    const bool heavy = p.BUOY - p.WTS <= 0.0;
+    throw InputError(
+        "", 0, heavy ? "BUOY" : "trim",
+        fmt::format("at V = {} m/s the balloon cannot trim: the trim iteration ends at alpha = "
+                    "{:.4g} deg, outside -90 .. 90 deg (report limitation 2){}",
+                    V, t.alpha * deg,
+                    heavy ? fmt::format("; the net buoyancy BUOY - WTS = {:.6g} N and the lift "
+                                        "cannot raise the cable",
+                                        p.BUOY - p.WTS)
+                          : "; check the aerodynamic coefficients"));
+  }
   const double drag = t.CD * eq.q * p.S;
   const double vertical = t.CL * eq.q * p.S - p.WTS + p.BUOY;
   if (!(drag > 0.0))

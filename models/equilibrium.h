@@ -21,8 +21,9 @@ struct Equilibrium {
 
 // Solves the equilibrium at wind speed V and appends the report's diagnostics (trim not
 // converged, cable on the ground, low speed) to `diagnostics`.
-// Throws InputError for the report's limitations 5 and 6 and a net lift that cannot raise
-// the cable (they are properties of the input), NumericalError if a solve fails.
+// Throws InputError for a trim angle outside -90 .. 90 deg (limitation 2), a non-positive
+// drag (limitation 6) and a net lift that cannot raise the cable (limitation 3): they are
+// properties of the input. NumericalError if a solve fails.
 Equilibrium solve_equilibrium(const BalloonParameters& p, const AeroModel& aero, double V,
                               Diagnostics& diagnostics);
 

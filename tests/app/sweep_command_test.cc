@@ -236,6 +236,12 @@ TEST_F(SweepCommand, BadInputNamesFileLineAndKey) {
   msg = bad_input({write("g.toml", "[parameters]\nBUOY = 100.0\n").string(), {}, out, {}, false});
   EXPECT_NE(msg.find("g.toml:2: BUOY"), std::string::npos) << msg;
 
+  // Too heavy to fly at 0.3 m/s: the report's curve fits then "trim" at 219 deg.
+  msg = bad_input({write("g2.toml", "[parameters]\nWTS = 200.0\n[speeds]\nvmin = 0.3\n").string(),
+                   {}, out, {}, false});
+  EXPECT_NE(msg.find("cannot trim"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("trim"), std::string::npos) << msg;
+
   msg = bad_input({write("h.toml", "[parameters\nS = 1\n").string(), {}, out, {}, false});
   EXPECT_NE(msg.find("h.toml:1"), std::string::npos) << msg;
 
