@@ -8,7 +8,7 @@
 #include "app/output_files.h"
 #include "app/scenario_file.h"
 #include "app/sweep_report.h"
-#include "linear/stability_boundary.h"
+#include "linear/mode_tracking.h"
 #include "models/errors.h"
 
 namespace kytoon::app {
@@ -55,8 +55,10 @@ CaseRun run_case(CaseConfig config) {
     run.sweep = linear::run_sweep(config.params, config.aero, run.speeds, config.axes,
                                   config.options);
     for (const auto& ax : run.sweep.axes) {
-      auto c = linear::find_critical_speeds(ax, config.params, config.aero, config.options);
-      run.critical.insert(run.critical.end(), c.begin(), c.end());
+      const auto problem = linear::balloon_tracking_problem(ax.axis, config.params, config.aero,
+                                                            config.options);
+      run.tracking.push_back(linear::track_modes(ax, problem));
+      run.crossings.push_back(linear::find_mode_crossings(ax, run.tracking.back(), problem));
     }
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;

@@ -26,15 +26,39 @@ std::vector<std::string> with_v(const std::vector<std::string_view>& names) {
   return c;
 }
 
-void write_axis(const CaseRun& run, const linear::AxisSweep& ax, const fs::path& dir) {
+// One row of mode_table.csv: frequencies, damping ratio, period, and the time to half or
+// double amplitude (empty where not defined: period of a real root, halving of a growth).
+void write_mode_table_row(CsvTable& t, double V, const std::string& mode, Complex r) {
+  const double wn = std::abs(r), two_pi = 2.0 * std::numbers::pi;
+  t.number(V).text(mode).number(r.real()).number(r.imag());
+  t.number(r.imag() / two_pi).number(wn / two_pi);
+  if (wn > 0.0) t.number(-r.real() / wn); else t.text("");
+  if (r.imag() > 0.0) t.number(two_pi / r.imag()); else t.text("");
+  if (r.real() < 0.0) t.number(std::log(2.0) / -r.real()); else t.text("");
+  if (r.real() > 0.0) t.number(std::log(2.0) / r.real()); else t.text("");
+  t.end_row();
+}
+
+void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
+  const linear::ModeTracking& tr = run.tracking[a];
   const auto& coords = linear::coordinates(ax.axis);
   const std::string q1(coords[0]), q2(coords[1]);
   // Lateral phi/psi is written in deg/deg (the tape-8 number is rad/deg, see docs).
   const double second_scale = ax.axis == Axis::lateral ? kDeg : 1.0;
 
-  CsvTable roots(dir / "roots.csv", {"V", "re", "im"});
+  CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode"});
   CsvTable modes(dir / "modes.csv",
-                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im"});
+                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode"});
+  CsvTable table(dir / "mode_table.csv",
+                 {"V", "mode", "re", "im", "damped_freq_hz", "natural_freq_hz", "damping_ratio",
+                  "period_s", "time_to_half_s", "time_to_double_s"});
+  CsvTable critical(dir / "critical.csv", {"mode", "V", "re", "im", "kind"});
+  for (const auto& c : run.crossings[a]) {
+    critical.text(c.mode).number(c.V).number(c.root.real()).number(c.root.imag());
+    critical.text(c.oscillatory ? "oscillatory" : "divergence");
+    critical.end_row();
+  }
   CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
   CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
   CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
@@ -43,15 +67,20 @@ void write_axis(const CaseRun& run, const linear::AxisSweep& ax, const fs::path&
   for (std::size_t i = 0; i < ax.points.size(); ++i) {
     const auto& pt = ax.points[i];
     const auto& eq = run.sweep.equilibria[i];
-    for (const Complex r : pt.eigen.roots) {
-      roots.number(pt.V).number(r.real()).number(r.imag());
+    std::size_t next_mode = 0;  // pt.modes holds the roots with Im >= 0, in root order
+    for (std::size_t k = 0; k < 6; ++k) {
+      const Complex r = pt.eigen.roots[k];
+      const std::string& name = tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
+      roots.number(pt.V).number(r.real()).number(r.imag()).text(name);
       roots.end_row();
-    }
-    for (const auto& m : pt.modes) {
+      if (r.imag() < 0.0) continue;
+      const auto& m = pt.modes.at(next_mode++);
       modes.number(pt.V).number(m.root.real()).number(m.root.imag());
       modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
       modes.number(m.ratio(1).real() * second_scale).number(m.ratio(1).imag() * second_scale);
+      modes.text(name);
       modes.end_row();
+      write_mode_table_row(table, pt.V, name, r);
     }
     aero.number(pt.V);
     for (double v : pt.model.aero) aero.number(v);
@@ -69,7 +98,8 @@ void write_axis(const CaseRun& run, const linear::AxisSweep& ax, const fs::path&
     tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
     tether.end_row();
   }
-  for (const CsvTable* t : {&roots, &modes, &aero, &springs, &uncoupled, &tether}) t->write();
+  for (const CsvTable* t : {&roots, &modes, &table, &critical, &aero, &springs, &uncoupled, &tether})
+    t->write();
 }
 
 nlohmann::json complex_json(Complex c) { return {{"re", c.real()}, {"im", c.imag()}}; }
@@ -136,9 +166,11 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
   j["least_stable_root"] = least;
 
   json crit = json::array();
-  for (const auto& cs : run.critical)
-    if (!axis || cs.axis == *axis)
-      crit.push_back({{"axis", linear::axis_name(cs.axis)},
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
+    for (const auto& cs : run.crossings[a])
+      if (!axis || run.sweep.axes[a].axis == *axis)
+      crit.push_back({{"axis", linear::axis_name(run.sweep.axes[a].axis)},
+                      {"mode", cs.mode},
                       {"V", cs.V},
                       {"root", complex_json(cs.root)},
                       {"kind", cs.oscillatory ? "oscillatory" : "divergence"},
@@ -154,10 +186,11 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
 }
 
 void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
-  for (const auto& ax : run.sweep.axes) {
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+    const auto& ax = run.sweep.axes[a];
     const fs::path sub = dir / std::string(linear::axis_name(ax.axis));
     fs::create_directories(sub);
-    write_axis(run, ax, sub);
+    write_axis(run, a, sub);
     write_text_file(sub / "summary.json", case_summary(run, &ax.axis).dump(2) + "\n");
     if (classic) write_classic_listings(run.config, run.sweep, ax, sub);
   }
@@ -175,17 +208,17 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
     s += fmt::format("  trim angle of attack {:.3f} deg (V = {:g} m/s) .. {:.3f} deg (V = {:g} m/s)\n",
                      j["trim"]["alpha_min_deg"].get<double>(), j["trim"]["V_at_min"].get<double>(),
                      j["trim"]["alpha_max_deg"].get<double>(), j["trim"]["V_at_max"].get<double>());
-  for (const auto& ax : run.sweep.axes) {
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+    const auto& ax = run.sweep.axes[a];
     const std::string name(linear::axis_name(ax.axis));
     const auto& l = j["least_stable_root"][name];
     s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s at V = {:g} m/s", name,
                      l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
                      l["V"].get<double>());
     std::string crit;
-    for (const auto& c : run.critical)
-      if (c.axis == ax.axis)
-        crit += fmt::format("{}critical speed {:.6f} m/s ({}, Im = {:.5g} rad/s, {})",
-                            crit.empty() ? "" : "; ", c.V,
+    for (const auto& c : run.crossings[a])
+        crit += fmt::format("{}critical speed {:.6f} m/s, mode {} ({}, Im = {:.5g} rad/s, {})",
+                            crit.empty() ? "" : "; ", c.V, c.mode,
                             c.oscillatory ? "oscillatory" : "divergence", c.root.imag(),
                             c.onset ? "unstable above" : "stable above");
     if (crit.empty())

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "app/case_config.h"
-#include "linear/stability_boundary.h"
+#include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 
 namespace kytoon::app {
@@ -17,11 +17,13 @@ struct CaseRun {
   CaseConfig config;                              // as used (after --set)
   std::vector<double> speeds;                     // m/s
   linear::SweepResult sweep;
-  std::vector<linear::CriticalSpeed> critical;    // every axis
+  std::vector<linear::ModeTracking> tracking;     // parallel to sweep.axes
+  std::vector<std::vector<linear::ModeCrossing>> crossings;  // parallel to sweep.axes
 };
 
 // Writes `dir`/longitudinal/ and `dir`/lateral/ (those computed), each with roots.csv,
-// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json, and with
+// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, critical.csv,
+// mode_table.csv, summary.json, and with
 // `classic` the tape-style listings (tape11.txt, tape8.txt, tape30.txt ... tape33.txt).
 // `dir` exists. Throws NumericalError if a value to be written is not finite.
 void write_case(const CaseRun& run, const std::filesystem::path& dir, bool classic);

@@ -1,10 +1,10 @@
 // Benchmarks of the linear sweep: the report's full sample case (51 speeds, both axes),
-// its parts, and the critical-speed refinement. Figures: docs/performance.md.
+// its parts, and mode tracking with the critical-speed refinement. Figures: docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include <numeric>
 
-#include "linear/stability_boundary.h"
+#include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 
 namespace {
@@ -41,14 +41,19 @@ void BM_EquilibriumOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_EquilibriumOnly)->Unit(benchmark::kMicrosecond);
 
-void BM_CriticalSpeedLongitudinal(benchmark::State& state) {
+void BM_TrackingAndCrossingsBothAxes(benchmark::State& state) {
   const models::BalloonParameters p;
   const auto aero = models::AeroModel::lrc_reference();
-  const auto r = linear::run_sweep(p, aero, sample_speeds(), {linear::Axis::longitudinal}, {});
+  const auto r = linear::run_sweep(p, aero, sample_speeds(),
+                                   {linear::Axis::longitudinal, linear::Axis::lateral}, {});
   for (auto _ : state)
-    benchmark::DoNotOptimize(linear::find_critical_speeds(r.axes[0], p, aero, {}));
+    for (const auto& ax : r.axes) {
+      const auto problem = linear::balloon_tracking_problem(ax.axis, p, aero, {});
+      const auto t = linear::track_modes(ax, problem);
+      benchmark::DoNotOptimize(linear::find_mode_crossings(ax, t, problem));
+    }
 }
-BENCHMARK(BM_CriticalSpeedLongitudinal)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackingAndCrossingsBothAxes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -2,6 +2,6 @@ add_library(kytoon_linear
   quadratic_eigen.cc
   axis_model.cc
   sweep.cc
-  stability_boundary.cc)
+  mode_tracking.cc)
 add_library(kytoon::linear ALIAS kytoon_linear)
 target_link_libraries(kytoon_linear PUBLIC kytoon::models Eigen3::Eigen PRIVATE kytoon_warnings)

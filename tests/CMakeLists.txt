@@ -17,6 +17,7 @@ set(KYTOON_TEST_LIBS kytoon::linear)
 kytoon_test(linear_report_tables_test linear/report_tables_test.cc)
 kytoon_test(linear_modal_ratios_test linear/modal_ratios_test.cc)
 kytoon_test(linear_axis_model_test linear/axis_model_test.cc)
+kytoon_test(linear_mode_tracking_test linear/mode_tracking_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(app_sweep_command_test app/sweep_command_test.cc)

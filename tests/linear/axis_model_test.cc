@@ -1,11 +1,8 @@
-// Tests the options and invariants of the longitudinal and lateral models and the
-// critical-speed search.
+// Tests the options and invariants of the longitudinal and lateral models.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numeric>
 
-#include "linear/stability_boundary.h"
 #include "linear/sweep.h"
 
 namespace kytoon::linear {
@@ -59,23 +56,6 @@ TEST(AxisModel, RatiokyScalesTheLateralSpring) {
   const auto eq = equilibrium(10.0);
   EXPECT_DOUBLE_EQ(lateral_model(p, kAero, eq, {}).springs[0],
                    2.5 * lateral_model(kParams, kAero, eq, {}).springs[0]);
-}
-
-TEST(CriticalSpeed, LongitudinalReferenceConfigurationLosesDampingAt22362) {
-  std::vector<double> speeds(51);
-  std::iota(speeds.begin(), speeds.end(), 1.0);
-  const auto sweep = run_sweep(kParams, kAero, speeds, {Axis::longitudinal, Axis::lateral}, {});
-  const auto lon = find_critical_speeds(sweep.axes[0], kParams, kAero, {});
-  ASSERT_EQ(lon.size(), 1u);
-  // The report's values, 22.362 m/s and 1.1406 rad/s, to their printed digits.
-  EXPECT_NEAR(lon[0].V, 22.362, 5e-4);
-  EXPECT_NEAR(lon[0].root.imag(), 1.1406, 5e-5);
-  EXPECT_TRUE(lon[0].oscillatory);
-  EXPECT_TRUE(lon[0].onset);
-  // At the refined speed the crossing root is neutral: over the 1e-6 m/s bracket Re moves
-  // by dRe/dV * 1e-6 ~ 2e-8 1/s.
-  EXPECT_LT(std::abs(lon[0].root.real()), 1e-7);
-  EXPECT_TRUE(find_critical_speeds(sweep.axes[1], kParams, kAero, {}).empty());
 }
 
 }  // namespace

@@ -1,0 +1,224 @@
+// Tests mode tracking across a sweep (continuity through frequency crossings and the
+// V = 13 -> 14 split of the LRC longitudinal case), per-mode critical speeds, and the
+// assignment and MAC building blocks, on the report's case and on synthetic systems whose
+// crossing and coalescence speeds are known exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "linear/mode_tracking.h"
+
+namespace kytoon::linear {
+namespace {
+
+const models::BalloonParameters kParams;
+const models::AeroModel kAero = models::AeroModel::lrc_reference();
+
+std::vector<double> range(double v0, double dv, int n) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = v0 + i * dv;
+  return v;
+}
+
+const SweepResult& sample() {
+  static const SweepResult r =
+      run_sweep(kParams, kAero, range(1.0, 1.0, 51), {Axis::longitudinal, Axis::lateral}, {});
+  return r;
+}
+
+// The root of branch `name` at speed index s.
+Complex root_of(const AxisSweep& ax, const ModeTracking& t, const std::string& name, std::size_t s) {
+  for (int k = 0; k < 6; ++k)
+    if (t.names[static_cast<std::size_t>(t.branch_of[s][k])] == name) return ax.points[s].eigen.roots[k];
+  throw std::logic_error("no branch " + name);
+}
+
+TEST(MinCostAssignment, FindsTheOptimum) {
+  Eigen::MatrixXd c(4, 4);
+  c << 4, 1, 3, 9,  //
+      2, 0, 5, 9,   //
+      3, 2, 2, 9,   //
+      9, 9, 9, 1;
+  const auto to = min_cost_assignment(c);
+  // Brute force over the 24 permutations.
+  std::vector<int> perm{0, 1, 2, 3}, best;
+  double best_cost = INFINITY;
+  do {
+    double cost = 0;
+    for (int i = 0; i < 4; ++i) cost += c(i, perm[i]);
+    if (cost < best_cost) best_cost = cost, best = perm;
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  double cost = 0;
+  for (int i = 0; i < 4; ++i) cost += c(i, to[i]);
+  EXPECT_EQ(cost, best_cost);
+}
+
+TEST(Mac, IsOneForParallelAndZeroForOrthogonalVectors) {
+  const Eigen::Vector3cd a(1.0, Complex(0.0, 2.0), 0.5);
+  EXPECT_NEAR(mac(a, Complex(0.3, -1.1) * a), 1.0, 1e-15);
+  EXPECT_NEAR(mac(Eigen::Vector3cd(1, 0, 0), Eigen::Vector3cd(0, 1, 0)), 0.0, 0.0);
+}
+
+TEST(ModeTracking, LrcLongitudinalBranchesAreContinuous) {
+  const auto& ax = sample().axes[0];
+  const auto t = track_modes(ax, balloon_tracking_problem(ax.axis, kParams, kAero, {}));
+  EXPECT_EQ(t.names, (std::vector<std::string>{"long-1", "long-2", "long-3", "long-1c", "long-2c",
+                                               "long-3c"}));
+  // Continuity: the identities of the 1 m/s sweep are those of a sweep 20 times finer
+  // (0.05 m/s, where the roots move little between speeds), at every common speed.
+  const auto fine_sweep = run_sweep(kParams, kAero, range(1.0, 0.05, 1001), {Axis::longitudinal}, {});
+  const auto& fine = fine_sweep.axes[0];
+  const auto tf = track_modes(fine, balloon_tracking_problem(ax.axis, kParams, kAero, {}));
+  ASSERT_EQ(tf.names, t.names);
+  for (std::size_t s = 0; s < ax.points.size(); ++s)
+    for (const auto& name : t.names)
+      EXPECT_EQ(root_of(ax, t, name, s), root_of(fine, tf, name, 20 * s))
+          << name << " at V=" << ax.points[s].V;
+  // On the fine sweep above 5 m/s, no branch's root (frequency or decay) moves by more than
+  // 0.2 1/s per 0.05 m/s step. The steepest genuine change is the square-root collapse of
+  // long-2's frequency at its split near 13.18 m/s, whose last step is 0.148 1/s. Sorting by
+  // frequency, as the report does, jumps by about 0.8 1/s in Re where long-1 and long-2
+  // exchange their order near 12.5 m/s: the bound tells the two apart.
+  constexpr double kMaxStep = 0.2;
+  double max_step = 0.0, max_sorted_step = 0.0;
+  for (std::size_t s = 80; s + 1 < fine.points.size(); ++s) {
+    for (const auto& name : tf.names)
+      max_step = std::max(max_step, std::abs(root_of(fine, tf, name, s + 1) -
+                                             root_of(fine, tf, name, s)));
+    if (fine.points[s].eigen.roots[3].imag() > 0.0 && fine.points[s + 1].eigen.roots[3].imag() > 0.0)
+      for (int k = 3; k < 6; ++k)  // the report's order, while all three are complex
+        max_sorted_step = std::max(max_sorted_step, std::abs(fine.points[s + 1].eigen.roots[k] -
+                                                             fine.points[s].eigen.roots[k]));
+  }
+  EXPECT_LT(max_step, kMaxStep);
+  EXPECT_GT(max_sorted_step, kMaxStep);
+  // The frequency crossing 12 -> 13: long-1 goes on rising (0.504 -> 0.679 rad/s) while
+  // long-2 falls (0.753 -> 0.300) and splits at 13 -> 14 into two real roots, the larger
+  // (-0.806) continuing long-2 and the smaller (-1.909) its partner long-2c.
+  EXPECT_NEAR(root_of(ax, t, "long-1", 12).imag(), 0.67914, 1e-4);  // tape 8, V = 13
+  EXPECT_NEAR(root_of(ax, t, "long-2", 12).imag(), 0.29985, 1e-4);
+  EXPECT_NEAR(root_of(ax, t, "long-2", 13).real(), -0.80603, 1e-4);
+  EXPECT_NEAR(root_of(ax, t, "long-2c", 13).real(), -1.9089, 1e-4);
+  EXPECT_EQ(root_of(ax, t, "long-2", 13).imag(), 0.0);
+  // The instability at 22.362 m/s belongs to long-1 throughout.
+  EXPECT_LT(root_of(ax, t, "long-1", 21).real(), 0.0);
+  EXPECT_GT(root_of(ax, t, "long-1", 22).real(), 0.0);
+}
+
+TEST(ModeTracking, LongitudinalCriticalSpeedOfTheReport) {
+  const auto& ax = sample().axes[0];
+  const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
+  const auto t = track_modes(ax, problem);
+  const auto c = find_mode_crossings(ax, t, problem);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c[0].mode, "long-1");
+  EXPECT_TRUE(c[0].oscillatory);
+  EXPECT_TRUE(c[0].onset);
+  // The report's 22.362 m/s and 1.1406 rad/s, to their printed digits.
+  EXPECT_NEAR(c[0].V, 22.362, 5e-4);
+  EXPECT_NEAR(c[0].root.imag(), 1.1406, 5e-5);
+  // An independent estimate to 1e-4 m/s: a sweep at 0.01 m/s around the crossing, the zero
+  // of Re by linear interpolation (its error ~ h^2 Re''/8 ~ 1e-8 m/s).
+  const auto fine = run_sweep(kParams, kAero, range(22.30, 0.01, 13), {Axis::longitudinal}, {});
+  double V_fine = NAN;
+  for (std::size_t s = 0; s + 1 < fine.axes[0].points.size(); ++s) {
+    auto max_re = [&](std::size_t k) {
+      double m = -INFINITY;
+      for (const Complex r : fine.axes[0].points[k].eigen.roots) m = std::max(m, r.real());
+      return m;
+    };
+    const double a = max_re(s), b = max_re(s + 1);
+    if (a < 0 && b >= 0) V_fine = fine.axes[0].points[s].V + 0.01 * a / (a - b);
+  }
+  EXPECT_NEAR(c[0].V, V_fine, 1e-4);
+  // At the refined speed the branch is neutral: over the 1e-6 m/s bracket Re moves by
+  // dRe/dV * 1e-6 ~ 2e-8 1/s.
+  EXPECT_LT(std::abs(c[0].root.real()), 1e-7);
+}
+
+TEST(ModeTracking, LrcLateralStaysStableAndSplitsAtLowSpeed) {
+  const auto& ax = sample().axes[1];
+  const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
+  const auto t = track_modes(ax, problem);
+  EXPECT_TRUE(find_mode_crossings(ax, t, problem).empty());
+  // lat-1 (0.069 rad/s at V = 1) splits between 1 and 2 m/s into two real roots.
+  EXPECT_GT(root_of(ax, t, "lat-1", 0).imag(), 0.0);
+  EXPECT_EQ(root_of(ax, t, "lat-1", 1).imag(), 0.0);
+  EXPECT_EQ(root_of(ax, t, "lat-1c", 1).imag(), 0.0);
+  EXPECT_GT(root_of(ax, t, "lat-1", 1).real(), root_of(ax, t, "lat-1c", 1).real());
+}
+
+// A decoupled synthetic family with known events:
+//   x: l^2 + (0.2 - 0.1 V) l + 1 = 0        loses its damping at V = 2 (Hopf, Im = 1)
+//   y: l^2 + 0.1 l + (0.25 V^2) = 0          frequency 0.5 V crosses x's at V = 2 ...
+//   z: l^2 + 2 l + (1 - 0.5 (V - 3)) = 0     a complex pair meets the real axis at V = 3
+//                                            (c = 1) and splits; the larger real root
+//                                            crosses 0 at V = 5 (c = 0)
+// The coupling is zero, so the true identity of every root is known.
+struct Synthetic {
+  static SecondOrderSystem at(double V) {
+    SecondOrderSystem s;
+    s.B.diagonal() << 0.2 - 0.1 * V, 0.1, 2.0;
+    s.C.diagonal() << 1.0, 0.25 * V * V, 1.0 - 0.5 * (V - 3.0);
+    return s;
+  }
+  static AxisSweep sweep(const std::vector<double>& speeds) {
+    AxisSweep ax;
+    for (const double V : speeds) {
+      SpeedPoint pt;
+      pt.V = V;
+      pt.model.system = at(V);
+      pt.eigen = solve_quadratic_eigen(pt.model.system);
+      ax.points.push_back(pt);
+    }
+    return ax;
+  }
+  static TrackingProblem problem() {
+    TrackingProblem p;
+    p.prefix = "syn";
+    p.system_at = &Synthetic::at;
+    return p;
+  }
+};
+
+// Which coordinate a root moves: the largest component of its mode vector.
+int coordinate_of(const AxisSweep& ax, std::size_t s, Complex r) {
+  Eigen::Vector3cd v = mode_vector(ax.points[s].model.system, r, 1.0);
+  int best = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(v(i)) > std::abs(v(best))) best = i;
+  return best;
+}
+
+TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
+  // Steps of 0.7 so that no speed falls on an event.
+  const auto ax = Synthetic::sweep(range(0.35, 0.7, 10));
+  const auto problem = Synthetic::problem();
+  const auto t = track_modes(ax, problem);
+  // Every branch stays on one coordinate over the whole sweep, through the frequency
+  // crossing of x and y at V = 2 and the split of z's pair at V = 3.
+  std::map<int, int> coordinate;
+  for (std::size_t s = 0; s < ax.points.size(); ++s)
+    for (int k = 0; k < 6; ++k) {
+      const int b = t.branch_of[s][k];
+      const int c = coordinate_of(ax, s, ax.points[s].eigen.roots[k]);
+      if (!coordinate.count(b)) coordinate[b] = c;
+      EXPECT_EQ(coordinate[b], c) << t.names[b] << " at V=" << ax.points[s].V;
+    }
+  const auto crossings = find_mode_crossings(ax, t, problem);
+  ASSERT_EQ(crossings.size(), 2u);
+  // x: Hopf at V = 2 exactly, Im = 1 (c = 1, b = 0).
+  EXPECT_NEAR(crossings[0].V, 2.0, 1e-6);
+  EXPECT_NEAR(crossings[0].root.imag(), 1.0, 1e-6);
+  EXPECT_TRUE(crossings[0].oscillatory);
+  EXPECT_TRUE(crossings[0].onset);
+  // z: the larger real root crosses 0 where c = 0, V = 5: a divergence.
+  EXPECT_NEAR(crossings[1].V, 5.0, 1e-6);
+  EXPECT_FALSE(crossings[1].oscillatory);
+  EXPECT_TRUE(crossings[1].onset);
+}
+
+}  // namespace
+}  // namespace kytoon::linear
