@@ -1,11 +1,13 @@
 #include "linear/mode_tracking.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
 
 namespace kytoon::linear {
 namespace {
@@ -131,8 +133,21 @@ struct Tracker {
 Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double length) {
   const Eigen::Matrix3cd M = s.A.cast<Complex>() * (lambda * lambda) +
                              s.B.cast<Complex>() * lambda + s.C.cast<Complex>();
-  Eigen::JacobiSVD<Eigen::Matrix3cd> svd(M, Eigen::ComputeFullV);
-  Eigen::Vector3cd v = svd.matrixV().col(2);
+  // M has rank 2 at a simple root: its null vector is the cross product of two independent
+  // rows (r . v = 0 for both, bilinear). Take the pair with the largest product relative to
+  // the size of M (a row that is zero up to rounding must not count as independent); a
+  // rank-1 M (a double root with two vectors) falls back to the SVD.
+  const double scale = std::max(M.squaredNorm(), 1e-300);
+  Eigen::Vector3cd v = Eigen::Vector3cd::Zero();
+  double best = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::Vector3cd c = M.row(a).transpose().cross(M.row((a + 1) % 3).transpose());
+    if (c.norm() / scale > best) best = c.norm() / scale, v = c;
+  }
+  if (best < 1e-8) {
+    Eigen::JacobiSVD<Eigen::Matrix3cd> svd(M, Eigen::ComputeFullV);
+    v = svd.matrixV().col(2);
+  }
   v(2) *= length;
   return v.normalized();
 }
@@ -246,7 +261,7 @@ std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const Mode
   Tracker tracker{problem};
   const auto& pts = sweep.points;
   for (std::size_t s = 0; s + 1 < pts.size(); ++s) {
-    const Solved left = solved_from(pts[s], problem.weights);
+    std::optional<Solved> left_cache;
     for (int i = 0; i < 6; ++i) {
       const int branch = t.branch_of[s][i];
       int j = 0;
@@ -254,6 +269,8 @@ std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const Mode
       const Complex r0 = pts[s].eigen.roots[i], r1 = pts[s + 1].eigen.roots[j];
       if ((r0.real() < 0.0) == (r1.real() < 0.0)) continue;
       if (r0.imag() < 0.0 && r1.imag() < 0.0) continue;  // its partner with Im > 0 reports it
+      if (!left_cache) left_cache = solved_from(pts[s], problem.weights);
+      const Solved& left = *left_cache;
       // The branch's root at V: the root of V that continues root i of the left speed best.
       auto root_at = [&](double V) {
         const Solved here = tracker.solve(V);
