@@ -152,16 +152,23 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
                  {"alpha_max_deg", eqs[imax].trim.alpha * kDeg}, {"V_at_max", eqs[imax].V}};
 
   json least = json::object();
-  for (const auto& a : run.sweep.axes) {
-    if (axis && a.axis != *axis) continue;
-    const linear::SpeedPoint* best_pt = nullptr;
-    Complex best;
-    for (const auto& pt : a.points)
-      for (const auto& m : pt.modes)
-        if (!best_pt || m.root.real() > best.real()) best_pt = &pt, best = m.root;
-    if (best_pt)
-      least[std::string(linear::axis_name(a.axis))] = {{"V", best_pt->V},
-                                                       {"root", complex_json(best)}};
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+    const auto& ax = run.sweep.axes[a];
+    if (axis && ax.axis != *axis) continue;
+    const auto& tr = run.tracking[a];
+    std::size_t best_s = 0, best_k = 6;
+    for (std::size_t s = 0; s < ax.points.size(); ++s)
+      for (std::size_t k = 0; k < 6; ++k) {
+        const Complex r = ax.points[s].eigen.roots[k];
+        if (r.imag() >= 0.0 &&
+            (best_k == 6 || r.real() > ax.points[best_s].eigen.roots[best_k].real()))
+          best_s = s, best_k = k;
+      }
+    if (best_k < 6)
+      least[std::string(linear::axis_name(ax.axis))] = {
+          {"V", ax.points[best_s].V},
+          {"mode", tr.names[static_cast<std::size_t>(tr.branch_of[best_s][best_k])]},
+          {"root", complex_json(ax.points[best_s].eigen.roots[best_k])}};
   }
   j["least_stable_root"] = least;
 
@@ -176,6 +183,12 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
                       {"kind", cs.oscillatory ? "oscillatory" : "divergence"},
                       {"direction", cs.onset ? "unstable above" : "stable above"}});
   j["critical_speeds"] = crit;
+  json refinements = json::object();
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
+    if (!axis || run.sweep.axes[a].axis == *axis)
+      refinements[std::string(linear::axis_name(run.sweep.axes[a].axis))] =
+          run.tracking[a].refinements;
+  j["tracking_refinements"] = refinements;
 
   json diags = json::array();
   for (const auto& d : run.sweep.diagnostics)
@@ -212,9 +225,9 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
     const auto& ax = run.sweep.axes[a];
     const std::string name(linear::axis_name(ax.axis));
     const auto& l = j["least_stable_root"][name];
-    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s at V = {:g} m/s", name,
+    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s ({}) at V = {:g} m/s", name,
                      l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
-                     l["V"].get<double>());
+                     l["mode"].get<std::string>(), l["V"].get<double>());
     std::string crit;
     for (const auto& c : run.crossings[a])
         crit += fmt::format("{}critical speed {:.6f} m/s, mode {} ({}, Im = {:.5g} rad/s, {})",
