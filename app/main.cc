@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/plot_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -40,9 +41,34 @@ int main(int argc, char** argv) {
   cmd->add_flag("--classic", sweep.classic,
                 "also write the report's tape-style listings (tape11.txt, tape8.txt,\n"
                 "tape30.txt ... tape33.txt) in each axis folder");
+  cmd->add_flag("--plots", sweep.plots,
+                "also write the root plots of `kytoon plot` (speed_plot, root_locus) in each\n"
+                "axis folder");
   cmd->footer(
-      "Writes, per case and axis: roots.csv, modes.csv, tether.csv, aero.csv, springs.csv,\n"
-      "uncoupled.csv, summary.json (columns and units: docs/outputs.md).");
+      "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
+      "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
+      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
+
+  kytoon::app::PlotRequest plot;
+  std::vector<double> v_range, re_range, im_range;
+  auto* plot_cmd = app.add_subcommand(
+      "plot",
+      "The report's root plots of a sweep result (programs VPLOT and RTLOCUS): speed_plot\n"
+      "(frequency and decay rate against wind speed) and root_locus, as PNG and SVG, in each\n"
+      "axis folder.");
+  plot_cmd->add_option("DIR", plot.dir, "result folder of kytoon sweep (or one axis folder)")
+      ->required();
+  plot_cmd->add_flag("--symbols", plot.symbol_cycling,
+                     "the report's symbol cycling: NASA symbols (circle, square, diamond, ...) at\n"
+                     "every tenth speed, plus signs elsewhere");
+  plot_cmd->add_option("--v-range", v_range, "LO HI: wind-speed axis, m/s (default: the sweep)")
+      ->expected(2)->allow_extra_args(false);
+  plot_cmd->add_option("--re-range", re_range, "LO HI: decay-rate axis, 1/s (default: the data)")
+      ->expected(2)->allow_extra_args(false);
+  plot_cmd->add_option("--im-range", im_range,
+                       "LO HI: frequency axis, rad/s (default: the bulk of the data; the\n"
+                       "points beyond are counted off scale on the plot)")
+      ->expected(2)->allow_extra_args(false);
 
   try {
     app.parse(argc, argv);
@@ -55,8 +81,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (!axis.empty()) sweep.axis = axis;
+  const auto as_range = [](const std::vector<double>& v) {
+    return v.size() == 2 ? std::optional(std::pair{v[0], v[1]}) : std::nullopt;
+  };
+  plot.v_range = as_range(v_range);
+  plot.re_range = as_range(re_range);
+  plot.im_range = as_range(im_range);
   try {
     if (*cmd) kytoon::app::run_sweep_command(sweep, std::cout);
+    if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);
     return 0;
   } catch (const kytoon::InputError& e) {
     std::cerr << "kytoon: error: " << e.what() << "\n";

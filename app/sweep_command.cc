@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fmt/format.h>
 
 #include "app/namelist_deck.h"
 #include "app/output_files.h"
+#include "app/plot_command.h"
 #include "app/scenario_file.h"
 #include "app/sweep_report.h"
 #include "linear/mode_tracking.h"
@@ -96,6 +98,12 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
     const fs::path rel = runs.size() == 1 ? fs::path() : fs::path(fmt::format("case-{}", i + 1));
     fs::create_directories(staged.path() / rel);
     write_case(runs[i], staged.path() / rel, request.classic);
+    if (request.plots)
+      for (const auto& ax : runs[i].sweep.axes) {
+        std::ostringstream quiet;  // the file list would name the staging folder
+        write_axis_plots(staged.path() / rel / std::string(linear::axis_name(ax.axis)),
+                         PlotRequest{}, quiet);
+      }
     case_dirs.push_back(rel.empty() ? dir : dir / rel);
     index.push_back({{"folder", rel.string()}, {"title", runs[i].config.title},
                      {"source", runs[i].config.source}, {"line", runs[i].config.line}});
@@ -106,6 +114,8 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   staged.commit();
   for (std::size_t i = 0; i < runs.size(); ++i)
     out << terminal_summary(runs[i], case_dirs[i].lexically_normal());
+  if (request.plots)
+    out << "  plots: speed_plot.png/.svg and root_locus.png/.svg in each axis folder\n";
 }
 
 }  // namespace kytoon::app

@@ -15,6 +15,7 @@ struct SweepRequest {
   std::optional<std::string> out;   // result folder; default kytoon-results/<input stem>
   std::vector<std::string> sets;    // NAME=VALUE overrides of NAMELIST variables
   bool classic = false;             // also write the tape-style listings
+  bool plots = false;               // also write the root plots (speed plot, root locus)
 };
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)

@@ -1,0 +1,725 @@
+#include "app/modeplot_command.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "app/namelist_deck.h"
+#include "app/version.h"
+#include "models/errors.h"
+#include "render/balloon_outline.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+using render::ModeAxis;
+
+namespace {
+
+constexpr int kMaxFrames = 2000;        // a plot of more samples is unreadable
+constexpr double kSpeedTolerance = 1e-6;  // m/s, matching a requested speed to a row
+constexpr double kHullLength = 25.0 * render::kMetresPerFoot;  // of the drawn outline, m
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(std::string_view s) {
+  const auto b = s.find_first_not_of(' ');
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(' ');
+  return std::string(s.substr(b, e - b + 1));
+}
+
+std::vector<std::string> split_lines(std::string_view text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string l(text.substr(start, end - start));
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    lines.push_back(std::move(l));
+    start = end + 1;
+  }
+  while (!lines.empty() && trim(lines.back()).empty()) lines.pop_back();
+  return lines;
+}
+
+std::string_view axis_word(ModeAxis a) {
+  return a == ModeAxis::longitudinal ? "longitudinal" : "lateral";
+}
+
+// ---------------------------------------------------------------------------------------
+// Card decks.
+
+struct FieldSpec {
+  const char* name;
+  const char* meaning;
+};
+
+constexpr std::array<FieldSpec, 8> kCard2Longitudinal = {
+    FieldSpec{"ROOTR", "Re(lambda), 1/s"}, {"ROOTI", "Im(lambda), 1/s"},
+    {"XREAL", "Re(x/theta), m/deg"},      {"XIMAG", "Im(x/theta), m/deg"},
+    {"ZREAL", "Re(z/theta), m/deg"},      {"ZIMAG", "Im(z/theta), m/deg"},
+    {"TREAL", "Re(theta), normally 1"},   {"TIMAG", "Im(theta), normally 0"}};
+constexpr std::array<FieldSpec, 8> kCard2Lateral = {
+    FieldSpec{"ROOTR", "Re(lambda), 1/s"}, {"ROOTI", "Im(lambda), 1/s"},
+    {"YREAL", "Re(y/psi), m/deg"},        {"YIMAG", "Im(y/psi), m/deg"},
+    {"PREAL", "Re(phi/psi)"},             {"PIMAG", "Im(phi/psi)"},
+    {"SREAL", "Re(psi), normally 1"},     {"SIMAG", "Im(psi), normally 0"}};
+constexpr std::array<FieldSpec, 4> kCard3 = {FieldSpec{"AMPL", "initial amplitude, deg"},
+                                             {"TRIMA", "trim angle of attack, deg"},
+                                             {"TIME", "time scale factor, dt = 0.0625*TIME s"},
+                                             {"XSHIFT", "frame shift, inches of plot"}};
+constexpr std::array<FieldSpec, 4> kCard4 = {FieldSpec{"NFRM", "number of time increments"},
+                                             {"ISHIFT", "0: shift the frames"},
+                                             {"MODBAL", "outline every MODBAL frames"},
+                                             {"INIMOD", "first frame with an outline"}};
+
+class CardReader {
+ public:
+  CardReader(std::string_view text, std::string file, ModeAxis axis, CardPhiUnit phi)
+      : lines_(split_lines(text)), file_(std::move(file)), axis_(axis), phi_(phi) {}
+
+  std::vector<ModeplotCase> read() {
+    std::vector<ModeplotCase> cases;
+    if (lines_.empty())
+      throw InputError(file_, 0, "card 1",
+                       "the deck is empty; expected 4 cards per case (identification, "
+                       "8F10.0 root and modal ratios, 8F10.0 AMPL TRIMA TIME XSHIFT, 20I4 "
+                       "NFRM ISHIFT MODBAL INIMOD)");
+    for (std::size_t i = 0; i < lines_.size(); ++i) check_line(i);
+    for (std::size_t first = 0; first < lines_.size(); first += 4) {
+      const std::size_t have = std::min<std::size_t>(4, lines_.size() - first);
+      if (have < 4)
+        throw InputError(file_, static_cast<int>(first + 1), fmt::format("card {}", have + 1),
+                         fmt::format("case {} (cards from line {}) ends after {} of its 4 "
+                                     "cards; expected {}",
+                                     cases.size() + 1, first + 1, have, expected_card(have + 1)));
+      cases.push_back(read_case(first));
+    }
+    return cases;
+  }
+
+ private:
+  static std::string expected_card(std::size_t card) {
+    switch (card) {
+      case 2: return "card 2 (8F10.0): ROOTR ROOTI and the modal ratios";
+      case 3: return "card 3 (8F10.0): AMPL TRIMA TIME XSHIFT";
+      default: return "card 4 (20I4): NFRM ISHIFT MODBAL INIMOD";
+    }
+  }
+
+  void check_line(std::size_t i) const {
+    const std::string& l = lines_[i];
+    const int line = static_cast<int>(i + 1);
+    const int card = static_cast<int>(i % 4) + 1;
+    if (const auto tab = l.find('\t'); tab != std::string::npos)
+      throw InputError(file_, line, fmt::format("card {}", card),
+                       fmt::format("a tab at column {}: cards have fixed columns; write "
+                                   "spaces",
+                                   tab + 1));
+    const std::size_t used = l.find_last_not_of(' ') + 1;
+    if (used > 80)
+      throw InputError(file_, line, fmt::format("card {}", card),
+                       fmt::format("{} columns; a card has 80", used));
+  }
+
+  ModeplotCase read_case(std::size_t first) {
+    ModeplotCase c;
+    c.source = file_;
+    c.line = static_cast<int>(first + 1);
+    c.title = trim(lines_[first]);
+    const auto& card2 = axis_ == ModeAxis::longitudinal ? kCard2Longitudinal : kCard2Lateral;
+    std::array<double, 8> v2{};
+    for (std::size_t k = 0; k < 8; ++k) v2[k] = real_field(first + 1, 2, k, card2[k]);
+    std::array<double, 4> v3{};
+    for (std::size_t k = 0; k < 4; ++k) v3[k] = real_field(first + 2, 3, k, kCard3[k]);
+    std::array<int, 4> v4{};
+    for (std::size_t k = 0; k < 4; ++k) v4[k] = int_field(first + 3, k, kCard4[k]);
+
+    c.mode.axis = axis_;
+    c.mode.root = {v2[0], v2[1]};
+    c.mode.ratios = {std::complex<double>{v2[2], v2[3]}, {v2[4], v2[5]}, {v2[6], v2[7]}};
+    if (axis_ == ModeAxis::lateral) {
+      if (phi_ == CardPhiUnit::rad_per_deg) {
+        c.mode.ratios[1] *= 180.0 / std::numbers::pi;
+        c.notes.push_back(
+            "card 2 PREAL, PIMAG read as tape 8's phi/psi in rad/deg (converted to deg/deg)");
+      } else {
+        c.notes.push_back(
+            "card 2 PREAL, PIMAG read as phi/psi in deg/deg, as CALBLM2 reads them; tape 8's "
+            "numbers (rad/deg, as on the report's sample card) draw the roll 57.3 times too "
+            "small: read those with --card-phi rad/deg");
+      }
+    }
+    auto& o = c.options;
+    o.amplitude_deg = v3[0];
+    o.trim_deg = v3[1];
+    o.time_scale = v3[2];
+    o.shift_m = v3[3] * render::kReportPlotMetresPerInch;
+    o.frames = v4[0];
+    o.shift = v4[1] == 0;
+    o.outline_every = v4[2];
+    o.first_outline = v4[3];
+
+    const int l3 = static_cast<int>(first + 3), l4 = static_cast<int>(first + 4);
+    if (!(std::abs(o.trim_deg) < 90.0))
+      throw InputError(file_, l3, key(3, 1, kCard3[1]),
+                       fmt::format("{} deg; the trim angle must lie in (-90, 90)", o.trim_deg));
+    if (!(o.time_scale > 0.0))
+      throw InputError(file_, l3, key(3, 2, kCard3[2]),
+                       fmt::format("{}; the time scale must be positive (dt = 0.0625*TIME s "
+                                   "between frames)",
+                                   o.time_scale));
+    if (o.frames < 1 || o.frames > kMaxFrames)
+      throw InputError(file_, l4, key(4, 0, kCard4[0]),
+                       fmt::format("{}; expected 1 to {} time increments", o.frames, kMaxFrames));
+    if (!o.shift && o.outline_every < 1)
+      throw InputError(file_, l4, key(4, 2, kCard4[2]),
+                       fmt::format("{}; with ISHIFT = {} (frames superposed) the outline is "
+                                   "drawn every MODBAL frames: expected MODBAL >= 1",
+                                   o.outline_every, v4[1]));
+    if (o.first_outline < 0)
+      throw InputError(file_, l4, key(4, 3, kCard4[3]),
+                       fmt::format("{}; expected the first outline frame, 0 or more",
+                                   o.first_outline));
+    return c;
+  }
+
+  static std::string key(int card, std::size_t k, const FieldSpec& f) {
+    const std::size_t width = card == 4 ? 4 : 10;
+    return fmt::format("card {} field {} {} (columns {}-{})", card, k + 1, f.name,
+                       k * width + 1, (k + 1) * width);
+  }
+
+  std::string field_text(std::size_t li, std::size_t k, std::size_t width) const {
+    const std::string& l = lines_[li];
+    const std::size_t b = k * width;
+    return b >= l.size() ? std::string() : l.substr(b, width);
+  }
+
+  double real_field(std::size_t li, int card, std::size_t k, const FieldSpec& f) const {
+    const std::string raw = field_text(li, k, 10), text = trim(raw);
+    const int line = static_cast<int>(li + 1);
+    if (text.empty()) return 0.0;
+    if (text.find(' ') != std::string::npos)
+      throw InputError(file_, line, key(card, k, f),
+                       fmt::format("\"{}\" is more than one number: card {} is 8F10.0, eight "
+                                   "fields of 10 columns, one number each ({})",
+                                   raw, card, f.meaning));
+    double value = 0.0;
+    if (!parse_fortran_real(text, value) || !std::isfinite(value))
+      throw InputError(file_, line, key(card, k, f),
+                       fmt::format("\"{}\" is not a number; expected {} as an F10.0 field, "
+                                   "e.g. -.76353, 7., 15 or .1E+01",
+                                   text, f.meaning));
+    return value;
+  }
+
+  int int_field(std::size_t li, std::size_t k, const FieldSpec& f) const {
+    const std::string raw = field_text(li, k, 4), text = trim(raw);
+    const int line = static_cast<int>(li + 1);
+    if (text.empty()) return 0;
+    int value = 0;
+    const char* b = text.data() + (text[0] == '+' ? 1 : 0);
+    const char* e = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(b, e, value);
+    if (ec != std::errc() || ptr != e)
+      throw InputError(file_, line, key(4, k, f),
+                       fmt::format("\"{}\" is not an integer; card 4 is 20I4, integers "
+                                   "right-justified in fields of 4 columns ({})",
+                                   raw, f.meaning));
+    return value;
+  }
+
+  std::vector<std::string> lines_;
+  std::string file_;
+  ModeAxis axis_;
+  CardPhiUnit phi_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Sweep results.
+
+struct CsvFile {
+  fs::path path;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;  // rows[i] is on line i + 2
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+std::vector<std::string> split_commas(const std::string& l) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = l.find(',', start);
+    cells.push_back(trim(l.substr(start, comma == std::string::npos ? std::string::npos
+                                                                     : comma - start)));
+    if (comma == std::string::npos) return cells;
+    start = comma + 1;
+  }
+}
+
+CsvFile read_csv(const fs::path& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(path.string(), 0, "--case",
+                     fmt::format("cannot read {}; expected the folder of one case of a "
+                                 "`kytoon sweep` result",
+                                 what));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto lines = split_lines(ss.str());
+  CsvFile f;
+  f.path = path;
+  if (lines.empty()) throw InputError(path.string(), 1, "header", "the file is empty");
+  f.header = split_commas(lines[0]);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    f.rows.push_back(split_commas(lines[i]));
+    if (f.rows.back().size() != f.header.size())
+      throw InputError(path.string(), static_cast<int>(i + 1), "row",
+                       fmt::format("{} cells for the {} columns of the header",
+                                   f.rows.back().size(), f.header.size()));
+  }
+  return f;
+}
+
+double csv_number(const CsvFile& f, std::size_t row, std::size_t col) {
+  const std::string& s = f.rows[row][col];
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
+    throw InputError(f.path.string(), static_cast<int>(row + 2), f.header[col],
+                     fmt::format("\"{}\" is not a number", s));
+  return v;
+}
+
+std::size_t require_column(const CsvFile& f, const std::string& name, const std::string& hint) {
+  const std::size_t c = f.column(name);
+  if (c == f.header.size())
+    throw InputError(f.path.string(), 1, name,
+                     fmt::format("the header has no column {}{}", name, hint));
+  return c;
+}
+
+std::string speed_list(const std::vector<double>& speeds) {
+  if (speeds.empty()) return "none";
+  if (speeds.size() <= 8) {
+    std::string s;
+    for (std::size_t i = 0; i < speeds.size(); ++i) s += (i ? ", " : "") + fmt::format("{}", speeds[i]);
+    return s + " m/s";
+  }
+  return fmt::format("{} speeds from {} to {} m/s", speeds.size(), speeds.front(), speeds.back());
+}
+
+std::string case_title(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (in) {
+    try {
+      const auto j = nlohmann::json::parse(in);
+      if (j.contains("case") && j["case"].contains("title") && j["case"]["title"].is_string())
+        return j["case"]["title"].get<std::string>();
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  return fs::absolute(dir).lexically_normal().filename().string();
+}
+
+// ---------------------------------------------------------------------------------------
+// Output.
+
+struct Target {
+  fs::path folder;
+  std::string stem;
+};
+
+std::string safe_stem(std::string s) {
+  for (auto& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return s;
+}
+
+void write_atomic(const fs::path& file, const std::string& content) {
+  fs::path tmp = file;
+  tmp += fmt::format(".partial-{}", ::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(fmt::format("cannot write {}", file.string()));
+    }
+  }
+  fs::rename(tmp, file);
+}
+
+std::string finite(double x, const std::string& where) {
+  if (!std::isfinite(x)) throw NumericalError(fmt::format("{}: the value {} is not finite", where, x));
+  return fmt::format("{}", x);
+}
+
+std::string frames_csv(const render::ModeScene& s, const fs::path& file) {
+  const bool lon = s.mode.axis == ModeAxis::longitudinal;
+  std::string out = lon ? "frame,t,outline,shift,x,z,theta_deg\n"
+                        : "frame,t,outline,shift,y,phi_deg,psi_deg\n";
+  const double deg = 180.0 / std::numbers::pi;
+  for (const auto& f : s.frames) {
+    const std::string where = fmt::format("{} frame {}", file.string(), f.index);
+    out += fmt::format("{},{},{},{},{},{},{}\n", f.index, finite(f.t, where),
+                       f.outline_drawn ? 1 : 0, finite(f.origin.x, where),
+                       finite(f.coordinates[0], where),
+                       finite(lon ? f.coordinates[1] : f.coordinates[1] * deg, where),
+                       finite(f.coordinates[2] * deg, where));
+  }
+  return out;
+}
+
+nlohmann::json complex_json(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
+
+std::string summary_json(const ModeplotCase& c, const render::ModeScene& s,
+                         const std::vector<std::string>& files) {
+  const bool lon = c.mode.axis == ModeAxis::longitudinal;
+  nlohmann::json j;
+  j["kytoon"] = {{"version", kVersion}, {"command", "modeplot"}};
+  j["case"] = {{"title", c.title}, {"source", c.source}, {"line", c.line}};
+  j["axis"] = std::string(axis_word(c.mode.axis));
+  j["program"] = lon ? "CALBALM" : "CALBLM2";
+  j["root"] = complex_json(c.mode.root);
+  if (lon) {
+    j["ratios"] = {{"x_per_theta_m_per_deg", complex_json(c.mode.ratios[0])},
+                   {"z_per_theta_m_per_deg", complex_json(c.mode.ratios[1])},
+                   {"theta", complex_json(c.mode.ratios[2])}};
+  } else {
+    j["ratios"] = {{"y_per_psi_m_per_deg", complex_json(c.mode.ratios[0])},
+                   {"phi_per_psi_deg_per_deg", complex_json(c.mode.ratios[1])},
+                   {"psi", complex_json(c.mode.ratios[2])}};
+  }
+  const auto& o = c.options;
+  j["options"] = {{"amplitude_deg", o.amplitude_deg}, {"trim_deg", o.trim_deg},
+                  {"time_scale", o.time_scale},       {"dt", s.dt},
+                  {"frames", o.frames},               {"shift_frames", o.shift},
+                  {"shift_m", o.shift_m},             {"outline_every", o.outline_every},
+                  {"first_outline", o.first_outline}};
+  j["notes"] = c.notes;
+  j["files"] = files;
+  return j.dump(2) + "\n";
+}
+
+Target output_target(const ModeplotRequest& r, const fs::path& default_folder,
+                     const std::string& default_stem) {
+  if (!r.out) return {default_folder, default_stem};
+  const std::string out = *r.out;
+  std::error_code ec;
+  if (out.empty()) throw InputError("--out", 0, "--out", "expected a folder or a file stem");
+  if (out.back() == '/' || fs::is_directory(out, ec)) return {fs::path(out), default_stem};
+  fs::path p(out);
+  const std::string ext = lower(p.extension().string());
+  if (ext == ".png" || ext == ".svg") p.replace_extension();
+  return {p.has_parent_path() ? p.parent_path() : fs::path("."), p.filename().string()};
+}
+
+void apply_overrides(const ModeplotRequest& r, ModeplotCase& c) {
+  if (r.amplitude_deg) {
+    if (!std::isfinite(*r.amplitude_deg))
+      throw InputError("--amplitude", 0, "--amplitude", "expected a finite angle in deg");
+    c.options.amplitude_deg = *r.amplitude_deg;
+  }
+  if (r.time_scale) {
+    if (!(*r.time_scale > 0.0) || !std::isfinite(*r.time_scale))
+      throw InputError("--time-scale", 0, "--time-scale",
+                       fmt::format("{}; expected a positive factor (dt = 0.0625*TIME s)",
+                                   *r.time_scale));
+    c.options.time_scale = *r.time_scale;
+  }
+  if (r.frames) {
+    if (*r.frames < 1 || *r.frames > kMaxFrames)
+      throw InputError("--frames", 0, "--frames",
+                       fmt::format("{}; expected 1 to {} frames", *r.frames, kMaxFrames));
+    c.options.frames = *r.frames;
+  }
+}
+
+ModeAxis parse_axis(const std::string& s) {
+  const std::string l = lower(s);
+  if (l == "longitudinal" || l == "long") return ModeAxis::longitudinal;
+  if (l == "lateral" || l == "lat") return ModeAxis::lateral;
+  throw InputError("--axis", 0, "--axis",
+                   fmt::format("expected longitudinal or lateral, got '{}'", s));
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "--cards", "cannot read the card deck");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+
+std::vector<ModeplotCase> read_mode_cards(std::string_view text, const std::string& file,
+                                          ModeAxis axis, CardPhiUnit phi_unit) {
+  return CardReader(text, file, axis, phi_unit).read();
+}
+
+render::ModeFrameOptions default_frame_options(const render::ModeVector& mode, double trim_deg,
+                                               std::optional<int> frames) {
+  render::ModeFrameOptions o;
+  o.trim_deg = trim_deg;
+  const bool lon = mode.axis == ModeAxis::longitudinal;
+  const double re = mode.root.real(), im = mode.root.imag();
+  const double mag = std::abs(mode.root);
+  const bool oscillatory = im > 1e-6 * mag && im > 0.0;
+  double span = 0.0;  // s, first to last frame
+  if (oscillatory) {
+    o.frames = frames.value_or(9);
+    span = 2.0 * std::numbers::pi / im;
+    o.shift = true;
+    o.shift_m = 1.1 * kHullLength;  // the lateral sample: XSHIFT 2.5 in = 1.1 hull lengths
+  } else {
+    o.frames = frames.value_or(10);
+    span = std::abs(re) > 1e-9 ? (re < 0.0 ? 3.0 : 2.0) / std::abs(re) : 10.0;
+    o.shift = false;
+    o.outline_every = std::max(1, o.frames - 1);
+    o.first_outline = 0;
+  }
+  const double dt = o.frames > 1 ? span / (o.frames - 1) : span;
+  o.time_scale = dt / render::kSecondsPerTimeScale;
+
+  // Amplitude: the report's, unless an angle would exceed 15 deg or a translation 12 m at
+  // the largest envelope over the frames.
+  const double growth = std::exp(std::max(0.0, re) * (o.frames - 1) * dt);
+  double amplitude = lon ? 7.0 : 12.0;
+  const double angle = lon ? std::abs(mode.ratios[2])
+                           : std::max(std::abs(mode.ratios[1]), std::abs(mode.ratios[2]));
+  const double translation = lon ? std::max(std::abs(mode.ratios[0]), std::abs(mode.ratios[1]))
+                                 : std::abs(mode.ratios[0]);
+  if (angle > 0.0) amplitude = std::min(amplitude, 15.0 / angle);
+  if (translation > 0.0) amplitude = std::min(amplitude, 12.0 / translation);
+  o.amplitude_deg = amplitude / growth;
+  // Longitudinal frames also move along x; neighbours (1/8 period apart) differ by up to
+  // 2 sin(pi/8) = 0.77 times the x amplitude: keep their outlines apart.
+  if (o.shift && lon) o.shift_m += 0.8 * amplitude * std::abs(mode.ratios[0]);
+  return o;
+}
+
+ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, double speed,
+                             std::optional<ModeAxis> axis) {
+  const std::string name = lower(mode);
+  if (!axis) {
+    if (name.rfind("long-", 0) == 0) axis = ModeAxis::longitudinal;
+    else if (name.rfind("lat-", 0) == 0) axis = ModeAxis::lateral;
+    else
+      throw InputError("--mode", 0, "--mode",
+                       fmt::format("'{}' does not start with long- or lat-: pass --axis "
+                                   "longitudinal or lateral",
+                                   mode));
+  }
+  const fs::path folder = case_dir / std::string(axis_word(*axis));
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    std::string hint;
+    if (fs::is_directory(case_dir / "case-1", ec))
+      hint = fmt::format("; {} holds several cases: pass {}", case_dir.string(),
+                         (case_dir / "case-N").string());
+    throw InputError(case_dir.string(), 0, "--case",
+                     fmt::format("has no {} folder{}; expected a case folder of a `kytoon "
+                                 "sweep` result",
+                                 axis_word(*axis), hint));
+  }
+  const CsvFile modes = read_csv(folder / "modes.csv", "modes.csv");
+  const bool lon = *axis == ModeAxis::longitudinal;
+  const std::vector<std::string> need =
+      lon ? std::vector<std::string>{"V", "re", "im", "x_re", "x_im", "z_re", "z_im"}
+          : std::vector<std::string>{"V", "re", "im", "y_re", "y_im", "phi_re", "phi_im"};
+  std::vector<std::size_t> cols;
+  for (const auto& n : need) cols.push_back(require_column(modes, n, ""));
+  const std::size_t mode_col = require_column(
+      modes, "mode", " (mode names); it is written by newer `kytoon sweep` runs: sweep again");
+
+  std::vector<std::string> names;
+  std::vector<double> speeds;
+  std::optional<std::size_t> row;
+  for (std::size_t i = 0; i < modes.rows.size(); ++i) {
+    const std::string& n = modes.rows[i][mode_col];
+    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    if (lower(n) != name) continue;
+    const double v = csv_number(modes, i, cols[0]);
+    speeds.push_back(v);
+    if (std::abs(v - speed) <= kSpeedTolerance && !row) row = i;
+  }
+  if (speeds.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < names.size(); ++i) list += (i ? ", " : "") + names[i];
+    throw InputError(modes.path.string(), 0, "--mode",
+                     fmt::format("no mode '{}'; the modes are: {}", mode, list));
+  }
+  if (!row) {
+    std::sort(speeds.begin(), speeds.end());
+    const auto above = std::lower_bound(speeds.begin(), speeds.end(), speed);
+    std::string nearest;
+    if (above != speeds.begin()) nearest += fmt::format("{}", *(above - 1));
+    if (above != speeds.end()) nearest += fmt::format("{}{}", nearest.empty() ? "" : " and ", *above);
+    throw InputError(modes.path.string(), 0, "--speed",
+                     fmt::format("mode {} has no row at V = {} m/s; it is tabulated at {} "
+                                 "(nearest: {} m/s)",
+                                 mode, speed, speed_list(speeds), nearest));
+  }
+
+  ModeplotCase c;
+  c.source = modes.path.string();
+  c.line = static_cast<int>(*row + 2);
+  c.mode.axis = *axis;
+  const auto num = [&](std::size_t k) { return csv_number(modes, *row, cols[k]); };
+  c.mode.root = {num(1), num(2)};
+  c.mode.ratios = {std::complex<double>{num(3), num(4)}, {num(5), num(6)}, {1.0, 0.0}};
+  const std::string mode_name = modes.rows[*row][mode_col];
+  const double V = num(0);
+
+  const CsvFile aero = read_csv(folder / "aero.csv", "aero.csv");
+  const std::size_t av = require_column(aero, "V", ""), aa = require_column(aero, "alpha_deg", "");
+  std::optional<double> alpha;
+  for (std::size_t i = 0; i < aero.rows.size() && !alpha; ++i)
+    if (std::abs(csv_number(aero, i, av) - V) <= kSpeedTolerance) alpha = csv_number(aero, i, aa);
+  if (!alpha)
+    throw InputError(aero.path.string(), 0, "V",
+                     fmt::format("no row at V = {} m/s (modes.csv has one)", V));
+
+  c.title = fmt::format("{} - {} mode {} at V = {} m/s", case_title(case_dir),
+                        axis_word(*axis), mode_name, V);
+  c.options = default_frame_options(c.mode, *alpha);
+  c.notes.push_back(fmt::format("from {} line {}; trim {} deg from aero.csv", c.source, c.line,
+                                fmt::format("{:.4g}", *alpha)));
+  return c;
+}
+
+void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
+  const bool from_cards = r.cards.has_value();
+  const bool from_case = r.case_dir.has_value() || r.mode.has_value() || r.speed.has_value();
+  if (from_cards == from_case)
+    throw InputError("modeplot", 0, from_cards ? "--case" : "--cards",
+                     "expected either a card deck (CALBALM / CALBLM2 input) or --case DIR "
+                     "--mode NAME --speed V");
+  std::optional<ModeAxis> axis;
+  if (r.axis) axis = parse_axis(*r.axis);
+
+  std::vector<ModeplotCase> cases;
+  fs::path default_folder;
+  std::string default_stem;
+  if (from_cards) {
+    const fs::path deck(*r.cards);
+    if (!axis) {
+      const std::string n = lower(deck.filename().string());
+      if (n.find("calbalm") != std::string::npos) axis = ModeAxis::longitudinal;
+      else if (n.find("calblm2") != std::string::npos) axis = ModeAxis::lateral;
+      else
+        throw InputError(deck.string(), 0, "--axis",
+                         "a CALBALM / CALBLM2 deck does not say which program reads it: pass "
+                         "--axis longitudinal (CALBALM) or lateral (CALBLM2), or name the "
+                         "file *calbalm* or *calblm2*");
+    }
+    CardPhiUnit phi = CardPhiUnit::deg_per_deg;
+    if (r.card_phi_unit) {
+      if (*r.card_phi_unit == "rad/deg") phi = CardPhiUnit::rad_per_deg;
+      else if (*r.card_phi_unit != "deg/deg")
+        throw InputError("--card-phi", 0, "--card-phi",
+                         fmt::format("expected deg/deg (as CALBLM2 reads card 2) or rad/deg "
+                                     "(tape 8's number), got '{}'",
+                                     *r.card_phi_unit));
+    }
+    cases = read_mode_cards(read_text(deck), deck.string(), *axis, phi);
+    default_stem = safe_stem(deck.stem().string());
+    default_folder = fs::path("kytoon-results") / default_stem;
+  } else {
+    if (!r.case_dir || !r.mode || !r.speed)
+      throw InputError("modeplot", 0, !r.case_dir ? "--case" : !r.mode ? "--mode" : "--speed",
+                       "a mode of a sweep needs --case DIR, --mode NAME and --speed V");
+    if (r.card_phi_unit)
+      throw InputError("--card-phi", 0, "--card-phi",
+                       "applies to card decks only (modes.csv gives phi/psi in deg/deg)");
+    cases.push_back(read_sweep_mode(*r.case_dir, *r.mode, *r.speed, axis));
+    // The defaults that depend on the frame count (span, outline frames) follow --frames.
+    if (r.frames) {
+      auto& c = cases.back();
+      c.options = default_frame_options(c.mode, c.options.trim_deg, r.frames);
+    }
+    const std::string speed_text = fmt::format("{}", *r.speed);
+    default_stem = safe_stem(fmt::format("modeplot-{}-V{}", lower(*r.mode), speed_text));
+    default_folder = fs::path(*r.case_dir) / std::string(axis_word(cases.back().mode.axis));
+  }
+  for (auto& c : cases) apply_overrides(r, c);
+
+  const Target target = output_target(r, default_folder, default_stem);
+  std::error_code ec;
+  fs::create_directories(target.folder, ec);
+  if (ec)
+    throw InputError(target.folder.string(), 0, "--out",
+                     fmt::format("cannot create the folder: {}", ec.message()));
+
+  // Build every scene before writing anything: bad input writes nothing.
+  std::vector<render::ModeScene> scenes;
+  for (const auto& c : cases) {
+    try {
+      scenes.push_back(render::build_mode_scene(c.mode, c.options));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(c.source, c.line, "mode", e.what());
+    }
+  }
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const ModeplotCase& c = cases[i];
+    const std::string stem =
+        cases.size() == 1 ? target.stem : fmt::format("{}-case-{}", target.stem, i + 1);
+    const fs::path base = target.folder / stem;
+    render::ModePlotText text{c.title, c.notes};
+    std::vector<std::string> files;
+    for (const char* ext : {".png", ".svg"}) {
+      fs::path f = base;
+      f += ext;
+      render::write_mode_plot(scenes[i], text, f);
+      files.push_back(f.string());
+    }
+    fs::path csv = base;
+    csv += "-frames.csv";
+    write_atomic(csv, frames_csv(scenes[i], csv));
+    files.push_back(csv.string());
+    fs::path json = base;
+    json += ".json";
+    files.push_back(json.string());
+    write_atomic(json, summary_json(c, scenes[i], files));
+
+    const auto& o = c.options;
+    out << fmt::format("{} mode plot{}: {}\n", c.mode.axis == ModeAxis::longitudinal
+                                                    ? "longitudinal (CALBALM)"
+                                                    : "lateral (CALBLM2)",
+                       cases.size() > 1 ? fmt::format(" {} of {}", i + 1, cases.size()) : "",
+                       c.title);
+    out << fmt::format("  root {:.6g} {} {:.6g}i 1/s, amplitude {:.6g} deg, trim {:.6g} deg, "
+                       "{} frames dt = {:.6g} s{}\n",
+                       c.mode.root.real(), c.mode.root.imag() < 0 ? '-' : '+',
+                       std::abs(c.mode.root.imag()), o.amplitude_deg, o.trim_deg, o.frames,
+                       scenes[i].dt, o.shift ? fmt::format(", shifted {:.4g} m", o.shift_m) : "");
+    for (const auto& n : c.notes) out << "  note: " << n << "\n";
+    for (const auto& f : files) out << "  wrote " << f << "\n";
+  }
+}
+
+}  // namespace kytoon::app

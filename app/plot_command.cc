@@ -1,0 +1,300 @@
+// `kytoon plot DIR`: reading the sweep tables into plain plot data, and writing the plots.
+#include "app/plot_command.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "models/errors.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kAxes[] = {"longitudinal", "lateral"};
+
+struct CsvRow {
+  int line = 0;
+  std::vector<std::string> cells;
+};
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<CsvRow> rows;
+  int column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  }
+};
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(trim(cell));
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+Csv read_csv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), 0, "", "cannot be read");
+  Csv csv;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (trim(line).empty()) continue;
+    if (csv.header.empty()) {
+      csv.header = split(line);
+      continue;
+    }
+    auto cells = split(line);
+    if (cells.size() != csv.header.size())
+      throw InputError(file.string(), n, "",
+                       fmt::format("expected {} fields ({}), got {}", csv.header.size(),
+                                   fmt::join(csv.header, ","), cells.size()));
+    csv.rows.push_back({n, std::move(cells)});
+  }
+  if (csv.header.empty()) throw InputError(file.string(), 0, "", "expected a header row, the file is empty");
+  return csv;
+}
+
+int require_column(const Csv& csv, const fs::path& file, const std::string& name) {
+  const int c = csv.column(name);
+  if (c < 0)
+    throw InputError(file.string(), 1, name,
+                     fmt::format("expected a column '{}' in the header ({})", name,
+                                 fmt::join(csv.header, ",")));
+  return c;
+}
+
+double number(const CsvRow& row, int col, const Csv& csv, const fs::path& file) {
+  const std::string& s = row.cells[static_cast<std::size_t>(col)];
+  double v = 0;
+  const auto* end = s.data() + s.size();
+  const auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end || s.empty())
+    throw InputError(file.string(), row.line, csv.header[static_cast<std::size_t>(col)],
+                     fmt::format("expected a number, got '{}'", s));
+  if (!std::isfinite(v))
+    throw InputError(file.string(), row.line, csv.header[static_cast<std::size_t>(col)],
+                     fmt::format("expected a finite number, got '{}'", s));
+  return v;
+}
+
+std::vector<render::RootBranch> read_roots(const fs::path& file, bool& has_mode) {
+  const Csv csv = read_csv(file);
+  const int cv = require_column(csv, file, "V"), cre = require_column(csv, file, "re"),
+            cim = require_column(csv, file, "im"), cmode = csv.column("mode");
+  has_mode = cmode >= 0;
+  if (csv.rows.empty()) throw InputError(file.string(), 0, "", "expected rows of roots, found none");
+  std::vector<render::RootBranch> branches;
+  std::map<std::string, std::size_t> index;
+  double speed = std::nan("");
+  std::size_t k = 0;  // root index at the current speed (no mode column)
+  for (const auto& row : csv.rows) {
+    const double v = number(row, cv, csv, file), re = number(row, cre, csv, file),
+                 im = number(row, cim, csv, file);
+    std::size_t b = 0;
+    if (has_mode) {
+      const std::string& mode = row.cells[static_cast<std::size_t>(cmode)];
+      if (mode.empty()) throw InputError(file.string(), row.line, "mode", "expected a mode name, got an empty cell");
+      auto it = index.find(mode);
+      if (it == index.end()) {
+        it = index.emplace(mode, branches.size()).first;
+        branches.push_back({mode, {}, {}, {}});
+      }
+      b = it->second;
+    } else {
+      k = v == speed ? k + 1 : 0;
+      speed = v;
+      if (k == branches.size()) branches.push_back({fmt::format("root {}", k + 1), {}, {}, {}});
+      b = k;
+    }
+    branches[b].V.push_back(v);
+    branches[b].re.push_back(re);
+    branches[b].im.push_back(im);
+  }
+  return branches;
+}
+
+std::vector<render::CriticalMark> read_critical_csv(const fs::path& file) {
+  const Csv csv = read_csv(file);
+  const int cv = require_column(csv, file, "V"), cre = require_column(csv, file, "re"),
+            cim = require_column(csv, file, "im"), cmode = csv.column("mode"),
+            ckind = csv.column("kind");
+  std::vector<render::CriticalMark> out;
+  for (const auto& row : csv.rows) {
+    render::CriticalMark m;
+    m.V = number(row, cv, csv, file);
+    m.re = number(row, cre, csv, file);
+    m.im = number(row, cim, csv, file);
+    if (cmode >= 0) m.mode = row.cells[static_cast<std::size_t>(cmode)];
+    m.kind = ckind >= 0 ? row.cells[static_cast<std::size_t>(ckind)] : "oscillatory";
+    if (m.kind != "oscillatory" && m.kind != "divergence")
+      throw InputError(file.string(), row.line, "kind",
+                       fmt::format("expected oscillatory or divergence, got '{}'", m.kind));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::optional<nlohmann::json> read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file.string(), 0, "", fmt::format("expected JSON: {}", e.what()));
+  }
+}
+
+// Critical speeds of one axis from a summary.json (used when critical.csv is absent).
+std::vector<render::CriticalMark> critical_from_summary(const nlohmann::json& j,
+                                                        const std::string& axis,
+                                                        const fs::path& file) {
+  std::vector<render::CriticalMark> out;
+  if (!j.contains("critical_speeds")) return out;
+  try {
+    for (const auto& c : j.at("critical_speeds")) {
+      if (c.contains("axis") && c.at("axis").get<std::string>() != axis) continue;
+      render::CriticalMark m;
+      m.V = c.at("V").get<double>();
+      m.re = c.at("root").at("re").get<double>();
+      m.im = c.at("root").at("im").get<double>();
+      m.kind = c.value("kind", std::string("oscillatory"));
+      m.mode = c.value("mode", std::string());
+      out.push_back(std::move(m));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(file.string(), 0, "critical_speeds",
+                     fmt::format("expected entries with V, root.re, root.im: {}", e.what()));
+  }
+  return out;
+}
+
+bool is_axis_folder(const fs::path& p) { return fs::is_regular_file(p / "roots.csv"); }
+
+void check_range(const std::optional<std::pair<double, double>>& r, const char* option) {
+  if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second))
+    throw InputError("command line", 0, option,
+                     fmt::format("expected LO < HI, got {} {}", r->first, r->second));
+}
+
+std::string off_text(int n, const char* one, const char* many) {
+  if (n == 0) return fmt::format("all {} on scale", many);
+  return fmt::format("{} {} off scale", n, n == 1 ? one : many);
+}
+
+}  // namespace
+
+render::RootPlotData read_axis_plot_data(const fs::path& axis_dir, std::ostream* notes) {
+  render::RootPlotData data;
+  const std::string axis = axis_dir.filename().string();
+  data.axis = axis;
+  bool has_mode = false;
+  data.branches = read_roots(axis_dir / "roots.csv", has_mode);
+  if (!has_mode && notes)
+    *notes << fmt::format("  note: {} has no mode column: each root index (sorted by Im) is its "
+                          "own branch, not a tracked mode\n", (axis_dir / "roots.csv").string());
+
+  std::optional<nlohmann::json> summary;
+  fs::path summary_file;
+  for (const auto& candidate : {axis_dir / "summary.json", axis_dir.parent_path() / "summary.json"}) {
+    summary = read_json(candidate);
+    if (summary) {
+      summary_file = candidate;
+      break;
+    }
+  }
+  if (summary) {
+    const auto& j = *summary;
+    if (j.contains("case") && j.at("case").is_object() && j.at("case").contains("title")) {
+      if (!j.at("case").at("title").is_string())
+        throw InputError(summary_file.string(), 0, "case.title", "expected a string");
+      data.title = j.at("case").at("title").get<std::string>();
+    }
+  }
+  if (fs::is_regular_file(axis_dir / "critical.csv")) {
+    data.critical = read_critical_csv(axis_dir / "critical.csv");
+  } else if (summary) {
+    data.critical = critical_from_summary(*summary, axis, summary_file);
+  }
+  return data;
+}
+
+void write_axis_plots(const fs::path& axis_dir, const PlotRequest& request, std::ostream& out) {
+  check_range(request.v_range, "--v-range");
+  check_range(request.re_range, "--re-range");
+  check_range(request.im_range, "--im-range");
+  const render::RootPlotData data = read_axis_plot_data(axis_dir, &out);
+  render::RootPlotOptions o;
+  o.symbol_cycling = request.symbol_cycling;
+  o.v_range = request.v_range;
+  o.re_range = request.re_range;
+  o.im_range = request.im_range;
+  render::PlotReport speed, locus;
+  try {
+    speed = render::write_speed_plot(data, o, axis_dir / "speed_plot");
+    locus = render::write_root_locus(data, o, axis_dir / "root_locus");
+  } catch (const std::invalid_argument& e) {
+    throw InputError((axis_dir / "roots.csv").string(), 0, "", e.what());
+  }
+  const fs::path dir = axis_dir.lexically_normal();
+  out << fmt::format("  wrote {}.{{png,svg}}: {} branches; {}, {}\n",
+                     (dir / "speed_plot").string(), data.branches.size(),
+                     off_text(speed.off_scale_im, "frequency", "frequencies"),
+                     off_text(speed.off_scale_re, "decay rate", "decay rates"));
+  out << fmt::format("  wrote {}.{{png,svg}}: {}\n", (dir / "root_locus").string(),
+                     off_text(locus.off_scale, "root", "roots"));
+}
+
+void run_plot_command(const PlotRequest& request, std::ostream& out) {
+  const fs::path dir(request.dir);
+  if (!fs::is_directory(dir)) throw InputError(request.dir, 0, "DIR", "expected a folder written by kytoon sweep");
+  std::vector<fs::path> axis_dirs;
+  auto add_axes = [&](const fs::path& d) {
+    for (const char* a : kAxes)
+      if (is_axis_folder(d / a)) axis_dirs.push_back(d / a);
+  };
+  if (is_axis_folder(dir)) {
+    axis_dirs.push_back(dir);
+  } else {
+    add_axes(dir);
+    std::vector<std::pair<long, fs::path>> cases;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (!e.is_directory() || name.rfind("case-", 0) != 0) continue;
+      const std::string digits = name.substr(5);
+      if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+      cases.emplace_back(std::stol(digits), e.path());
+    }
+    std::sort(cases.begin(), cases.end());
+    for (const auto& c : cases) add_axes(c.second);
+  }
+  if (axis_dirs.empty())
+    throw InputError(request.dir, 0, "DIR",
+                     "holds no sweep result: expected roots.csv in longitudinal/ or lateral/ "
+                     "(or case-N/<axis>/); run kytoon sweep first");
+  for (const auto& a : axis_dirs) write_axis_plots(a, request, out);
+}
+
+}  // namespace kytoon::app

@@ -1,0 +1,487 @@
+// Scene extraction for the report's root plots (VPLOT, RTLOCUS); drawing is chart.cc's.
+#include "render/root_plots.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace kytoon::render {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Damping ratios of the rays on the root locus: the root lambda = -zeta w + i w sqrt(1-zeta^2)
+// of a damped oscillator lies on the ray from the origin at angle acos(zeta) from the
+// negative real axis.
+constexpr double kZetas[] = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7};
+
+std::string speed_text(double v) { return fmt::format("{:.3f} m/s", v); }
+// "V=10" for a label: the speed as the listing prints it, without trailing zeros.
+std::string short_speed(double v) { return fmt::format("V={:g}", v); }
+
+void check_input(const RootPlotData& data, const RootPlotOptions& o) {
+  for (const auto& b : data.branches)
+    if (b.V.size() != b.re.size() || b.V.size() != b.im.size())
+      throw std::invalid_argument(fmt::format("root plot: branch '{}' has {} speeds, {} real "
+                                              "and {} imaginary parts", b.mode, b.V.size(),
+                                              b.re.size(), b.im.size()));
+  auto range_ok = [](const std::optional<std::pair<double, double>>& r, const char* what) {
+    if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second))
+      throw std::invalid_argument(fmt::format("root plot: {} range [{}, {}] needs lo < hi",
+                                              what, r->first, r->second));
+  };
+  range_ok(o.v_range, "V");
+  range_ok(o.re_range, "Re");
+  range_ok(o.im_range, "Im");
+  if (o.width < 200 || o.height < 150)
+    throw std::invalid_argument(fmt::format("root plot: {} x {} px is too small (at least 200 x 150)",
+                                            o.width, o.height));
+}
+
+std::optional<Range> given(const std::optional<std::pair<double, double>>& r) {
+  if (!r) return std::nullopt;
+  return Range{r->first, r->second};
+}
+
+// "long-2" < "long-2c" < "long-10": digit runs compare as numbers.
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && digit(a[ie])) ++ie;
+      while (je < b.size() && digit(b[je])) ++je;
+      const std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+      if (na.size() != nb.size()) return na.size() < nb.size();
+      if (na != nb) return na < nb;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+// Branch indices in presentation order (legend, colours): by mode name, naturally; the
+// table's order is by Im at each speed and says nothing about the modes.
+std::vector<std::size_t> display_order(const RootPlotData& data) {
+  std::vector<std::size_t> order(data.branches.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return natural_less(data.branches[a].mode, data.branches[b].mode);
+  });
+  return order;
+}
+
+// Style of each branch: a conjugate partner ("long-1c" next to "long-1") shares its
+// partner's colour and is dashed; other branches take the colour cycle in name order.
+struct BranchStyle {
+  Colour colour;
+  std::vector<double> dash;
+};
+std::vector<BranchStyle> branch_styles(const RootPlotData& data, const std::vector<bool>& shown) {
+  std::map<std::string, std::size_t> colour_of;
+  std::vector<BranchStyle> out(data.branches.size(), BranchStyle{kGrey, {}});
+  auto is_mode = [&](const std::string& name) {
+    return std::any_of(data.branches.begin(), data.branches.end(),
+                       [&](const RootBranch& b) { return b.mode == name; });
+  };
+  for (std::size_t i : display_order(data)) {
+    const auto& b = data.branches[i];
+    std::string base = b.mode;
+    bool partner = false;
+    if (base.size() > 1 && base.back() == 'c' && is_mode(base.substr(0, base.size() - 1))) {
+      base.pop_back();
+      partner = true;
+    }
+    // Colours go to branches that are drawn, so the first (strongest) ones are used.
+    auto it = colour_of.find(base);
+    if (it == colour_of.end() && shown[i]) it = colour_of.emplace(base, colour_of.size()).first;
+    if (it == colour_of.end()) continue;  // never drawn
+    out[i] = {series_colour(it->second), partner ? std::vector<double>{9, 5} : std::vector<double>{}};
+  }
+  return out;
+}
+
+// 1-based index of V in the sweep, 0 if not found.
+std::size_t sweep_index(const std::vector<double>& speeds, double v) {
+  for (std::size_t i = 0; i < speeds.size(); ++i)
+    if (speeds[i] == v) return i + 1;
+  return 0;
+}
+
+// NASA symbol number of the i-th sweep speed (1-based), 0 for a plus sign: the listing's
+// IK1 = IV/10, IK2 = 1 + MOD(IK1 - 1, 10) if IV = 10 IK1, else 11 (plus).
+int symbol_number(std::size_t iv) { return iv > 0 && iv % 10 == 0 ? static_cast<int>(iv / 10) : 0; }
+
+std::vector<LegendEntry> legend_for(const RootPlotData& data, const std::vector<BranchStyle>& st,
+                                    const RootPlotOptions& o, const std::vector<double>& speeds,
+                                    const std::vector<bool>& shown) {
+  std::vector<LegendEntry> out;
+  for (std::size_t i : display_order(data)) {
+    if (!shown[i]) continue;
+    out.push_back({data.branches[i].mode, st[i].colour, 2.0, st[i].dash,
+                   o.symbol_cycling ? Marker::none : Marker::dot, 5, true});
+  }
+  bool osc = false, div = false;
+  for (const auto& c : data.critical) (c.kind == "divergence" ? div : osc) = true;
+  if (osc) out.push_back({"critical speed (oscillatory)", kBlack, 0, {}, Marker::star, 16, true});
+  if (div) out.push_back({"critical speed (divergence)", kBlack, 0, {}, Marker::diamond, 14, true});
+  if (o.symbol_cycling) {
+    for (std::size_t iv = 10; iv <= speeds.size(); iv += 10)
+      out.push_back({fmt::format("V = {:g} m/s", speeds[iv - 1]), kDarkGrey, 0, {},
+                     nasa_symbol(symbol_number(iv)), 13, false});
+    out.push_back({"other speeds", kDarkGrey, 0, {}, Marker::plus, 8, false});
+  }
+  return out;
+}
+
+Marker critical_marker(const CriticalMark& c) {
+  return c.kind == "divergence" ? Marker::diamond : Marker::star;
+}
+
+// Automatic decay-rate range: the bulk with 0, the lower end on a nice tick, the upper end
+// 6 % of the span beyond max(Re, 0): the unstable side (Re > 0) always shows as a strip, and
+// no mostly empty tick interval is added above the data.
+Range decay_range(Range bulk, int target) {
+  const double hi = std::max(bulk.hi, 0.0);
+  Range r = padded_nice_range({std::min(bulk.lo, 0.0), hi}, target);
+  r.hi = hi + 0.06 * (hi - r.lo);
+  return r;
+}
+
+// Automatic frequency range: from 0 to the bulk's top, with room below 0 so roots on the
+// real axis (Im = 0) and their symbols are not drawn on the frame.
+Range frequency_range(Range bulk, int target) {
+  Range r = padded_nice_range({0.0, std::max(bulk.hi, 0.0)}, target);
+  r.lo = -0.03 * (r.hi - r.lo);
+  return r;
+}
+
+std::string title_of(const RootPlotData& d) {
+  if (d.title.empty()) return d.axis;
+  if (d.axis.empty()) return d.title;
+  return d.title + ": " + d.axis;
+}
+
+}  // namespace
+
+bool is_drawn_root(double re, double im) {
+  if (!std::isfinite(re) || !std::isfinite(im)) return false;
+  return im >= -1e-9 * std::hypot(re, im);
+}
+
+std::optional<Range> bulk_range(std::vector<double> values) {
+  std::erase_if(values, [](double v) { return !std::isfinite(v); });
+  if (values.empty()) return std::nullopt;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  const double median = 0.5 * (values[(n - 1) / 2] + values[n / 2]);
+  const std::size_t max_trim = n / 20;
+  std::size_t hi = n - 1, lo = 0;
+  for (std::size_t k = 0; k < max_trim && hi > lo; ++k) {
+    if (values[hi] - median > 1.5 * (values[hi - 1] - median) && values[hi] > values[hi - 1]) {
+      --hi;
+    } else {
+      break;
+    }
+  }
+  for (std::size_t k = 0; k < max_trim && lo < hi; ++k) {
+    if (median - values[lo] > 1.5 * (median - values[lo + 1]) && values[lo] < values[lo + 1]) {
+      ++lo;
+    } else {
+      break;
+    }
+  }
+  return Range{values[lo], values[hi]};
+}
+
+std::vector<double> sweep_speeds(const RootPlotData& data) {
+  std::vector<double> v;
+  const RootBranch* longest = nullptr;
+  for (const auto& b : data.branches) {
+    v.insert(v.end(), b.V.begin(), b.V.end());
+    if (!longest || b.V.size() > longest->V.size()) longest = &b;
+  }
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  if (longest && longest->V.size() > 1 && longest->V.front() > longest->V.back())
+    std::reverse(v.begin(), v.end());
+  return v;
+}
+
+Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
+  check_input(data, o);
+  const auto speeds = sweep_speeds(data);
+  const double s_marker = o.symbol_cycling ? 0 : 5;
+
+  // Automatic scales from the drawn points (Im >= 0) inside the V window.
+  std::vector<double> vs, res, ims;
+  std::vector<bool> shown(data.branches.size(), false);
+  for (std::size_t i = 0; i < data.branches.size(); ++i) {
+    const auto& b = data.branches[i];
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      if (!is_drawn_root(b.re[j], b.im[j])) continue;
+      shown[i] = true;
+      vs.push_back(b.V[j]);
+      if (o.v_range && (b.V[j] < o.v_range->first || b.V[j] > o.v_range->second)) continue;
+      res.push_back(b.re[j]);
+      ims.push_back(std::max(b.im[j], 0.0));
+    }
+  }
+  const auto styles = branch_styles(data, shown);
+  Range vr{0, 1}, rr{-1, 1}, ir{0, 1};
+  if (auto g = given(o.v_range)) {
+    vr = *g;
+  } else if (!vs.empty()) {
+    const auto [lo, hi] = std::minmax_element(vs.begin(), vs.end());
+    vr = padded_nice_range({*lo, *hi}, 10);
+  }
+  if (auto g = given(o.re_range)) {
+    rr = *g;
+  } else if (auto b = bulk_range(res)) {
+    rr = decay_range(*b, 7);
+  }
+  if (auto g = given(o.im_range)) {
+    ir = *g;
+  } else if (auto b = bulk_range(ims)) {
+    ir = frequency_range(*b, 7);
+  }
+
+  Figure fig;
+  fig.width = o.width;
+  fig.height = o.height;
+  fig.title = title_of(data);
+  fig.subtitle = "Frequency and decay rate of each root against wind speed (program VPLOT); "
+                 "roots with Im(\u03bb) \u2265 0";
+  if (o.symbol_cycling) fig.subtitle += "; symbols at every tenth speed";
+  fig.share_x = true;
+  Panel freq, decay;
+  freq.x = {"wind speed V (m/s)", vr, 10, false};
+  decay.x = freq.x;
+  freq.y = {"frequency Im(\u03bb) (rad/s)", ir, 7, false};
+  decay.y = {"decay rate Re(\u03bb) (1/s)", rr, 7, true};
+  freq.off_scale = {"frequency", "frequencies", false};
+  decay.off_scale = {"decay rate", "decay rates", false};
+
+  if (rr.hi > 0) {
+    decay.shades.push_back({vr, {0, rr.hi}, kUnstableTint, 0.07});
+    Label lab;
+    lab.text = "Re(\u03bb) > 0: unstable";
+    for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) lab.at.push_back({vr.lo + f * (vr.hi - vr.lo), 0.5 * rr.hi});
+    lab.around = false;
+    lab.halo = false;  // on the tint, no backing needed
+    lab.within = std::make_pair(Point{vr.lo, 0.0}, Point{vr.hi, rr.hi});
+    lab.colour = {0.6, 0.25, 0.0};
+    lab.size = 14;
+    lab.priority = -1;
+    decay.labels.push_back(lab);
+  }
+  decay.rules.push_back({false, 0.0, kBlack, 1.3, {}});
+
+  for (std::size_t i = 0; i < data.branches.size(); ++i) {
+    const auto& b = data.branches[i];
+    Series f{b.mode, b.V, {}, styles[i].colour, 2.0, styles[i].dash,
+             s_marker > 0 ? Marker::dot : Marker::none, s_marker, true};
+    Series d = f;
+    f.y.resize(b.V.size());
+    d.y.resize(b.V.size());
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      const bool drawn = is_drawn_root(b.re[j], b.im[j]);
+      f.y[j] = drawn ? std::max(b.im[j], 0.0) : kNaN;
+      d.y[j] = drawn ? b.re[j] : kNaN;
+      if (drawn && o.symbol_cycling) {
+        const int k = symbol_number(sweep_index(speeds, b.V[j]));
+        const Marker m = k > 0 ? nasa_symbol(k) : Marker::plus;
+        const double size = k > 0 ? 14 : 8;
+        freq.marks.push_back({{b.V[j], f.y[j]}, m, styles[i].colour, size, false});
+        decay.marks.push_back({{b.V[j], d.y[j]}, m, styles[i].colour, size, false});
+      }
+    }
+    freq.series.push_back(std::move(f));
+    decay.series.push_back(std::move(d));
+  }
+
+  for (const auto& c : data.critical) {
+    const Rule rule{true, c.V, kDarkGrey, 1.4, {7, 5}};
+    freq.rules.push_back(rule);
+    decay.rules.push_back(rule);
+    const Marker m = critical_marker(c);
+    freq.marks.push_back({{c.V, std::max(c.im, 0.0)}, m, kBlack, 17, true});
+    decay.marks.push_back({{c.V, c.re}, m, kBlack, 17, true});
+    Label lab;
+    lab.text = speed_text(c.V);
+    const double ytop = ir.hi - 0.06 * (ir.hi - ir.lo);
+    lab.at = {{c.V, ytop}, {c.V, ir.lo + 0.5 * (ir.hi - ir.lo)}};
+    lab.size = 15;
+    lab.optional = false;
+    lab.priority = 10;
+    freq.labels.push_back(lab);
+  }
+
+  fig.legend = legend_for(data, styles, o, speeds, shown);
+  if (fig.legend.empty()) fig.legend_place = LegendPlace::none;  // not the series fallback
+  fig.panels = {std::move(freq), std::move(decay)};
+  return fig;
+}
+
+Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
+  check_input(data, o);
+  const auto speeds = sweep_speeds(data);
+  auto in_window = [&](double v) {
+    return !o.v_range || (v >= o.v_range->first && v <= o.v_range->second);
+  };
+
+  std::vector<double> res, ims;
+  std::vector<bool> shown(data.branches.size(), false);
+  for (std::size_t i = 0; i < data.branches.size(); ++i) {
+    const auto& b = data.branches[i];
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      if (!is_drawn_root(b.re[j], b.im[j]) || !in_window(b.V[j])) continue;
+      shown[i] = true;
+      res.push_back(b.re[j]);
+      ims.push_back(std::max(b.im[j], 0.0));
+    }
+  }
+  const auto styles = branch_styles(data, shown);
+  Range rr{-1, 1}, ir{0, 1};
+  if (auto g = given(o.re_range)) {
+    rr = *g;
+  } else if (auto b = bulk_range(res)) {
+    rr = decay_range(*b, 10);
+  }
+  if (auto g = given(o.im_range)) {
+    ir = *g;
+  } else if (auto b = bulk_range(ims)) {
+    ir = frequency_range(*b, 8);
+  }
+
+  Figure fig;
+  fig.width = o.width;
+  fig.height = o.height;
+  fig.title = title_of(data);
+  fig.subtitle = "Root locus with wind speed V as parameter (program RTLOCUS); roots with "
+                 "Im(\u03bb) \u2265 0; rays of constant damping ratio \u03b6";
+  fig.share_x = false;
+  Panel p;
+  p.x = {"decay rate Re(\u03bb) (1/s)", rr, 10, true};
+  p.y = {"frequency Im(\u03bb) (rad/s)", ir, 8, false};
+  p.off_scale = {"root", "roots", true};
+
+  if (rr.hi > 0) {
+    p.shades.push_back({{0, rr.hi}, ir, kUnstableTint, 0.07});
+    Label lab;
+    lab.text = "unstable";
+    for (double f : {0.95, 0.8, 0.6, 0.4}) lab.at.push_back({0.5 * rr.hi, ir.lo + f * (ir.hi - ir.lo)});
+    lab.around = false;
+    lab.halo = false;  // on the tint, no backing needed
+    lab.within = std::make_pair(Point{0.0, ir.lo}, Point{rr.hi, ir.hi});
+    lab.colour = {0.6, 0.25, 0.0};
+    lab.size = 14;
+    lab.priority = -1;
+    p.labels.push_back(lab);
+  }
+  p.rules.push_back({false, 0.0, kDarkGrey, 1.0, {}});  // real axis
+  p.rules.push_back({true, 0.0, kBlack, 1.3, {}});      // imaginary axis
+
+  // Rays of constant damping ratio, from the origin to where they leave the panel.
+  if (rr.lo < 0 && ir.hi > 0) {
+    for (double z : kZetas) {
+      const double dx = -z, dy = std::sqrt(1 - z * z);
+      const double t = std::min(rr.lo / dx, ir.hi / dy);
+      p.segments.push_back({{0, 0}, {t * dx, t * dy}, {0.6, 0.6, 0.6}, 1.1, {5, 4}});
+      Label lab;
+      lab.text = fmt::format("\u03b6 = {:g}", z);
+      for (double f : {0.93, 0.86, 0.78, 0.7, 0.62, 0.54, 0.46})
+        lab.at.push_back({f * t * dx, f * t * dy});
+      lab.around = false;
+      lab.colour = {0.35, 0.35, 0.35};
+      lab.size = 13;
+      lab.priority = 5;
+      p.labels.push_back(lab);
+    }
+  }
+
+  for (std::size_t i = 0; i < data.branches.size(); ++i) {
+    const auto& b = data.branches[i];
+    Series se{b.mode, {}, {}, styles[i].colour, 2.0, styles[i].dash,
+              o.symbol_cycling ? Marker::none : Marker::dot, 5, true};
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      const bool drawn = is_drawn_root(b.re[j], b.im[j]) && in_window(b.V[j]);
+      se.x.push_back(drawn ? b.re[j] : kNaN);
+      se.y.push_back(drawn ? std::max(b.im[j], 0.0) : kNaN);
+      if (!drawn) continue;
+      const int k = symbol_number(sweep_index(speeds, b.V[j]));
+      if (o.symbol_cycling)
+        p.marks.push_back({{se.x.back(), se.y.back()}, k > 0 ? nasa_symbol(k) : Marker::plus,
+                           styles[i].colour, k > 0 ? 14.0 : 8.0, false});
+      if (k > 0) {
+        Label lab;
+        lab.text = short_speed(b.V[j]);
+        lab.at = {{se.x.back(), se.y.back()}};
+        lab.colour = styles[i].colour;
+        lab.size = 14;
+        lab.gap = o.symbol_cycling ? 10 : 7;
+        lab.priority = 1;
+        p.labels.push_back(lab);
+      }
+    }
+    p.series.push_back(std::move(se));
+  }
+
+  for (const auto& c : data.critical) {
+    if (!in_window(c.V)) continue;
+    p.marks.push_back({{c.re, std::max(c.im, 0.0)}, critical_marker(c), kBlack, 17, true});
+    Label lab;
+    lab.text = speed_text(c.V);
+    lab.at = {{c.re, std::max(c.im, 0.0)}};
+    lab.gap = 11;
+    lab.optional = false;
+    lab.priority = 10;
+    p.labels.push_back(lab);
+  }
+
+  fig.legend = legend_for(data, styles, o, speeds, shown);
+  if (fig.legend.empty()) fig.legend_place = LegendPlace::none;  // not the series fallback
+  fig.panels = {std::move(p)};
+  return fig;
+}
+
+PlotReport write_speed_plot(const RootPlotData& data, const RootPlotOptions& options,
+                            const std::filesystem::path& stem) {
+  const Figure fig = speed_plot_figure(data, options);
+  PlotReport r;
+  r.figure = write_figure(fig, stem);
+  r.v = r.figure.panels.at(0).x;
+  r.im = r.figure.panels.at(0).y;
+  r.re = r.figure.panels.at(1).y;
+  r.off_scale_im = r.figure.panels[0].off_y;
+  r.off_scale_re = r.figure.panels[1].off_y;
+  r.off_scale = r.off_scale_im + r.off_scale_re;
+  return r;
+}
+
+PlotReport write_root_locus(const RootPlotData& data, const RootPlotOptions& options,
+                            const std::filesystem::path& stem) {
+  const Figure fig = root_locus_figure(data, options);
+  PlotReport r;
+  r.figure = write_figure(fig, stem);
+  r.re = r.figure.panels.at(0).x;
+  r.im = r.figure.panels.at(0).y;
+  r.off_scale_re = r.figure.panels[0].off_x;
+  r.off_scale_im = r.figure.panels[0].off_y;
+  r.off_scale = r.off_scale_re + r.off_scale_im;
+  return r;
+}
+
+}  // namespace kytoon::render
