@@ -2,7 +2,12 @@
 // its parts, and mode tracking with the critical-speed refinement. Figures: docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <numeric>
+#include <sstream>
+
+#include "app/plot_command.h"
+#include "app/sweep_command.h"
 
 #include "linear/mode_tracking.h"
 #include "linear/sweep.h"
@@ -54,6 +59,22 @@ void BM_TrackingAndCrossingsBothAxes(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_TrackingAndCrossingsBothAxes)->Unit(benchmark::kMicrosecond);
+
+// The four plot files (speed plot and root locus, PNG and SVG) of both axes, from the tables
+// of a sweep result (read and drawn each iteration).
+void BM_PlotsBothAxes(benchmark::State& state) {
+  const auto dir = std::filesystem::temp_directory_path() / "kytoon-bench-plots";
+  std::filesystem::remove_all(dir);
+  std::ostringstream quiet;
+  app::run_sweep_command({KYTOON_SOURCE_DIR "/scenarios/lrc-reference.toml", {}, dir.string(),
+                          {}, false, false},
+                         quiet);
+  for (auto _ : state)
+    for (const char* axis : {"longitudinal", "lateral"})
+      app::write_axis_plots(dir / axis, app::PlotRequest{}, quiet);
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_PlotsBothAxes)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
