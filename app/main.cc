@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/modeplot_command.h"
 #include "app/plot_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
@@ -70,6 +71,37 @@ int main(int argc, char** argv) {
                        "points beyond are counted off scale on the plot)")
       ->expected(2)->allow_extra_args(false);
 
+  kytoon::app::ModeplotRequest modeplot;
+  auto* modeplot_cmd = app.add_subcommand(
+      "modeplot",
+      "Mode-shape plots as the report's CALBALM (longitudinal, side view) and CALBLM2 (lateral,\n"
+      "view from below): the balloon outline displaced by one mode at a sequence of times,\n"
+      "with the c.m. track, as PNG and SVG (plus a frame table and a JSON summary).");
+  modeplot_cmd->add_option("CARDS", modeplot.cards,
+                           "a card deck in the CALBALM / CALBLM2 input format (4 cards per case;\n"
+                           "scenarios/calbalm-sample.cards and calblm2-sample.cards are the\n"
+                           "report's samples)");
+  modeplot_cmd->add_option("--case", modeplot.case_dir,
+                           "instead of CARDS: a result folder of kytoon sweep");
+  modeplot_cmd->add_option("--mode", modeplot.mode, "with --case: the mode, e.g. long-1, lat-2");
+  modeplot_cmd->add_option("--speed", modeplot.speed, "with --case: the wind speed, m/s");
+  modeplot_cmd->add_option("--axis", modeplot.axis,
+                           "longitudinal or lateral (default: from the mode name, or from a\n"
+                           "deck's file name calbalm / calblm2)")
+      ->check(CLI::IsMember({"longitudinal", "lateral"}));
+  modeplot_cmd->add_option("--out", modeplot.out,
+                           "output folder (existing or ending in /) or file stem (default:\n"
+                           "kytoon-results/<input name>/)");
+  modeplot_cmd->add_option("--amplitude", modeplot.amplitude_deg,
+                           "initial amplitude of theta or psi, deg (overrides AMPL)");
+  modeplot_cmd->add_option("--time-scale", modeplot.time_scale,
+                           "TIME: frames are 0.0625*TIME s apart (overrides card 3)");
+  modeplot_cmd->add_option("--frames", modeplot.frames, "number of time increments (NFRM)");
+  modeplot_cmd->add_option("--card-phi", modeplot.card_phi_unit,
+                           "unit of phi/psi on a CALBLM2 card: deg/deg (as CALBLM2 reads it,\n"
+                           "default) or rad/deg (the number tape 8 prints)")
+      ->check(CLI::IsMember({"deg/deg", "rad/deg"}));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -88,6 +120,15 @@ int main(int argc, char** argv) {
   plot.re_range = as_range(re_range);
   plot.im_range = as_range(im_range);
   try {
+    if (*modeplot_cmd) {
+      if (modeplot.cards.has_value() == modeplot.case_dir.has_value())
+        throw kytoon::InputError("command line", 0, "modeplot",
+                                 "give either CARDS or --case DIR --mode NAME --speed V");
+      if (modeplot.case_dir && (!modeplot.mode || !modeplot.speed))
+        throw kytoon::InputError("command line", 0, "--case",
+                                 "needs --mode NAME and --speed V as well");
+      kytoon::app::run_modeplot_command(modeplot, std::cout);
+    }
     if (*cmd) kytoon::app::run_sweep_command(sweep, std::cout);
     if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);
     return 0;
