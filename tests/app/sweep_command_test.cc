@@ -297,6 +297,19 @@ TEST_F(SweepCommand, CommandLineExitCodes) {
   EXPECT_EQ(status("sweep " + kScenarios + "lrc-reference.toml --set NVEL=2 --out " +
                    (dir_ / "ok").string()),
             0);
+  // The plots of that result, and the mode plot of one of its modes and of the report's cards.
+  EXPECT_EQ(status("plot " + (dir_ / "ok").string()), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "ok/longitudinal/speed_plot.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "ok/lateral/root_locus.svg"));
+  EXPECT_EQ(status("plot " + (dir_ / "nothing").string()), 2);
+  EXPECT_EQ(status("plot " + (dir_ / "ok").string() + " --im-range 3 1"), 2);
+  EXPECT_EQ(status("modeplot --case " + (dir_ / "ok").string() + " --mode long-1 --speed 2 --out " +
+                   (dir_ / "mp/").string()),
+            0);
+  EXPECT_EQ(status("modeplot --case " + (dir_ / "ok").string() + " --mode long-7 --speed 2"), 2);
+  EXPECT_EQ(status("modeplot " + kScenarios + "calbalm-sample.cards --out " + (dir_ / "mp/").string()), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "mp/calbalm-sample.png"));
+  EXPECT_EQ(status("modeplot"), 2);
 }
 
 }  // namespace
