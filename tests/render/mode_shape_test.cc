@@ -1,4 +1,5 @@
 // Tests the mode-shape plots of CALBALM / CALBLM2: the balloon outline in metres, the scene (motion Re(A q e^{lambda t}), rotation about the c.m., frame selection), the card decks and their errors, sweep modes, and the PNG/SVG files of the report's two samples.
+#include "support/temp_dir.h"
 #include "render/mode_shape.h"
 
 #include <fmt/format.h>
@@ -41,23 +42,7 @@ std::string read_file(const fs::path& p) {
 
 fs::path sample(const char* name) { return fs::path(KYTOON_SOURCE_DIR) / "scenarios" / name; }
 
-// A fresh folder under the temporary directory, removed at the end of the test.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / fmt::format("kytoon-mode-shape-{}-{}", name, ::getpid())) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using kytoon::testing::TempDir;
 
 // ---------------------------------------------------------------------------------------
 // The outline of the listings' DATA statements.

@@ -1,4 +1,5 @@
 // Tests the root plots of programs VPLOT and RTLOCUS (render/root_plots, render/chart) and `kytoon plot` (app/plot_command): nice ticks, robust scales, off-scale counts, line breaks where a branch leaves Im >= 0, symbol cycling, PNG/SVG files, sweep folders.
+#include "support/temp_dir.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,27 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temporary folder, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            ("kytoon_root_plots_" + std::string(info ? info->name() : "x") + "_" +
-             std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using kytoon::testing::TempDir;
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
