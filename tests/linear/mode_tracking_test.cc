@@ -4,6 +4,7 @@
 // crossing and coalescence speeds are known exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -207,6 +208,36 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
       if (!coordinate.count(b)) coordinate[b] = c;
       EXPECT_EQ(coordinate[b], c) << t.names[b] << " at V=" << ax.points[s].V;
     }
+  // The reverse: swept downwards the two real roots of z merge into a pair at V = 3, the
+  // larger taking Im > 0, and every branch still keeps its coordinate.
+  std::vector<double> down = range(0.35, 0.7, 10);
+  std::reverse(down.begin(), down.end());
+  const auto rev = Synthetic::sweep(down);
+  const auto tr = track_modes(rev, problem);
+  std::map<int, int> coordinate_down;
+  for (std::size_t s = 0; s < rev.points.size(); ++s)
+    for (int k = 0; k < 6; ++k) {
+      const int b = tr.branch_of[s][k];
+      const int c = coordinate_of(rev, s, rev.points[s].eigen.roots[k]);
+      if (!coordinate_down.count(b)) coordinate_down[b] = c;
+      EXPECT_EQ(coordinate_down[b], c) << tr.names[b] << " at V=" << rev.points[s].V;
+    }
+  // At the first (highest) speed z's real roots are branches of their own: the larger one
+  // continues as the root with Im > 0 below V = 3.
+  const auto& top = rev.points.front().eigen.roots;
+  int larger_z = -1;
+  for (int k = 0; k < 6; ++k)
+    if (top[k].imag() == 0.0 && coordinate_of(rev, 0, top[k]) == 2 &&
+        (larger_z < 0 || top[k].real() > top[larger_z].real()))
+      larger_z = k;
+  ASSERT_GE(larger_z, 0);
+  const int branch = tr.branch_of[0][larger_z];
+  const std::size_t last = rev.points.size() - 1;
+  for (int k = 0; k < 6; ++k)
+    if (tr.branch_of[last][k] == branch) {
+      EXPECT_GT(rev.points[last].eigen.roots[k].imag(), 0.0);
+    }
+
   const auto crossings = find_mode_crossings(ax, t, problem);
   ASSERT_EQ(crossings.size(), 2u);
   // x: Hopf at V = 2 exactly, Im = 1 (c = 1, b = 0).
