@@ -35,6 +35,7 @@ set(KYTOON_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference" CACHE
 
 add_subdirectory(models)
 add_subdirectory(linear)
+add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(app)
 

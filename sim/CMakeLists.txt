@@ -1,0 +1,18 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+add_library(kytoon_sim ground_contact.cc lumped_tether.cc)
+add_library(kytoon::sim ALIAS kytoon_sim)
+target_link_libraries(kytoon_sim PUBLIC kytoon::models Eigen3::Eigen PRIVATE PkgConfig::ODE kytoon_warnings)
+
+# The balloon's rigid-body model, loads, equilibrium and the CVODE integrator.
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+target_sources(kytoon_sim PRIVATE
+  balloon_body.cc
+  balloon_loads.cc
+  balloon_dynamics.cc
+  neumark_tether.cc
+  static_equilibrium.cc
+  ode_integrator.cc)
+target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kytoon_sim PUBLIC kytoon::linear fmt::fmt
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

@@ -1,0 +1,78 @@
+// Equations of motion of the balloon as a rigid body with apparent mass, for the nonlinear
+// simulator. State (13): c.m. position r_E (m), attitude quaternion q_EB (w, x, y, z), c.m.
+// velocity v_E (m/s, earth axes), body rates omega_B (rad/s).
+//
+//   dr/dt = v,    dq/dt = q (x) (0, omega_B) / 2,
+//   M_t dv/dt = R F_B(alphadot, betadot) + F_tether + F_coupling,
+//   I domega/dt + omega x I omega = M_B(alphadot, betadot) + r_conf x R^T F_tether,
+// with F_B, M_B the loads of sim/balloon_loads.h, I = diag(XXOI, YYOI, ZZOI) (which include
+// the apparent inertia, as in the report), and the translational mass M_t (earth axes):
+//  - `body`: m I + R M_a R^T with M_a = diag(AXMASS, AYMASS, AZMASS) in body axes, and the
+//    Kirchhoff coupling F_coupling = -R (omega x M_a u - M_a (omega x u)), u = R^T (v - w);
+//  - `report`: m I + R S diag(m_x,a, m_y,a, m_z,a) S^T R^T in stability axes S(alpha), with
+//    m_x,a = AXMASS cos^2 a + AZMASS sin^2 a, m_z,a = AZMASS cos^2 a + AXMASS sin^2 a (the
+//    report's eqs. 4-5 without m_T), m_y,a = AYMASS, and no coupling term.
+// The alpha-rate and beta-rate terms of the loads (C_L,alphadot, C_m,alphadot, the beta-dot
+// derivatives) make the loads depend on the accelerations: alphadot and betadot are linear
+// in (dv/dt, domega/dt), and the 6 x 6 system is solved at every evaluation. The report's
+// eq. (3) term rho S cbar^2 Cm_alphadot / (4 I_y) follows from that; `cm_alphadot = listing`
+// doubles the moment's alpha-rate term as the report's program does (A(3,2) with 2 I_y).
+// The Munk moment u x M_a u is off by default: the measured C_m,alpha includes it.
+// alphadot and betadot are those of the c.m.'s air velocity as in the report, or optionally
+// of the reference point's (see DynamicsOptions).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "linear/axis_model.h"
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/balloon_body.h"
+#include "sim/balloon_loads.h"
+
+namespace kytoon::sim {
+
+enum class AddedMass { report, body };
+
+struct DynamicsOptions {
+  AddedMass added_mass = AddedMass::report;
+  linear::CmAlphadotFactor cm_alphadot = linear::CmAlphadotFactor::listing;
+  bool munk_moment = false;   // add u x (M_a u) to the moment (body added mass only)
+  // Where alphadot and betadot are taken: false (the report's equations), from the c.m.'s
+  // air velocity; true, from the reference point's, which adds the pitch- and yaw-
+  // acceleration terms C_L,alphadot x_t qdot/V the report's eq. (2) leaves out.
+  bool rates_at_reference_point = false;
+  bool aerodynamics = true;   // false: weight, buoyancy and tether only (energy tests)
+};
+
+inline constexpr int kBodyStateSize = 13;
+using BodyState = Eigen::Matrix<double, kBodyStateSize, 1>;
+
+struct BalloonState {
+  Vec3 position_E = Vec3::Zero();
+  Quat attitude = Quat::Identity();
+  Vec3 velocity_E = Vec3::Zero();
+  Vec3 rates_B = Vec3::Zero();
+
+  BodyState pack() const;
+  static BalloonState unpack(const double* y);  // normalises the quaternion
+};
+
+struct BodyDerivatives {
+  BodyState dy = BodyState::Zero();
+  double alpha_dot = 0.0, beta_dot = 0.0;  // rad/s
+  AirData air;
+  Loads loads;                             // at these rates, without the tether
+};
+
+// The state derivative for a tether force `tether_force_E` at the confluence point.
+BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
+                                    const models::AeroModel& aero, const BalloonBody& body,
+                                    const DynamicsOptions& options, double wind_speed,
+                                    const BalloonState& s, const Vec3& tether_force_E);
+
+// Position of the confluence point and its velocity, earth axes.
+Vec3 confluence_position(const BalloonBody& body, const BalloonState& s);
+Vec3 confluence_velocity(const BalloonBody& body, const BalloonState& s);
+
+}  // namespace kytoon::sim

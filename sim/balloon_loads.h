@@ -1,0 +1,58 @@
+// Forces and moments on the balloon, nonlinear in the air velocity, from the same
+// aerodynamic coefficient models as the linear module (models/aero_coefficients.h).
+//
+// The air velocity is taken at the aerodynamic reference point: u_B = R^T (v_ref - w) with
+// v_ref = v_cm + R (omega x r_ref) and the wind w = (V_w, 0, 0) in earth axes; V = |u_B|,
+// alpha = atan2(u_z, u_x), beta = asin(u_y / V). With q = rho V^2 / 2, stability axes
+// (body axes turned by alpha about y) and rates p_s, q, r_s there (hat: times cbar/(2V)):
+//   drag  D = q S (C_D(alpha) + C_Du (V/V_w - 1))       along -u_B/V
+//   lift  L = q S (C_L(alpha) + C_Lq,R q^ + C_Lalphadot alphadot^)   normal to u in x-z
+//   side  Y = q S (C_Ybeta beta + C_Yp p^ + C_Yr r^ + C_Ybetadot betadot^)   along y
+//   roll, pitch, yaw about the reference point, stability axes:
+//         l = q S cbar (C_lbeta beta + C_lp p^ + C_lr r^ + C_lbetadot betadot^)
+//         m = q S cbar (C_m,R(alpha) + C_mq,R q^ + C_m,alphadot,R alphadot^ + C_mu,R (V/V_w - 1))
+//         n = q S cbar (C_nbeta beta + C_np p^ + C_nr r^ + C_nbetadot betadot^)
+// with the lateral derivatives functions of alpha about the reference point, transferred to
+// the c.m. by M_cm = M_ref + r_ref x F (the physical form of eqs. 10 and the lateral
+// transfer equations). As in the report's TRIM, the constant increments CDINS + DELCD and
+// DELCL act at the c.m. (they are added after C_m is formed) and DELCM is a moment about it;
+// the lateral increments DELCLB ... DELCYR add to the derivatives about the c.m.
+// Weight WTS acts down at the structure's c.m., the net buoyancy BUOY up at the buoyancy
+// centre.
+#pragma once
+
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/balloon_body.h"
+#include "sim/frames.h"
+
+namespace kytoon::sim {
+
+struct BalloonMotion {
+  Quat attitude = Quat::Identity();  // q_EB
+  Vec3 velocity = Vec3::Zero();      // c.m. velocity, earth axes, m/s
+  Vec3 rates = Vec3::Zero();         // angular velocity p, q, r, body axes, rad/s
+  double alpha_dot = 0.0;            // rad/s
+  double beta_dot = 0.0;             // rad/s
+};
+
+struct AirData {
+  double speed = 0.0;  // V, airspeed at the reference point, m/s
+  double alpha = 0.0;  // angle of attack, rad
+  double beta = 0.0;   // sideslip, rad
+  Vec3 velocity_B = Vec3::Zero();  // u_B, body velocity relative to the air, m/s
+};
+
+struct Loads {
+  Vec3 force_B = Vec3::Zero();   // total force, body axes, N
+  Vec3 moment_B = Vec3::Zero();  // total moment about the c.m., body axes, N m
+};
+
+AirData air_data(const BalloonBody& body, const BalloonMotion& m, double wind_speed);
+
+// Aerodynamic, weight and buoyancy loads (not the tether). Throws NumericalError if the
+// airspeed is zero (the coefficient model has no meaning there).
+Loads balloon_loads(const models::BalloonParameters& p, const models::AeroModel& aero,
+                    const BalloonBody& body, const BalloonMotion& m, double wind_speed);
+
+}  // namespace kytoon::sim

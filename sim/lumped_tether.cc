@@ -1,0 +1,434 @@
+#include "sim/lumped_tether.h"
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/AutoDiff>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "models/errors.h"
+
+namespace kytoon::sim {
+namespace {
+
+using Ad7 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 7, 1>>;
+using Ad3 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 3, 1>>;
+
+// Outputs of one segment of the quasi-static model: the forces on its two end nodes (tension
+// q d plus half of its weight and wind drag each) and its length constraint.
+template <class S>
+struct SegmentEquations {
+  Vector3<S> on_a, on_b;
+  S constraint;  // lambda - L0 - L0 q lambda / EA, m
+};
+
+template <class S>
+SegmentEquations<S> segment_equations(const Vector3<S>& ra, const Vector3<S>& rb, const S& q,
+                                      double L0, double EA, double half_weight, double c_d,
+                                      double wind_speed) {
+  using std::sqrt;
+  const Vector3<S> d = rb - ra;
+  const S lambda = sqrt(d.squaredNorm());
+  const Vector3<S> e = d / lambda;
+  const Vector3<S> wind(S(wind_speed), S(0.0), S(0.0));
+  Vector3<S> half_load = (0.5 * lambda) * tether_detail::normal_drag<S>(e, wind, c_d);
+  half_load.z() += half_weight;
+  SegmentEquations<S> out;
+  out.on_a = q * d + half_load;
+  out.on_b = -q * d + half_load;
+  out.constraint = std::isinf(EA) ? S(lambda - L0) : S(lambda - L0 - L0 * q * lambda / EA);
+  return out;
+}
+
+Ad7 ad7(double v, int i) { return Ad7(v, Eigen::Matrix<double, 7, 1>::Unit(i)); }
+Ad3 ad3(double v, int i) { return Ad3(v, Eigen::Matrix<double, 3, 1>::Unit(i)); }
+
+double elevation(const Vec3& pull) { return std::atan2(-pull.z(), std::hypot(pull.x(), pull.y())); }
+
+// The quasi-static residual and its Jacobian at one point of the unknowns.
+struct QuasiStaticSystem {
+  const LumpedTether& t;
+  Vec3 top;
+  double V;
+  double EA;
+  int N, m, n;        // segments, interior nodes, unknowns 3 m + N
+  double force_scale; // node weight + node drag at V, N
+  double L0;
+
+  QuasiStaticSystem(const LumpedTether& tether, const Vec3& attachment, double wind, double ea)
+      : t(tether), top(attachment), V(wind), EA(ea), N(tether.segments()),
+        m(tether.segments() - 1), n(3 * (tether.segments() - 1) + tether.segments()),
+        force_scale(tether.node_weight() +
+                    tether.drag_factor() * wind * wind * tether.segment_length()),
+        L0(tether.segment_length()) {}
+
+  Vec3 node(const Eigen::VectorXd& X, int j) const {
+    if (j == 0) return Vec3::Zero();
+    if (j == N) return top;
+    return X.segment<3>(3 * (j - 1));
+  }
+  double q(const Eigen::VectorXd& X, int s) const { return X[3 * m + s]; }
+
+  // Residual only (line search).
+  Eigen::VectorXd residual(const Eigen::VectorXd& X) const {
+    Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
+    const double hw = 0.5 * t.node_weight(), cd = t.drag_factor();
+    for (int s = 0; s < N; ++s) {
+      const auto eqs = segment_equations<double>(node(X, s), node(X, s + 1), q(X, s), L0, EA, hw,
+                                                 cd, V);
+      if (s >= 1) R.segment<3>(3 * (s - 1)) += eqs.on_a;
+      if (s + 1 <= m) R.segment<3>(3 * s) += eqs.on_b;
+      R[3 * m + s] = eqs.constraint;
+    }
+    for (int j = 1; j <= m; ++j)
+      R.segment<3>(3 * (j - 1)) +=
+          tether_detail::node_ground_force<double>(t, node(X, j), Vec3::Zero());
+    return R;
+  }
+
+  // Residual, Jacobian dR/dX, dR/dr_N (n x 3), and the force on the balloon F with dF/dX
+  // (3 x n) and dF/dr_N.
+  struct Linearisation {
+    Eigen::VectorXd R;
+    Eigen::MatrixXd J, B, F_X;
+    Vec3 F;
+    Eigen::Matrix3d F_top;
+  };
+  Linearisation linearise(const Eigen::VectorXd& X) const {
+    Linearisation L;
+    L.R = Eigen::VectorXd::Zero(n);
+    L.J = Eigen::MatrixXd::Zero(n, n);
+    L.B = Eigen::MatrixXd::Zero(n, 3);
+    L.F_X = Eigen::MatrixXd::Zero(3, n);
+    L.F_top.setZero();
+    const double hw = 0.5 * t.node_weight(), cd = t.drag_factor();
+    for (int s = 0; s < N; ++s) {
+      const Vec3 a = node(X, s), b = node(X, s + 1);
+      Vector3<Ad7> A, Bv;
+      for (int i = 0; i < 3; ++i) {
+        A[i] = ad7(a[i], i);
+        Bv[i] = ad7(b[i], 3 + i);
+      }
+      const auto eqs = segment_equations<Ad7>(A, Bv, ad7(q(X, s), 6), L0, EA, hw, cd, V);
+      // Column map of the 7 local variables: a (node s), b (node s+1), q_s; -1 = fixed node,
+      // -2 = the attachment (columns of B).
+      auto col = [&](int k) -> int {
+        const int j = k < 3 ? s : s + 1;
+        if (k == 6) return 3 * m + s;
+        if (j == 0) return -1;
+        if (j == N) return -2;
+        return 3 * (j - 1) + (k % 3);
+      };
+      auto add_row = [&](int row, const Ad7& f, Eigen::MatrixXd& J, Eigen::MatrixXd& Bm,
+                         int row_b) {
+        for (int k = 0; k < 7; ++k) {
+          const int c = col(k);
+          if (c >= 0) J(row, c) += f.derivatives()[k];
+          else if (c == -2) Bm(row_b, k % 3) += f.derivatives()[k];
+        }
+      };
+      for (int i = 0; i < 3; ++i) {
+        if (s >= 1) {
+          const int row = 3 * (s - 1) + i;
+          L.R[row] += eqs.on_a[i].value();
+          add_row(row, eqs.on_a[i], L.J, L.B, row);
+        }
+        if (s + 1 <= m) {
+          const int row = 3 * s + i;
+          L.R[row] += eqs.on_b[i].value();
+          add_row(row, eqs.on_b[i], L.J, L.B, row);
+        }
+      }
+      const int row = 3 * m + s;
+      L.R[row] = eqs.constraint.value();
+      add_row(row, eqs.constraint, L.J, L.B, row);
+      if (s == N - 1) {  // the top segment: the force on the balloon
+        for (int i = 0; i < 3; ++i) {
+          L.F[i] = eqs.on_b[i].value();
+          for (int k = 0; k < 7; ++k) {
+            const int c = col(k);
+            if (c >= 0) L.F_X(i, c) += eqs.on_b[i].derivatives()[k];
+            else if (c == -2) L.F_top(i, k % 3) += eqs.on_b[i].derivatives()[k];
+          }
+        }
+      }
+    }
+    for (int j = 1; j <= m; ++j) {
+      const Vec3 r = node(X, j);
+      Vector3<Ad3> rA, vA;
+      for (int i = 0; i < 3; ++i) {
+        rA[i] = ad3(r[i], i);
+        vA[i] = Ad3(0.0, Eigen::Vector3d::Zero());
+      }
+      const Vector3<Ad3> f = tether_detail::node_ground_force<Ad3>(t, rA, vA);
+      for (int i = 0; i < 3; ++i) {
+        L.R[3 * (j - 1) + i] += f[i].value();
+        if (f[i].derivatives().size() == 3)
+          L.J.block<1, 3>(3 * (j - 1) + i, 3 * (j - 1)) += f[i].derivatives().transpose();
+      }
+    }
+    return L;
+  }
+
+  // Max norm of the residual, forces over force_scale and constraints over L0.
+  double scaled_norm(const Eigen::VectorXd& R) const {
+    return std::max(R.head(3 * m).lpNorm<Eigen::Infinity>() / force_scale,
+                    R.tail(N).lpNorm<Eigen::Infinity>() / L0);
+  }
+  // Merit function of the line search: the same scaling, 2-norm squared.
+  double merit(const Eigen::VectorXd& R) const {
+    return R.head(3 * m).squaredNorm() / (force_scale * force_scale) +
+           R.tail(N).squaredNorm() / (L0 * L0);
+  }
+};
+
+// First guess: nodes on a parabola sagging along +z below the chord, its sag chosen so that
+// the polygon through the nodes has the cable's length (or the chord when it is too short),
+// lifted onto the ground where it would be below it; force densities from the least-squares
+// node equilibrium at those positions.
+Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
+  const int N = sys.N, m = sys.m;
+  const double l = sys.t.parameters().length;
+  auto shape = [&](double sag, int j) {
+    const double u = static_cast<double>(j) / N;
+    Vec3 r = u * sys.top;
+    r.z() += 4.0 * sag * u * (1.0 - u);
+    return r;
+  };
+  auto polygon_length = [&](double sag) {
+    double len = 0.0;
+    for (int j = 0; j < N; ++j) len += (shape(sag, j + 1) - shape(sag, j)).norm();
+    return len;
+  };
+  double lo = 0.0, hi = l;
+  if (polygon_length(0.0) < l) {
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (polygon_length(mid) < l ? lo : hi) = mid;
+    }
+  }
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(sys.n);
+  const double lift = -sys.t.node_radius() + 0.5 * sys.t.parameters().ground.sinking;
+  for (int j = 1; j <= m; ++j) {
+    Vec3 r = shape(lo, j);
+    if (sys.t.ground_enabled()) r.z() = std::min(r.z(), lift);
+    X.segment<3>(3 * (j - 1)) = r;
+  }
+  // Node equilibrium is linear in q at fixed positions: A q = -(loads).
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, N);
+  Eigen::VectorXd X0 = X;  // q = 0: the residual holds the loads only
+  const Eigen::VectorXd loads = sys.residual(X0).head(3 * m);
+  for (int s = 0; s < N; ++s) {
+    const Vec3 d = sys.node(X, s + 1) - sys.node(X, s);
+    if (s >= 1) A.block<3, 1>(3 * (s - 1), s) += d;
+    if (s + 1 <= m) A.block<3, 1>(3 * s, s) -= d;
+  }
+  Eigen::VectorXd q = A.colPivHouseholderQr().solve(-loads);
+  // A slack or compressed guess would start Newton on the wrong branch: floor the force
+  // densities at the one that carries a node weight over a segment.
+  const double q_min = sys.t.node_weight() / sys.L0;
+  for (int s = 0; s < N; ++s) X[3 * m + s] = std::isfinite(q[s]) ? std::max(q[s], q_min) : q_min;
+  return X;
+}
+
+}  // namespace
+
+void TetherParameters::validate() const {
+  auto check = [](bool ok, const char* key, double v, const char* expected) {
+    if (!ok) throw InputError("", 0, key, fmt::format("got {}, expected {}", v, expected));
+  };
+  check(segments >= 1, "tether.segments", segments, "at least 1 segment");
+  check(length > 0.0 && std::isfinite(length), "tether.length", length, "a positive length in m");
+  check(weight_per_length > 0.0 && std::isfinite(weight_per_length), "tether.weight_per_length",
+        weight_per_length, "a positive weight per length in N/m");
+  check(diameter > 0.0 && std::isfinite(diameter), "tether.diameter", diameter,
+        "a positive diameter in m");
+  check(drag_coefficient >= 0.0 && std::isfinite(drag_coefficient), "tether.drag_coefficient",
+        drag_coefficient, "a non-negative drag coefficient");
+  check(air_density >= 0.0 && std::isfinite(air_density), "tether.air_density", air_density,
+        "a non-negative density in kg/m^3");
+  check(gravity > 0.0 && std::isfinite(gravity), "tether.gravity", gravity, "a positive m/s^2");
+  check(axial_stiffness > 0.0 && std::isfinite(axial_stiffness), "tether.axial_stiffness",
+        axial_stiffness, "a positive finite EA in N");
+  check(axial_damping >= 0.0 && std::isfinite(axial_damping), "tether.axial_damping",
+        axial_damping, "a non-negative damping in N s");
+  check(ground.node_radius >= 0.0 && std::isfinite(ground.node_radius), "tether.ground.node_radius",
+        ground.node_radius, "a non-negative radius in m (0: half the diameter)");
+  check(ground.sinking > 0.0 && std::isfinite(ground.sinking), "tether.ground.sinking",
+        ground.sinking, "a positive static sinking in m");
+}
+
+TetherParameters TetherParameters::from(const models::BalloonParameters& p, int segments) {
+  TetherParameters t;
+  t.segments = segments;
+  t.length = p.CLC;
+  t.weight_per_length = p.WC;
+  t.diameter = p.CDIAM;
+  t.drag_coefficient = p.CDC;
+  t.air_density = p.RHO;
+  return t;
+}
+
+LumpedTether::LumpedTether(const TetherParameters& parameters,
+                           std::shared_ptr<const GroundContact> ground)
+    : p_(parameters), ground_(std::move(ground)) {
+  p_.validate();
+  if (p_.ground.enabled) {
+    if (!ground_) ground_ = std::make_shared<const GroundContact>();
+    contact_ = ContactParameters::for_mass(node_mass(), p_.gravity, p_.ground.sinking,
+                                           p_.ground.damping_ratio, p_.ground.friction,
+                                           p_.ground.slip_speed);
+  }
+}
+
+double LumpedTether::drag_factor() const {
+  return 0.5 * p_.air_density * p_.drag_coefficient * p_.diameter;
+}
+
+double LumpedTether::node_radius() const {
+  return p_.ground.node_radius > 0.0 ? p_.ground.node_radius : 0.5 * p_.diameter;
+}
+
+QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& attachment,
+                                       double wind_speed, const QuasiStaticSolution* warm_start,
+                                       const QuasiStaticOptions& options) {
+  if (!attachment.allFinite())
+    throw InputError("", 0, "attachment", "expected a finite position");
+  if (!std::isfinite(wind_speed))
+    throw InputError("", 0, "wind speed", fmt::format("got {}, expected a finite m/s", wind_speed));
+  if (!(options.axial_stiffness > 0.0))
+    throw InputError("", 0, "axial_stiffness", "expected a positive EA (infinity: inextensible)");
+  const QuasiStaticSystem sys(tether, attachment, wind_speed, options.axial_stiffness);
+  auto where = [&] {
+    return fmt::format("attachment ({:.6g}, {:.6g}, {:.6g}) m, wind {:.6g} m/s, {} segments",
+                       attachment.x(), attachment.y(), attachment.z(), wind_speed, sys.N);
+  };
+  if (std::isinf(options.axial_stiffness) && attachment.norm() >= tether.parameters().length)
+    throw NumericalError(fmt::format(
+        "quasi-static tether: {} is {:.6g} m from the winch, out of reach of the inextensible "
+        "cable of {:.6g} m",
+        where(), attachment.norm(), tether.parameters().length));
+
+  Eigen::VectorXd X = (warm_start != nullptr && warm_start->unknowns.size() == sys.n)
+                          ? warm_start->unknowns
+                          : initial_guess(sys);
+  QuasiStaticSystem::Linearisation lin = sys.linearise(X);
+  double norm = sys.scaled_norm(lin.R);
+  int iteration = 0;
+  for (; norm > options.tolerance; ++iteration) {
+    if (iteration >= options.max_iterations)
+      throw NumericalError(fmt::format(
+          "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
+          "residual {:.3e} (tolerance {:.1e})",
+          options.max_iterations, where(), norm, options.tolerance));
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
+    const Eigen::VectorXd step = lu.solve(-lin.R);
+    if (!step.allFinite())
+      throw NumericalError(fmt::format(
+          "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}", where(),
+          norm));
+    const double merit = sys.merit(lin.R);
+    double alpha = 1.0;
+    Eigen::VectorXd trial;
+    bool accepted = false;
+    for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+      trial = X + alpha * step;
+      const Eigen::VectorXd R = sys.residual(trial);
+      if (R.allFinite() && sys.merit(R) <= (1.0 - 1e-4 * alpha) * merit) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      // No decrease along the Newton direction: at the rounding floor, accept; else fail.
+      if (norm < 1e3 * options.tolerance) break;
+      throw NumericalError(fmt::format(
+          "quasi-static tether: line search failed at {}: scaled residual {:.3e}", where(), norm));
+    }
+    X = trial;
+    lin = sys.linearise(X);
+    norm = sys.scaled_norm(lin.R);
+  }
+
+  QuasiStaticSolution sol;
+  sol.unknowns = X;
+  sol.iterations = iteration;
+  sol.residual = norm;
+  const int N = sys.N;
+  sol.nodes.resize(static_cast<std::size_t>(N + 1));
+  for (int j = 0; j <= N; ++j) sol.nodes[static_cast<std::size_t>(j)] = sys.node(X, j);
+  sol.tensions.resize(N);
+  for (int s = 0; s < N; ++s)
+    sol.tensions[s] = sys.q(X, s) * (sys.node(X, s + 1) - sys.node(X, s)).norm();
+  sol.contact_forces.assign(static_cast<std::size_t>(N + 1), Vec3::Zero());
+  for (int j = 1; j < N; ++j)
+    sol.contact_forces[static_cast<std::size_t>(j)] =
+        tether_detail::node_ground_force<double>(tether, sys.node(X, j), Vec3::Zero());
+  // The cable's pull on the winch: the bottom segment's force on node 0 (tension + half loads).
+  const auto bottom = segment_equations<double>(sys.node(X, 0), sys.node(X, 1), sys.q(X, 0), sys.L0,
+                                                sys.EA, 0.5 * tether.node_weight(),
+                                                tether.drag_factor(), wind_speed);
+  sol.winch_pull = bottom.on_a;
+  sol.force_on_balloon = lin.F;
+  sol.T0 = sol.winch_pull.norm();
+  sol.gamma0 = elevation(sol.winch_pull);
+  sol.T1 = sol.force_on_balloon.norm();
+  sol.gamma1 = elevation(-sol.force_on_balloon);
+  // Implicit differentiation: R(X(r_N), r_N) = 0 => dX/dr_N = -J^{-1} B.
+  const Eigen::MatrixXd dX = Eigen::PartialPivLU<Eigen::MatrixXd>(lin.J).solve(-lin.B);
+  sol.stiffness = -(lin.F_top + lin.F_X * dX);
+  if (!sol.stiffness.allFinite())
+    throw NumericalError(fmt::format("quasi-static tether: spring matrix not finite at {}", where()));
+  return sol;
+}
+
+int dynamic_state_size(const LumpedTether& t) { return 6 * t.interior_nodes(); }
+int position_index(const LumpedTether& t, int node) {
+  if (node < 1 || node >= t.segments())
+    throw InputError("", 0, "node", fmt::format("got {}, expected 1 .. {}", node, t.segments() - 1));
+  return 3 * (node - 1);
+}
+int velocity_index(const LumpedTether& t, int node) {
+  return 3 * t.interior_nodes() + position_index(t, node);
+}
+
+Eigen::VectorXd equilibrium_dynamic_state(const LumpedTether& t, const Vec3& attachment,
+                                          double wind_speed, QuasiStaticSolution* solution) {
+  QuasiStaticOptions options;
+  options.axial_stiffness = t.parameters().axial_stiffness;
+  const QuasiStaticSolution sol = solve_quasi_static(t, attachment, wind_speed, nullptr, options);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(dynamic_state_size(t));
+  for (int j = 1; j < t.segments(); ++j)
+    y.segment<3>(position_index(t, j)) = sol.nodes[static_cast<std::size_t>(j)];
+  if (solution != nullptr) *solution = sol;
+  return y;
+}
+
+double dynamic_energy(const LumpedTether& t, const Eigen::VectorXd& y, const Vec3& attachment) {
+  const int N = t.segments();
+  if (y.size() != dynamic_state_size(t))
+    throw InputError("", 0, "tether state",
+                     fmt::format("got {} values, expected {}", y.size(), dynamic_state_size(t)));
+  auto node = [&](int j) -> Vec3 {
+    if (j == 0) return Vec3::Zero();
+    if (j == N) return attachment;
+    return y.segment<3>(position_index(t, j));
+  };
+  const double m = t.node_mass(), g = t.parameters().gravity, L0 = t.segment_length();
+  const double EA = t.parameters().axial_stiffness;
+  double E = 0.0;
+  for (int j = 1; j < N; ++j) {
+    const Vec3 r = node(j);
+    E += 0.5 * m * y.segment<3>(velocity_index(t, j)).squaredNorm() - m * g * r.z();
+    if (t.ground_enabled())
+      for (const ContactPoint& c : t.ground()->sphere_contacts(r, t.node_radius()))
+        E += 0.5 * t.node_contact().stiffness * c.depth * c.depth;
+  }
+  for (int s = 0; s < N; ++s) {
+    const double stretch = (node(s + 1) - node(s)).norm() - L0;
+    if (stretch > 0.0) E += 0.5 * EA / L0 * stretch * stretch;
+  }
+  return E;
+}
+
+}  // namespace kytoon::sim

@@ -1,0 +1,141 @@
+#include "sim/ode_integrator.h"
+
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <exception>
+
+#include "models/errors.h"
+
+namespace kytoon::sim {
+
+namespace {
+
+void check(int flag, const char* function) {
+  if (flag < 0) throw NumericalError(fmt::format("SUNDIALS {} failed with flag {}", function, flag));
+}
+
+template <class T>
+T* check_ptr(T* p, const char* function) {
+  if (!p) throw NumericalError(fmt::format("SUNDIALS {} returned no object", function));
+  return p;
+}
+
+}  // namespace
+
+struct OdeIntegrator::Impl {
+  std::size_t n;
+  Rhs rhs;
+  double rtol, atol;
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  void* cvode = nullptr;
+  std::exception_ptr pending;   // exception from the right-hand side, rethrown by advance()
+  std::string last_message;     // CVODE's last error message
+  double t = 0.0;
+
+  static int f(double t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      const double* d = N_VGetArrayPointer(ydot);
+      for (std::size_t i = 0; i < self->n; ++i)
+        if (!std::isfinite(d[i])) {
+          self->pending = std::make_exception_ptr(NumericalError(fmt::format(
+              "the state derivative {} is not finite at t = {} s", i, t)));
+          return -1;
+        }
+      return 0;
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;  // unrecoverable: the message is the exception's
+    }
+  }
+  static void error_handler(int, const char* module, const char* function, char* msg, void* user) {
+    static_cast<Impl*>(user)->last_message = fmt::format("{} {}: {}", module, function, msg);
+  }
+  ~Impl() {
+    if (cvode) CVodeFree(&cvode);
+    if (LS) SUNLinSolFree(LS);
+    if (A) SUNMatDestroy(A);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+};
+
+OdeIntegrator::OdeIntegrator(std::size_t size, Rhs rhs, double relative_tolerance,
+                             double absolute_tolerance)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->n = size;
+  impl_->rhs = std::move(rhs);
+  impl_->rtol = relative_tolerance;
+  impl_->atol = absolute_tolerance;
+  check(SUNContext_Create(nullptr, &impl_->ctx), "SUNContext_Create");
+  const auto n = static_cast<sunindextype>(size);
+  impl_->y = check_ptr(N_VNew_Serial(n, impl_->ctx), "N_VNew_Serial");
+  N_VConst(0.0, impl_->y);
+  impl_->cvode = check_ptr(CVodeCreate(CV_BDF, impl_->ctx), "CVodeCreate");
+  check(CVodeInit(impl_->cvode, &Impl::f, 0.0, impl_->y), "CVodeInit");
+  check(CVodeSetUserData(impl_->cvode, impl_.get()), "CVodeSetUserData");
+  check(CVodeSetErrHandlerFn(impl_->cvode, &Impl::error_handler, impl_.get()),
+        "CVodeSetErrHandlerFn");
+  check(CVodeSStolerances(impl_->cvode, relative_tolerance, absolute_tolerance),
+        "CVodeSStolerances");
+  impl_->A = check_ptr(SUNDenseMatrix(n, n, impl_->ctx), "SUNDenseMatrix");
+  impl_->LS = check_ptr(SUNLinSol_Dense(impl_->y, impl_->A, impl_->ctx), "SUNLinSol_Dense");
+  check(CVodeSetLinearSolver(impl_->cvode, impl_->LS, impl_->A), "CVodeSetLinearSolver");
+  check(CVodeSetMaxNumSteps(impl_->cvode, 100000), "CVodeSetMaxNumSteps");
+}
+
+OdeIntegrator::~OdeIntegrator() = default;
+
+void OdeIntegrator::reset(double t0, const std::vector<double>& y0) {
+  if (y0.size() != impl_->n)
+    throw std::invalid_argument(fmt::format("state has {} entries, expected {}", y0.size(), impl_->n));
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(impl_->y));
+  check(CVodeReInit(impl_->cvode, t0, impl_->y), "CVodeReInit");
+  impl_->t = t0;
+}
+
+void OdeIntegrator::advance(double t_out, std::vector<double>& y) {
+  double t = impl_->t;
+  const int flag = CVode(impl_->cvode, t_out, impl_->y, &t, CV_NORMAL);
+  impl_->t = t;
+  if (impl_->pending) {
+    auto e = impl_->pending;
+    impl_->pending = nullptr;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& ex) {
+      throw NumericalError(fmt::format("at t = {:.6g} s: {}", t, ex.what()));
+    }
+  }
+  if (flag < 0)
+    throw NumericalError(fmt::format("CVode failed at t = {:.6g} s (flag {}): {}", t, flag,
+                                     impl_->last_message));
+  const double* p = N_VGetArrayPointer(impl_->y);
+  y.assign(p, p + impl_->n);
+}
+
+IntegratorStats OdeIntegrator::stats() const {
+  IntegratorStats s;
+  check(CVodeGetNumSteps(impl_->cvode, &s.steps), "CVodeGetNumSteps");
+  check(CVodeGetNumRhsEvals(impl_->cvode, &s.rhs_evaluations), "CVodeGetNumRhsEvals");
+  check(CVodeGetNumJacEvals(impl_->cvode, &s.jacobian_evaluations), "CVodeGetNumJacEvals");
+  long rhs_ls = 0;
+  check(CVodeGetNumLinRhsEvals(impl_->cvode, &rhs_ls), "CVodeGetNumLinRhsEvals");
+  s.rhs_evaluations += rhs_ls;
+  check(CVodeGetNumNonlinSolvIters(impl_->cvode, &s.nonlinear_iterations),
+        "CVodeGetNumNonlinSolvIters");
+  check(CVodeGetNumErrTestFails(impl_->cvode, &s.error_test_failures), "CVodeGetNumErrTestFails");
+  check(CVodeGetLastStep(impl_->cvode, &s.last_step), "CVodeGetLastStep");
+  return s;
+}
+
+}  // namespace kytoon::sim

@@ -1,0 +1,64 @@
+#include "sim/static_equilibrium.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "models/errors.h"
+
+namespace kytoon::sim {
+
+StaticEquilibrium solve_static_equilibrium(const models::BalloonParameters& p,
+                                           const models::AeroModel& aero, double wind_speed,
+                                           const QuasiStaticTetherForce& tether,
+                                           const Vec3& guess_confluence_E, double guess_pitch) {
+  const BalloonBody body = BalloonBody::from(p);
+  // Unknowns u = (x, h, theta): confluence downwind and up, pitch nose-up.
+  auto residual = [&](const Eigen::Vector3d& u, StaticEquilibrium* out) {
+    const Vec3 conf(u(0), 0.0, -u(1));
+    const Quat att = balloon_attitude_for(u(2));
+    BalloonMotion m;
+    m.attitude = att;
+    const Loads l = balloon_loads(p, aero, body, m, wind_speed);
+    const Vec3 Ft_E = tether(conf);
+    const Eigen::Matrix3d R = att.toRotationMatrix();
+    const Vec3 F_E = R * l.force_B + Ft_E;
+    const Vec3 M_B = l.moment_B + body.confluence.cross(R.transpose() * Ft_E);
+    if (out) {
+      out->pitch = u(2);
+      out->confluence_E = conf;
+      out->attitude = att;
+      out->cm_E = conf - R * body.confluence;
+      out->tether_force_E = Ft_E;
+    }
+    return Eigen::Vector3d(F_E.x(), F_E.z(), M_B.y());
+  };
+
+  const double load_scale = std::max(p.BUOY, p.WTS);
+  Eigen::Vector3d u(guess_confluence_E.x(), altitude(guess_confluence_E), guess_pitch);
+  StaticEquilibrium eq;
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::Vector3d r = residual(u, &eq);
+    eq.iterations = it;
+    eq.residual = r.cwiseAbs().maxCoeff();
+    if (eq.residual <= 1e-9 * load_scale) return eq;
+    // Jacobian by central differences (steps ~ 1e-6 of the length scale, 1e-7 rad).
+    Eigen::Matrix3d J;
+    const Eigen::Vector3d h(1e-6 * p.CLC, 1e-6 * p.CLC, 1e-7);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d up = u, um = u;
+      up(k) += h(k);
+      um(k) -= h(k);
+      J.col(k) = (residual(up, nullptr) - residual(um, nullptr)) / (2.0 * h(k));
+    }
+    const Eigen::Vector3d step = J.fullPivLu().solve(-r);
+    if (!step.allFinite()) break;
+    u += step;
+  }
+  throw NumericalError(fmt::format(
+      "static equilibrium at V = {} m/s did not converge: force/moment imbalance {:.3g} after "
+      "50 Newton steps (confluence {} m downwind, {} m up, pitch {} deg)",
+      wind_speed, eq.residual, u(0), u(1), u(2) * 180.0 / M_PI));
+}
+
+}  // namespace kytoon::sim

@@ -1,0 +1,38 @@
+// Static equilibrium of the balloon on its tether in a steady wind, in the vertical plane of
+// the wind: Newton on the confluence point's position (x downwind, altitude h) and the
+// pitch theta, with residuals the force balance (earth x, z) and the moment balance about
+// the c.m. (body y) of the loads of sim/balloon_loads.h and the tether force. Its trim is
+// the report's eq. (7) solved with the full nonlinear loads.
+#pragma once
+
+#include <functional>
+
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/balloon_body.h"
+#include "sim/balloon_loads.h"
+
+namespace kytoon::sim {
+
+// Tether force on the balloon (earth axes) for an attachment point (earth axes).
+using QuasiStaticTetherForce = std::function<Vec3(const Vec3& attachment_E)>;
+
+struct StaticEquilibrium {
+  double pitch = 0.0;        // theta = trim angle of attack alpha_t (horizontal wind), rad
+  Vec3 confluence_E;         // tether attachment point, earth axes, m
+  Vec3 cm_E;                 // c.m., earth axes, m
+  Quat attitude;             // q_EB
+  Vec3 tether_force_E;       // on the balloon, N
+  double residual = 0.0;     // final max |force| (N) or |moment| (N m) imbalance
+  int iterations = 0;
+};
+
+// `guess_confluence_E`, `guess_pitch`: start of the iteration (e.g. the report's
+// equilibrium, models::solve_equilibrium). Throws NumericalError naming the residual if
+// Newton does not converge to 1e-9 of the loads' scale in 50 steps.
+StaticEquilibrium solve_static_equilibrium(const models::BalloonParameters& p,
+                                           const models::AeroModel& aero, double wind_speed,
+                                           const QuasiStaticTetherForce& tether,
+                                           const Vec3& guess_confluence_E, double guess_pitch);
+
+}  // namespace kytoon::sim

@@ -1,0 +1,139 @@
+// Tests the balloon's rigid-body equations of motion and the CVODE integrator: a mass on a
+// spring, torque-free rotation (energy and angular momentum), the static equilibrium as a
+// rest state of the full nonlinear model, and the report's alpha-rate mass terms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "models/equilibrium.h"
+#include "sim/balloon_dynamics.h"
+#include "sim/neumark_tether.h"
+#include "sim/ode_integrator.h"
+#include "sim/static_equilibrium.h"
+
+namespace kytoon::sim {
+namespace {
+
+const models::AeroModel kAero = models::AeroModel::lrc_reference();
+
+// Weight and buoyancy equal and at the c.m., tether at the c.m.: no moments at all.
+models::BalloonParameters point_mass() {
+  models::BalloonParameters p;
+  p.BUOY = p.WTS;
+  p.BLR = p.CGL, p.BHR = p.CGH;
+  p.SLR = -p.CGL, p.SHR = p.CGH;
+  p.TLR = p.CGL, p.TTR = p.CGH;
+  return p;
+}
+
+std::vector<double> to_vector(const BodyState& y) { return {y.data(), y.data() + y.size()}; }
+
+TEST(BalloonDynamics, MassOnASpringOscillatesAtItsPeriod) {
+  const auto p = point_mass();
+  const auto body = BalloonBody::from(p);
+  DynamicsOptions opt;
+  opt.aerodynamics = false;
+  opt.added_mass = AddedMass::body;
+  const double k = 50.0;  // N/m
+  // Facing the wind (body x = earth -x): the earth-x motion has mass TMASS + AXMASS.
+  BalloonState s0;
+  s0.attitude = balloon_attitude_for(0.0);
+  s0.position_E = Vec3(0.3, 0.0, 0.0);
+  OdeIntegrator ode(kBodyStateSize, [&](double, const double* y, double* dy) {
+    const auto s = BalloonState::unpack(y);
+    const auto d = balloon_derivatives(p, kAero, body, opt, 0.0, s, -k * confluence_position(body, s));
+    std::copy(d.dy.data(), d.dy.data() + kBodyStateSize, dy);
+  }, 1e-10, 1e-12);
+  ode.reset(0.0, to_vector(s0.pack()));
+  const double mass = p.TMASS + p.AXMASS, period = 2.0 * M_PI * std::sqrt(mass / k);
+  std::vector<double> y;
+  ode.advance(2.0 * period, y);
+  // After two periods x is back at 0.3 m; the integrator's error is of the order of its
+  // tolerances times the number of steps (rtol 1e-10).
+  EXPECT_NEAR(y[0], 0.3, 1e-6);
+  ode.advance(2.25 * period, y);  // a quarter period later: x = 0, v = -omega * 0.3
+  EXPECT_NEAR(y[0], 0.0, 1e-6);
+  EXPECT_NEAR(y[7], -0.3 * 2.0 * M_PI / period, 1e-6);
+  EXPECT_GT(ode.stats().steps, 10);
+}
+
+TEST(BalloonDynamics, TorqueFreeRotationConservesEnergyAndAngularMomentum) {
+  const auto p = point_mass();
+  const auto body = BalloonBody::from(p);
+  DynamicsOptions opt;
+  opt.aerodynamics = false;
+  BalloonState s0;
+  s0.rates_B = Vec3(0.3, 0.05, 0.2);  // near the intermediate axis: a demanding motion
+  OdeIntegrator ode(kBodyStateSize, [&](double, const double* y, double* dy) {
+    const auto s = BalloonState::unpack(y);
+    const auto d = balloon_derivatives(p, kAero, body, opt, 0.0, s, Vec3::Zero());
+    std::copy(d.dy.data(), d.dy.data() + kBodyStateSize, dy);
+  }, 1e-11, 1e-13);
+  ode.reset(0.0, to_vector(s0.pack()));
+  const auto energy = [&](const BalloonState& s) { return 0.5 * s.rates_B.dot(body.inertia * s.rates_B); };
+  const auto momentum_E = [&](const BalloonState& s) { return Vec3(s.attitude * (body.inertia * s.rates_B)); };
+  const double E0 = energy(s0);
+  const Vec3 L0 = momentum_E(s0);
+  std::vector<double> y;
+  for (double t = 10.0; t <= 60.0; t += 10.0) {
+    ode.advance(t, y);
+    const auto s = BalloonState::unpack(y.data());
+    // Invariants to a few thousand times the relative tolerance over 60 s.
+    EXPECT_NEAR(energy(s), E0, 1e-7 * E0) << "t=" << t;
+    EXPECT_LT((momentum_E(s) - L0).norm(), 1e-7 * L0.norm()) << "t=" << t;
+  }
+}
+
+TEST(BalloonDynamics, TheStaticEquilibriumIsARestState) {
+  const models::BalloonParameters p;
+  const auto body = BalloonBody::from(p);
+  for (const double V : {10.0, 30.0}) {
+    Diagnostics diag;
+    const auto report = models::solve_equilibrium(p, kAero, V, diag);
+    NeumarkPlanarTether tether(report.cable, report.tether.T1, report.tether.gamma1);
+    const auto eq = solve_static_equilibrium(
+        p, kAero, V, [&](const Vec3& r) { return tether.force_on_balloon(r); },
+        Vec3(report.tether.x1, 0.0, -report.tether.z1), report.trim.alpha);
+    BalloonState s;
+    s.position_E = eq.cm_E;
+    s.attitude = eq.attitude;
+    for (const auto opt : {DynamicsOptions{}, DynamicsOptions{AddedMass::body}}) {
+      const auto d = balloon_derivatives(p, kAero, body, opt, V, s, eq.tether_force_E);
+      // Accelerations of the order of the equilibrium's residual (1e-9 of the loads) over
+      // the masses and inertias: 1e-8 m/s^2 and rad/s^2.
+      EXPECT_LT(d.dy.segment<3>(7).norm(), 1e-8) << "V=" << V;
+      EXPECT_LT(d.dy.segment<3>(10).norm(), 1e-8) << "V=" << V;
+      EXPECT_NEAR(d.air.alpha, report.trim.alpha, 2e-7);
+    }
+  }
+}
+
+TEST(BalloonDynamics, AlphaRateLiftActsAsTheReportsApparentMass) {
+  // A vertical push at trim: with the report's added mass and C_L,alphadot the z-mass is
+  // m_z = m_T + m_x,a sin^2 + m_z,a cos^2 + rho S cbar C_L,alphadot / 4 (eq. 5).
+  const models::BalloonParameters p;
+  const auto body = BalloonBody::from(p);
+  const double V = 20.0, alpha = 0.1;
+  BalloonState s;
+  s.attitude = balloon_attitude_for(alpha);
+  DynamicsOptions opt;
+  const auto d0 = balloon_derivatives(p, kAero, body, opt, V, s, Vec3::Zero());
+  const Vec3 push = s.attitude * Vec3(-std::sin(alpha), 0.0, std::cos(alpha));  // stability z
+  const auto d1 = balloon_derivatives(p, kAero, body, opt, V, s, 10.0 * push);
+  const Vec3 dv = d1.dy.segment<3>(7) - d0.dy.segment<3>(7);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  const double mz = p.TMASS + p.AXMASS * sa * sa + p.AZMASS * ca * ca + p.RHO * p.S * p.CBAR * p.CLAD / 4.0;
+  // The response along stability z is 10 N / m_z to rounding: alphadot = wdot/V at the c.m.,
+  // as in the report, so the pitch it causes (C_m,alphadot) does not feed back.
+  EXPECT_NEAR(dv.dot(push), 10.0 / mz, 1e-12);
+  // With the rates at the reference point, the pitch acceleration feeds back through
+  // C_L,alphadot x_t qdot / V: a percent-level difference, the term eq. (2) leaves out.
+  opt.rates_at_reference_point = true;
+  const Vec3 dv_ref = (balloon_derivatives(p, kAero, body, opt, V, s, 10.0 * push).dy -
+                       balloon_derivatives(p, kAero, body, opt, V, s, Vec3::Zero()).dy)
+                          .segment<3>(7);
+  EXPECT_GT(std::abs(dv_ref.dot(push) - 10.0 / mz), 1e-3 * 10.0 / mz);
+}
+
+}  // namespace
+}  // namespace kytoon::sim
