@@ -9,11 +9,12 @@ add_library(kytoon_app
   sweep_report.cc
   sweep_command.cc
   plot_command.cc
-  modeplot_command.cc)
+  modeplot_command.cc
+  simulate_command.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app
-  PUBLIC kytoon::linear kytoon::render nlohmann_json::nlohmann_json
+  PUBLIC kytoon::linear kytoon::render kytoon::sim nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus kytoon_warnings)
 
 add_executable(kytoon main.cc)

@@ -1,9 +1,11 @@
 // The kytoon command line. Exit codes: 0 success, 2 bad input, 1 numerical failure.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <unistd.h>
 
 #include "app/modeplot_command.h"
 #include "app/plot_command.h"
+#include "app/simulate_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -102,6 +104,50 @@ int main(int argc, char** argv) {
                            "default) or rad/deg (the number tape 8 prints)")
       ->check(CLI::IsMember({"deg/deg", "rad/deg"}));
 
+  kytoon::app::SimulateRequest simulate;
+  std::vector<double> offset;
+  bool no_hull_contact = false;
+  auto* sim_cmd = app.add_subcommand(
+      "simulate",
+      "Time-domain run of the nonlinear model: 6-DOF balloon on a lumped-mass tether (quasi-\n"
+      "static or dynamic), ground contact, CVODE integration, from the static equilibrium at\n"
+      "the wind speed with an optional disturbance. Writes trajectory.csv, tether.csv,\n"
+      "summary.json.");
+  auto& sc = simulate.config;
+  sim_cmd->add_option("INPUT", simulate.input, "scenario (.toml) or card deck: the balloon")
+      ->required();
+  sim_cmd->add_option("--speed", sc.wind_speed, "wind speed V, m/s")->required();
+  sim_cmd->add_option("--duration", sc.duration, "simulated time, s")->required();
+  sim_cmd->add_option("--tether", simulate.tether,
+                      "quasi-static (massless nodes in equilibrium at every instant, default) or\n"
+                      "dynamic (node masses, EA, axial damping, drag on the moving cable)")
+      ->check(CLI::IsMember({"quasi-static", "dynamic"}));
+  sim_cmd->add_option("--nodes", sc.segments, "number of tether segments N (default 20)");
+  sim_cmd->add_option("--added-mass", simulate.added_mass,
+                      "report (stability-axis apparent masses of eqs. 4-5, default) or body (the\n"
+                      "body-axis added-mass tensor with its Kirchhoff coupling)")
+      ->check(CLI::IsMember({"report", "body"}));
+  sim_cmd->add_option("--out", simulate.out,
+                      "result folder (default kytoon-results/<input name>-simulation)");
+  sim_cmd->add_option("--pitch", sc.disturbance.pitch_deg, "initial pitch offset, deg");
+  sim_cmd->add_option("--yaw", sc.disturbance.yaw_deg, "initial yaw offset, deg");
+  sim_cmd->add_option("--roll", sc.disturbance.roll_deg, "initial roll offset, deg");
+  sim_cmd->add_option("--offset", offset, "DX DY DZ: initial c.m. displacement, earth axes, m")
+      ->expected(3)->allow_extra_args(false);
+  sim_cmd->add_option("--gust", sc.disturbance.gust, "step of the wind speed at t = 0, m/s");
+  sim_cmd->add_option("--output-interval", sc.output_interval,
+                      "seconds between trajectory samples (default 0.05)");
+  sim_cmd->add_option("--tether-interval", simulate.tether_output_interval,
+                      "seconds between tether.csv samples (default 1)");
+  sim_cmd->add_option("--rtol", sc.relative_tolerance, "CVODE relative tolerance (default 1e-6)");
+  sim_cmd->add_option("--atol", sc.absolute_tolerance, "CVODE absolute tolerance (default 1e-8)");
+  sim_cmd->add_option("--ea", sc.axial_stiffness, "tether EA, N (dynamic; default 1.5e5)");
+  sim_cmd->add_option("--axial-damping", sc.axial_damping,
+                      "tether axial damping, N s (dynamic; default 150)");
+  sim_cmd->add_flag("--no-hull-contact", no_hull_contact, "the hull does not touch the ground");
+  sim_cmd->add_option("--set", simulate.sets, "NAME=VALUE: override a NAMELIST variable")
+      ->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -130,6 +176,11 @@ int main(int argc, char** argv) {
       kytoon::app::run_modeplot_command(modeplot, std::cout);
     }
     if (*cmd) kytoon::app::run_sweep_command(sweep, std::cout);
+    if (*sim_cmd) {
+      if (offset.size() == 3) sc.disturbance.offset = {offset[0], offset[1], offset[2]};
+      sc.hull_contact = !no_hull_contact;
+      kytoon::app::run_simulate_command(simulate, std::cout, ::isatty(STDERR_FILENO) != 0);
+    }
     if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);
     return 0;
   } catch (const kytoon::InputError& e) {

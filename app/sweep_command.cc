@@ -17,9 +17,7 @@ namespace kytoon::app {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-void apply_set(const std::string& assignment, CaseConfig& c) {
+void apply_parameter_override(const std::string& assignment, CaseConfig& c) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set", 0, assignment, "expected NAME=VALUE, e.g. --set CLC=100.");
@@ -41,6 +39,8 @@ void apply_set(const std::string& assignment, CaseConfig& c) {
   if (canonical == "VMIN" || canonical == "DELV" || canonical == "NVEL") c.speed_list.reset();
   c.set_at[canonical] = 0;
 }
+
+namespace {
 
 std::vector<linear::Axis> parse_axis(const std::string& s) {
   if (s == "longitudinal") return {linear::Axis::longitudinal};
@@ -80,7 +80,7 @@ CaseRun run_case(CaseConfig config) {
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   std::vector<CaseConfig> cases = load_input(request.input);
   for (auto& c : cases) {
-    for (const auto& s : request.sets) apply_set(s, c);
+    for (const auto& s : request.sets) apply_parameter_override(s, c);
     if (request.axis) c.axes = parse_axis(*request.axis);
     validate_case(c);
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "app/case_config.h"
+
 namespace kytoon::app {
 
 struct SweepRequest {
@@ -17,6 +19,10 @@ struct SweepRequest {
   bool classic = false;             // also write the tape-style listings
   bool plots = false;               // also write the root plots (speed plot, root locus)
 };
+
+// Applies one --set NAME=VALUE to a case (InputError naming the key if NAME is unknown or
+// VALUE not a number).
+void apply_parameter_override(const std::string& assignment, CaseConfig& c);
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
 // or NumericalError (exit 1); writes nothing unless every case succeeded.

@@ -12,7 +12,8 @@ target_sources(kytoon_sim PRIVATE
   balloon_dynamics.cc
   neumark_tether.cc
   static_equilibrium.cc
-  ode_integrator.cc)
+  ode_integrator.cc
+  simulation.cc)
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kytoon_sim PUBLIC kytoon::linear fmt::fmt
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

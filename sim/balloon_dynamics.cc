@@ -69,9 +69,7 @@ BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
     lb = balloon_loads(p, aero, body, m, wind_speed);
     la.force_B -= l0.force_B, la.moment_B -= l0.moment_B;
     lb.force_B -= l0.force_B, lb.moment_B -= l0.moment_B;
-    // The listing's A(3,2) = -rho S cbar^2 Cm_alphadot / (2 I_y) is twice eq. (3)'s term:
-    // double the whole alpha-rate moment about the c.m. (C_m,alphadot,R - x_t/cbar C_L,alphadot).
-    if (options.cm_alphadot == linear::CmAlphadotFactor::listing) la.moment_B.y() *= 2.0;
+
   } else {
     const Vec3 weight_B = R.transpose() * Vec3(0.0, 0.0, body.structural_weight);
     const Vec3 buoyancy_B = R.transpose() * Vec3(0.0, 0.0, -body.buoyancy);
@@ -128,6 +126,12 @@ BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
   A.topLeftCorner<3, 3>() = mass_E - Fa_E * av - Fb_E * bv;
   A.topRightCorner<3, 3>() = -Fa_E * aw - Fb_E * bw;
   A.bottomLeftCorner<3, 3>() = -la.moment_B * av - lb.moment_B * bv;
+  // The listing's A(3,2) = -rho S cbar^2 Cm_alphadot / (2 I_y) is twice eq. (3)'s term: it
+  // doubles the alpha-rate moment about the c.m. (C_m,alphadot,R - x_t/cbar C_L,alphadot)
+  // where alphadot comes from the translational acceleration (the z-double-dot term), not
+  // from the pitch rate (B(3,3) has the single C_m,alphadot).
+  if (options.aerodynamics && options.cm_alphadot == linear::CmAlphadotFactor::listing)
+    A.bottomLeftCorner<3, 3>() -= Vec3(0.0, la.moment_B.y(), 0.0) * av;
   A.bottomRightCorner<3, 3>() = I - la.moment_B * aw - lb.moment_B * bw;
   const Vec3 tether_B = R.transpose() * tether_force_E;
   Vec3 moment = l0.moment_B + body.confluence.cross(tether_B) - w.cross(I * w);

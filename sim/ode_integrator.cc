@@ -7,6 +7,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include "models/errors.h"
@@ -39,6 +41,40 @@ struct OdeIntegrator::Impl {
   std::exception_ptr pending;   // exception from the right-hand side, rethrown by advance()
   std::string last_message;     // CVODE's last error message
   double t = 0.0;
+  std::vector<std::vector<int>> groups, rows_of_column;  // grouped Jacobian, if given
+  std::vector<double> y_work, f_work;
+  long jacobian_rhs = 0;  // right-hand-side evaluations of the grouped Jacobian
+
+  static int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector,
+                      N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      const double* y0 = N_VGetArrayPointer(y);
+      const double* f0 = N_VGetArrayPointer(fy);
+      SUNMatZero(J);
+      self->y_work.assign(y0, y0 + self->n);
+      self->f_work.resize(self->n);
+      const double root_eps = 1.4901161193847656e-08;  // sqrt of the double epsilon
+      std::vector<double> h(self->n);
+      for (const auto& group : self->groups) {
+        for (const int j : group) {
+          h[j] = root_eps * std::max(std::abs(y0[j]), 1.0);
+          self->y_work[j] = y0[j] + h[j];
+        }
+        self->rhs(t, self->y_work.data(), self->f_work.data());
+        ++self->jacobian_rhs;
+        for (const int j : group) {
+          double* col = SUNDenseMatrix_Column(J, j);
+          for (const int i : self->rows_of_column[j]) col[i] = (self->f_work[i] - f0[i]) / h[j];
+          self->y_work[j] = y0[j];
+        }
+      }
+      return 0;
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;
+    }
+  }
 
   static int f(double t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -95,6 +131,20 @@ OdeIntegrator::OdeIntegrator(std::size_t size, Rhs rhs, double relative_toleranc
 
 OdeIntegrator::~OdeIntegrator() = default;
 
+void OdeIntegrator::set_jacobian_sparsity(std::vector<std::vector<int>> groups,
+                                          std::vector<std::vector<int>> rows_of_column) {
+  if (rows_of_column.size() != impl_->n)
+    throw std::invalid_argument("Jacobian sparsity: one row list per column is needed");
+  std::vector<int> seen(impl_->n, 0);
+  for (const auto& g : groups)
+    for (const int j : g) ++seen.at(static_cast<std::size_t>(j));
+  for (const int s : seen)
+    if (s != 1) throw std::invalid_argument("Jacobian sparsity: the groups must partition the columns");
+  impl_->groups = std::move(groups);
+  impl_->rows_of_column = std::move(rows_of_column);
+  check(CVodeSetJacFn(impl_->cvode, &Impl::jacobian), "CVodeSetJacFn");
+}
+
 void OdeIntegrator::reset(double t0, const std::vector<double>& y0) {
   if (y0.size() != impl_->n)
     throw std::invalid_argument(fmt::format("state has {} entries, expected {}", y0.size(), impl_->n));
@@ -130,7 +180,7 @@ IntegratorStats OdeIntegrator::stats() const {
   check(CVodeGetNumJacEvals(impl_->cvode, &s.jacobian_evaluations), "CVodeGetNumJacEvals");
   long rhs_ls = 0;
   check(CVodeGetNumLinRhsEvals(impl_->cvode, &rhs_ls), "CVodeGetNumLinRhsEvals");
-  s.rhs_evaluations += rhs_ls;
+  s.rhs_evaluations += rhs_ls + impl_->jacobian_rhs;
   check(CVodeGetNumNonlinSolvIters(impl_->cvode, &s.nonlinear_iterations),
         "CVodeGetNumNonlinSolvIters");
   check(CVodeGetNumErrTestFails(impl_->cvode, &s.error_test_failures), "CVodeGetNumErrTestFails");

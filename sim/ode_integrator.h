@@ -2,7 +2,9 @@
 // RAII interface (STYLE.md items 6-7). The right-hand side is a C++ callable; an exception
 // thrown from it is caught at the C boundary, the step is refused, and advance() rethrows
 // it as a NumericalError naming the time. Every SUNDIALS return value is checked and the
-// failing function named. The Jacobian is CVODE's dense difference quotient.
+// failing function named. The Jacobian is CVODE's dense difference quotient, or, given the
+// sparsity of the right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that
+// perturbs structurally independent columns together.
 #pragma once
 
 #include <functional>
@@ -30,6 +32,12 @@ class OdeIntegrator {
   ~OdeIntegrator();
   OdeIntegrator(const OdeIntegrator&) = delete;
   OdeIntegrator& operator=(const OdeIntegrator&) = delete;
+
+  // Sparsity for the grouped difference-quotient Jacobian: `groups` partitions the columns
+  // into sets whose rows (rows_of_column[j], the entries of column j that can be nonzero)
+  // do not overlap; one right-hand-side evaluation per group.
+  void set_jacobian_sparsity(std::vector<std::vector<int>> groups,
+                             std::vector<std::vector<int>> rows_of_column);
 
   // Starts (or restarts) at time t0 from y0.
   void reset(double t0, const std::vector<double>& y0);

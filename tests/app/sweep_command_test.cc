@@ -310,6 +310,18 @@ TEST_F(SweepCommand, CommandLineExitCodes) {
   EXPECT_EQ(status("modeplot " + kScenarios + "calbalm-sample.cards --out " + (dir_ / "mp/").string()), 0);
   EXPECT_TRUE(fs::exists(dir_ / "mp/calbalm-sample.png"));
   EXPECT_EQ(status("modeplot"), 2);
+  // A short nonlinear run, and its bad inputs.
+  EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --speed 20 --duration 1 --out " +
+                   (dir_ / "sim").string()),
+            0);
+  for (const char* f : {"trajectory.csv", "tether.csv", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir_ / "sim" / f)) << f;
+  EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --speed 0 --duration 1 --out " +
+                   (dir_ / "sim0").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "sim0"));
+  EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --speed 20 --duration 1 --nodes 0"), 2);
+  EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --duration 1"), 2);
 }
 
 }  // namespace

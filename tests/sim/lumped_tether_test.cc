@@ -1,30 +1,468 @@
-// exploratory
+// Tests the lumped tether (sim/lumped_tether.h): the quasi-static chain against the catenary
+// and Neumark's flying cable (report eqs. 12-17, 23) as N grows, its spring matrix, the cable
+// lying partly on the ground, and the dynamic chain's rest state, AD derivatives and energy.
 #include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include "models/equilibrium.h"
+#include "models/errors.h"
 #include "sim/lumped_tether.h"
 
 namespace kytoon::sim {
 namespace {
 
-TEST(Explore, Lrc) {
+// --- Analytic catenary with both ends given ------------------------------------------------
+// Heavy inextensible cable of weight w per length and length l from the origin to (X, 0, Z)
+// (z down; heights h = -z). With a = H / w and u = (x - x_v) / a the catenary is
+// h = a (cosh u - cosh u1), arc length s = a (sinh u - sinh u1), tension T = w a cosh u, where
+// a solves sqrt(l^2 - dh^2) = 2 a sinh(X / (2 a)) and u1 = atanh(dh / l) - X / (2 a).
+struct Catenary {
+  double a, u1, w;
+  Vec3 at(double s) const {
+    const double u = std::asinh(std::sinh(u1) + s / a);
+    return {a * (u - u1), 0.0, -a * (std::cosh(u) - std::cosh(u1))};
+  }
+  double tension(double s) const { return w * a * std::sqrt(1.0 + std::pow(std::sinh(u1) + s / a, 2)); }
+};
+
+Catenary catenary(double X, double Z, double l, double w) {
+  const double dh = -Z, target = std::sqrt(l * l - dh * dh);
+  double lo = 1e-3, hi = 1e6;  // 2 a sinh(X / 2a) decreases from infinity to X as a grows
+  for (int i = 0; i < 200; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (2.0 * mid * std::sinh(X / (2.0 * mid)) > target ? lo : hi) = mid;
+  }
+  const double a = std::sqrt(lo * hi);
+  return {a, std::atanh(dh / l) - X / (2.0 * a), w};
+}
+
+TetherParameters hanging_chain(int N) {
+  TetherParameters p;
+  p.segments = N;
+  p.drag_coefficient = 0.0;  // no aerodynamics
+  p.ground.enabled = false;  // the chain hangs below the winch
+  return p;
+}
+
+TEST(QuasiStaticTether, HangingChainConvergesToTheCatenaryAtSecondOrder) {
+  // A chain of equal links with the weight lumped at the joints is the catenary sampled at
+  // the joints up to O(1/N^2) (the lumped load is the trapezoidal rule of the distributed
+  // one): each doubling of N must divide the errors by 4. Checked within 3.6 .. 4.4 (the
+  // O(1/N^4) remainder moves the ratio by ~4 / N^2 * 4 = 0.6 at N = 5, less above; the
+  // first ratio, from N = 5, is excluded). At N = 160 the errors must be below 1e-4 of the
+  // scale (l for positions, the tension itself), the 1e-4 of the cross-check contract.
+  const Vec3 top(40.0, 0.0, -10.0);
+  const double l = 61.0, w = 0.343;
+  const Catenary cat = catenary(top.x(), top.z(), l, w);
+  ASSERT_NEAR((cat.at(l) - top).norm(), 0.0, 1e-9 * l);  // the reference meets the end
+  std::array<double, 3> previous{};
+  for (int N : {5, 10, 20, 40, 80, 160}) {
+    SCOPED_TRACE(fmt::format("N = {}", N));
+    const LumpedTether tether(hanging_chain(N));
+    const QuasiStaticSolution s = solve_quasi_static(tether, top, 0.0);
+    double position_error = 0.0;
+    for (int j = 0; j <= N; ++j)
+      position_error = std::max(position_error,
+                                (s.nodes[static_cast<std::size_t>(j)] - cat.at(j * l / N)).norm());
+    const std::array<double, 3> e{position_error / l, std::abs(s.T1 / cat.tension(l) - 1.0),
+                                  std::abs(s.T0 / cat.tension(0.0) - 1.0)};
+    if (N > 10) {
+      for (std::size_t i = 0; i < e.size(); ++i) EXPECT_NEAR(previous[i] / e[i], 4.0, 0.4) << i;
+    }
+    if (N == 160) {
+      for (double v : e) EXPECT_LT(v, 1e-4);
+    }
+    previous = e;
+  }
+}
+
+// --- Neumark's flying cable at the LRC reference conditions ---------------------------------
+struct NeumarkCase {
+  double V;
+  models::Equilibrium eq;
+  models::CableSprings k;
+  double kyy;
+};
+
+NeumarkCase neumark_case(double V) {
+  Diagnostics diagnostics;
+  NeumarkCase c{V, models::solve_equilibrium(models::BalloonParameters{},
+                                             models::AeroModel::lrc_reference(), V, diagnostics),
+                {}, 0.0};
+  c.k = models::longitudinal_springs(c.eq.cable, c.eq.tether);
+  c.kyy = models::lateral_spring(c.eq.cable, c.eq.tether);
+  return c;
+}
+
+Vec3 attachment_of(const models::CableEquilibrium& e) { return {e.x1, 0.0, -e.z1}; }
+
+// -dF/dr_N by central differences of the quasi-static force on the balloon, warm-started at
+// the solution `at`. Step 1 mm: the statics are nonlinear on the scale of the slack
+// l - |r_N| >= 0.7 m at V >= 10 m/s, so the O(h^2) truncation is ~(h / slack)^2 = 2e-6 of k;
+// the force is solved to ~1e-11 of a node load (< 1e-10 N), i.e. < 1e-7 N/m after dividing
+// by 2h. Both are far below the discretisation errors (>= 1e-5) the table shows.
+Eigen::Matrix3d finite_difference_springs(const LumpedTether& t, const QuasiStaticSolution& at,
+                                          double V) {
+  constexpr double h = 1e-3;
+  const Vec3 r = at.nodes.back();
+  Eigen::Matrix3d K;
+  for (int j = 0; j < 3; ++j) {
+    const Vec3 dr = h * Vec3::Unit(j);
+    const Vec3 fp = solve_quasi_static(t, r + dr, V, &at).force_on_balloon;
+    const Vec3 fm = solve_quasi_static(t, r - dr, V, &at).force_on_balloon;
+    K.col(j) = -(fp - fm) / (2.0 * h);
+  }
+  return K;
+}
+
+TEST(QuasiStaticTether, ReproducesNeumarksCableAndSpringsAsNGrows) {
+  // At the report's equilibrium attachment point for V = 10, 20, 30 m/s the chain's T0,
+  // gamma0, T1, gamma1 and its springs (finite differences, Neumark's axes: x downwind, z up,
+  // so k_xz = -K_xz, k_zx = -K_zx of the earth-axes z-down matrix) converge to Neumark's at
+  // second order (the lumping is a trapezoidal rule): ratio of successive errors 4 within
+  // 10 % (the O(1/N^4) remainder, from N = 10 on), and below 1e-4 relative at N = 160. The
+  // analytic spring matrix (implicit differentiation of the Newton system) must equal the
+  // finite differences to 1e-5 of the largest spring (the finite-difference error above).
+  // KYTOON_TETHER_TABLE=<file> writes the table (docs/tether-convergence.md).
+  const std::vector<int> sizes{5, 10, 20, 40, 80, 160};
+  const char* names[] = {"T0", "gamma0", "T1", "gamma1", "k_xx", "k_xz", "k_zx", "k_zz", "k_yy"};
+  std::string table;
   for (double V : {10.0, 20.0, 30.0}) {
-    Diagnostics diags;
-    const auto eq = models::solve_equilibrium(models::BalloonParameters{}, models::AeroModel::lrc_reference(), V, diags);
-    const auto& c = eq.tether;
-    const auto kl = models::longitudinal_springs(eq.cable, c);
-    const double kyy = models::lateral_spring(eq.cable, c);
-    fmt::print("V={} T1={} g1={} T0={} g0={} x1={} z1={} kxx={} kxz={} kzx={} kzz={} kyy={} onground={}\n", V, c.T1, c.gamma1, c.T0, c.gamma0, c.x1, c.z1, kl.kxx, kl.kxz, kl.kzx, kl.kzz, kyy, c.on_ground);
-    for (int N : {5, 10, 20, 40, 80, 160}) {
-      LumpedTether t(TetherParameters::from(models::BalloonParameters{}, N));
-      const auto s = solve_quasi_static(t, Vec3(c.x1, 0, -c.z1), V);
-      const auto& K = s.stiffness;
-      fmt::print("  N={} it={} res={:.2e} dT1={:.3e} dg1={:.3e} dT0={:.3e} dg0={:.3e} kxx={:.3e} kxz={:.3e} kzx={:.3e} kzz={:.3e} kyy={:.3e}\n", N, s.iterations, s.residual,
-        s.T1/c.T1-1, s.gamma1/c.gamma1-1, s.T0/c.T0-1, s.gamma0/c.gamma0-1,
-        K(0,0)/kl.kxx-1, -K(0,2)/kl.kxz-1, -K(2,0)/kl.kzx-1, K(2,2)/kl.kzz-1, K(1,1)/kyy-1);
+    SCOPED_TRACE(fmt::format("V = {} m/s", V));
+    const NeumarkCase c = neumark_case(V);
+    const auto& e = c.eq.tether;
+    ASSERT_FALSE(e.on_ground);
+    const std::array<double, 9> reference{e.T0, e.gamma0, e.T1, e.gamma1, c.k.kxx,
+                                          c.k.kxz, c.k.kzx, c.k.kzz, c.kyy};
+    table += fmt::format(
+        "\n### V = {} m/s (attachment x1 = {:.4f} m, z1 = {:.4f} m up)\n\nNeumark: T0 = {:.4f} N, "
+        "gamma0 = {:.4f} deg, T1 = {:.4f} N, gamma1 = {:.4f} deg, k_xx = {:.4f}, k_xz = {:.4f}, "
+        "k_zx = {:.4f}, k_zz = {:.4f}, k_yy = {:.4f} N/m\n\n| N |",
+        V, e.x1, e.z1, e.T0, e.gamma0 * 180.0 / M_PI, e.T1, e.gamma1 * 180.0 / M_PI, c.k.kxx,
+        c.k.kxz, c.k.kzx, c.k.kzz, c.kyy);
+    for (const char* n : names) table += fmt::format(" {} |", n);
+    table += " order |\n|---|";
+    for (std::size_t i = 0; i <= std::size(names); ++i) table += "---|";
+    table += "\n";
+    std::array<double, 9> previous{};
+    for (int N : sizes) {
+      SCOPED_TRACE(fmt::format("N = {}", N));
+      const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, N));
+      const QuasiStaticSolution s = solve_quasi_static(t, attachment_of(e), V);
+      const Eigen::Matrix3d K = finite_difference_springs(t, s, V);
+      const double scale = K.cwiseAbs().maxCoeff();
+      EXPECT_LT((K - s.stiffness).cwiseAbs().maxCoeff(), 1e-5 * scale);
+      const std::array<double, 9> value{s.T0, s.gamma0, s.T1, s.gamma1, K(0, 0),
+                                        -K(0, 2), -K(2, 0), K(2, 2), K(1, 1)};
+      std::array<double, 9> error{};
+      double worst = 0.0, worst_previous = 0.0;
+      table += fmt::format("| {} |", N);
+      for (std::size_t i = 0; i < error.size(); ++i) {
+        error[i] = value[i] / reference[i] - 1.0;
+        table += fmt::format(" {:.2e} |", error[i]);
+        worst = std::max(worst, std::abs(error[i]));
+        worst_previous = std::max(worst_previous, std::abs(previous[i]));
+        if (N >= 20) {
+          EXPECT_NEAR(previous[i] / error[i], 4.0, 0.4) << names[i];
+        }
+        if (N == sizes.back()) {
+          EXPECT_LT(std::abs(error[i]), 1e-4) << names[i];
+        }
+      }
+      table += N == sizes.front() ? std::string(" |\n")
+                                  : fmt::format(" {:.2f} |\n", std::log2(worst_previous / worst));
+      previous = error;
+    }
+  }
+  if (const char* path = std::getenv("KYTOON_TETHER_TABLE")) {
+    std::ofstream out(path);
+    out << "# Quasi-static lumped tether against Neumark's flying cable\n\n"
+           "Relative error (lumped / Neumark - 1) of the tether tensions and angles at both ends "
+           "and of the tether springs at the LRC reference conditions (61 m cable, w = 0.343 N/m, "
+           "d = 0.0141 m, C_Dc = 1.17, rho = 1.225 kg/m^3), the attachment point being the "
+           "report's equilibrium (`models::solve_equilibrium`) at each wind speed. The springs "
+           "are central finite differences (1 mm) of the force on the balloon with respect to "
+           "the attachment position, in Neumark's axes (x downwind, z up; k_yy lateral). "
+           "`order` is log2 of the ratio of the largest error to that of the previous N: the "
+           "convergence is second order (trapezoidal lumping of weight and drag).\n\n"
+           "Produced by (from the source folder, after building):\n\n"
+           "    KYTOON_TETHER_TABLE=docs/tether-convergence.md build/tests/sim_lumped_tether_test "
+           "--gtest_filter='*ReproducesNeumark*'\n"
+        << table;
+  }
+}
+
+// --- Cable partly on the ground -------------------------------------------------------------
+TEST(QuasiStaticTether, SlackCableLiesOnTheGroundAtLowWind) {
+  // V = 2 m/s, attachment 50 m downwind at 20 m height: 61 m of cable for a 53.9 m chord, the
+  // report's program fails here (limitation 1). The chain must converge with part of it on
+  // the ground and:
+  //  - the whole cable in equilibrium: weight + drag + contacts = winch pull + balloon's pull, to the
+  //    solver's tolerance (1e-11 of a node load per node, times N: 1e-8 N bounds it);
+  //  - the contacts carry the grounded nodes' weight: between (n_g - 1) and n_g node weights
+  //    (the touch-down node is partly held by the rising cable), plus the downward pull of
+  //    the first segment, which rises from the winch at z = 0 to the resting nodes:
+  //    T0 * radius / L0;
+  //  - no node deeper than the static sinking, with the same allowance for that pull.
+  const int N = 40;
+  const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, N));
+  const Vec3 top(50.0, 0.0, -20.0);
+  const QuasiStaticSolution s = solve_quasi_static(t, top, 2.0);
+  Vec3 contact = Vec3::Zero();
+  int grounded = 0;
+  double deepest = -1.0;
+  for (int j = 1; j < N; ++j) {
+    const Vec3& f = s.contact_forces[static_cast<std::size_t>(j)];
+    contact += f;
+    if (f.norm() > 0.0) ++grounded;
+    deepest = std::max(deepest, s.nodes[static_cast<std::size_t>(j)].z() + t.node_radius());
+  }
+  ASSERT_GE(grounded, 5) << "the slack must lie on the ground";
+  EXPECT_LT(grounded, N - 5) << "the upper cable must fly";
+  const Vec3 weight(0.0, 0.0, t.parameters().weight_per_length * t.parameters().length);
+  Vec3 drag = Vec3::Zero();  // the wind's normal drag on each segment (as in the model)
+  for (int seg = 0; seg < N; ++seg) {
+    const Vec3 d = s.nodes[static_cast<std::size_t>(seg + 1)] - s.nodes[static_cast<std::size_t>(seg)];
+    drag += d.norm() * tether_detail::normal_drag<double>(d.normalized(), Vec3(2.0, 0.0, 0.0),
+                                                          t.drag_factor());
+  }
+  EXPECT_GT(drag.norm(), 0.1);  // the wind matters at this tolerance
+  EXPECT_LT((weight + drag + contact - s.winch_pull - s.force_on_balloon).norm(), 1e-8);
+  const double allowance = s.T0 * t.node_radius() / t.segment_length();
+  EXPECT_LE(-contact.z(), grounded * t.node_weight() + allowance);
+  EXPECT_GE(-contact.z(), (grounded - 1) * t.node_weight());
+  EXPECT_LE(deepest, t.parameters().ground.sinking * (1.0 + allowance / t.node_weight()));
+  EXPECT_NEAR(std::abs(contact.x()) + std::abs(contact.y()), 0.0, 1e-12);  // no friction at rest
+  // The grounded cable runs straight downwind from the winch: the pull on the winch is
+  // nearly horizontal (elevation below the first segment's rise, radius / L0).
+  EXPECT_LT(s.gamma0, t.node_radius() / t.segment_length());
+  EXPECT_GT(s.winch_pull.x(), 0.0);
+}
+
+TEST(QuasiStaticTether, GroundedCableWithoutWindMatchesTheTouchDownCatenary) {
+  // V = 0: the flying part is a catenary with a horizontal tangent at the touch-down point,
+  // the grounded part carries its horizontal tension H to the winch: with a = H / w and D
+  // the horizontal span of the flying part, Z = a (cosh(D/a) - 1), l - grounded = a sinh(D/a),
+  // X = grounded + D; T0 = H, T1 = H + w Z. The chain rests on node spheres of the cable
+  // radius sunk by their static sinking, i.e. its grounded part runs at the height
+  // radius - sinking = 6 mm: the reference uses that height for the touch-down (Z reduced by
+  // it; H moves by 1.2e-3 relative for these 6 mm, the tension being that sensitive to the
+  // lift of a nearly slack cable). What remains is the O(1/N^2) lumping (coefficient ~2 in
+  // the flying-cable table: 1.8e-2 at N = 5) down to a floor set by the touch-down: the node
+  // nearest to it is partly carried by the ground, which moves the touch-down within one
+  // segment and H by amounts that oscillate with N (observed |error| <= 8e-5 for N = 160 and
+  // 320). Bound: max(2 / N^2, 1e-4) (observed 4.6e-3, 1.1e-3, 2.3e-4, 4.3e-5 at N = 20 .. 160).
+  const double l = 61.0, w = 0.343, X = 50.0;
+  for (int N : {20, 40, 80, 160}) {
+    SCOPED_TRACE(fmt::format("N = {}", N));
+    const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, N));
+    const double Z = 20.0 - (t.node_radius() - t.parameters().ground.sinking);
+    auto miss = [&](double a) {
+      const double c = 1.0 + Z / a;
+      return a * std::acosh(c) - X + l - a * std::sqrt(c * c - 1.0);
+    };
+    double lo = 0.1, hi = 1e3;
+    ASSERT_LT(miss(lo) * miss(hi), 0.0);
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (miss(mid) * miss(lo) > 0.0 ? lo : hi) = mid;
+    }
+    const double H = w * lo;
+    const QuasiStaticSolution s = solve_quasi_static(t, Vec3(X, 0.0, -20.0), 0.0);
+    const double bound = std::max(2.0 / (N * N), 1e-4);
+    EXPECT_NEAR(s.T0 / H, 1.0, bound);
+    EXPECT_NEAR(s.T1 / (H + w * Z), 1.0, bound);
+  }
+}
+
+TEST(QuasiStaticTether, FailuresAreTypedAndNameTheAttachment) {
+  const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 10));
+  try {
+    solve_quasi_static(t, Vec3(70.0, 0.0, -10.0), 10.0);
+    FAIL() << "an attachment out of reach must fail";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("attachment (70, 0, -10)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(solve_quasi_static(t, Vec3(NAN, 0.0, -10.0), 10.0), InputError);
+  TetherParameters bad;
+  bad.segments = 0;
+  EXPECT_THROW(LumpedTether{bad}, InputError);
+}
+
+// --- Dynamic tether --------------------------------------------------------------------------
+TEST(DynamicTether, StartsAtRestInEquilibrium) {
+  // From equilibrium_dynamic_state the accelerations vanish to the quasi-static solver's
+  // residual: 1e-11 of a node load over a node mass, i.e. ~1e-11 (g + drag/m) < 1e-8 m/s^2
+  // (2e-7 m/s^2 allows for the drag at 30 m/s being up to 10 node weights and the rounding of
+  // the stretched lengths, EA * 1e-16 / m). The force on the balloon equals the solve's, and
+  // each segment is stretched by T / EA. Cases: flying (V = 20) and grounded (V = 2).
+  struct Case {
+    double V;
+    Vec3 top;
+  };
+  const NeumarkCase c20 = neumark_case(20.0);
+  for (const Case& k : {Case{20.0, attachment_of(c20.eq.tether)}, Case{2.0, Vec3(50, 0, -20)}}) {
+    SCOPED_TRACE(fmt::format("V = {}", k.V));
+    const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 20));
+    QuasiStaticSolution s;
+    const Eigen::VectorXd y = equilibrium_dynamic_state(t, k.top, k.V, &s);
+    ASSERT_EQ(y.size(), dynamic_state_size(t));
+    Eigen::VectorXd ydot;
+    Vec3 force;
+    dynamic_derivatives<double>(t, y, k.top, Vec3::Zero(), k.V, ydot, force);
+    const int m = t.interior_nodes();
+    EXPECT_EQ(ydot.head(3 * m).lpNorm<Eigen::Infinity>(), 0.0);
+    EXPECT_LT(ydot.tail(3 * m).lpNorm<Eigen::Infinity>(), 2e-7);
+    EXPECT_LT((force - s.force_on_balloon).norm(), 1e-9 * s.T1);
+    for (int seg = 0; seg < t.segments(); ++seg) {
+      const double stretched = (s.nodes[static_cast<std::size_t>(seg + 1)] -
+                                s.nodes[static_cast<std::size_t>(seg)]).norm();
+      EXPECT_NEAR(stretched, t.segment_length() * (1.0 + s.tensions[seg] / t.parameters().axial_stiffness),
+                  1e-12 * t.segment_length());  // solved to 1e-11 L0 in the constraint
     }
   }
 }
+
+TEST(DynamicTether, AutoDiffJacobianMatchesFiniteDifferences) {
+  // The same template with Eigen's AutoDiffScalar gives the right-hand side's Jacobian with
+  // respect to the state and the attachment position and velocity. Central differences with
+  // h = 1e-6 (m, m/s) have a truncation ~h^2 |f'''| and a rounding ~eps |f| / h: with
+  // |f| ~ EA / m ~ 1e6 m/s^2 per m of stretch, ~1e-4 of the largest entry (~1e6 s^-2) is
+  // their bound. A perturbed state (1 cm, 0.1 m/s) exercises drag and damping on moving
+  // nodes; V = 2 with the cable on the ground exercises the contact and friction.
+  using Ad = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+  const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 8));
+  const Vec3 top(50.0, 0.0, -20.0);
+  Eigen::VectorXd y = equilibrium_dynamic_state(t, top, 2.0);
+  const int n = static_cast<int>(y.size());
+  for (int i = 0; i < n; ++i) y[i] += (i < n / 2 ? 0.01 : 0.1) * std::sin(1.7 * i);
+  const Vec3 v_top(0.3, -0.2, 0.1);
+  const int vars = n + 6;
+  VectorX<Ad> ya(n);
+  for (int i = 0; i < n; ++i) ya[i] = Ad(y[i], Eigen::VectorXd::Unit(vars, i));
+  Vector3<Ad> ra, va;
+  for (int i = 0; i < 3; ++i) {
+    ra[i] = Ad(top[i], Eigen::VectorXd::Unit(vars, n + i));
+    va[i] = Ad(v_top[i], Eigen::VectorXd::Unit(vars, n + 3 + i));
+  }
+  VectorX<Ad> ydot_a;
+  Vector3<Ad> force_a;
+  dynamic_derivatives<Ad>(t, ya, ra, va, 2.0, ydot_a, force_a);
+  auto evaluate = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd ydot;
+    Vec3 f;
+    dynamic_derivatives<double>(t, Eigen::VectorXd(x.head(n)), Vec3(x.segment<3>(n)),
+                                Vec3(x.tail<3>()), 2.0, ydot, f);
+    Eigen::VectorXd out(n + 3);
+    out << ydot, f;
+    return out;
+  };
+  Eigen::VectorXd x(vars);
+  x << y, top, v_top;
+  const Eigen::VectorXd f0 = evaluate(x);
+  Eigen::MatrixXd ad(n + 3, vars), fd(n + 3, vars);
+  for (int i = 0; i < n; ++i) {
+    // The same operations in another order: values agree to rounding (1e-12 relative).
+    ASSERT_NEAR(ydot_a[i].value(), f0[i], 1e-12 * std::max(1.0, std::abs(f0[i])));
+    ad.row(i) = ydot_a[i].derivatives().transpose();
+  }
+  for (int i = 0; i < 3; ++i) ad.row(n + i) = force_a[i].derivatives().transpose();
+  const double h = 1e-6;
+  for (int j = 0; j < vars; ++j) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    fd.col(j) = (evaluate(xp) - evaluate(xm)) / (2.0 * h);
+  }
+  EXPECT_LT((ad - fd).cwiseAbs().maxCoeff(), 1e-4 * ad.cwiseAbs().maxCoeff());
+}
+
+// Classical RK4 on the dynamic tether with a fixed attachment.
+Eigen::VectorXd rk4_step(const LumpedTether& t, const Eigen::VectorXd& y, const Vec3& top,
+                         double V, double h) {
+  auto f = [&](const Eigen::VectorXd& s) {
+    Eigen::VectorXd d;
+    Vec3 force;
+    dynamic_derivatives<double>(t, s, top, Vec3::Zero(), V, d, force);
+    return d;
+  };
+  const Eigen::VectorXd k1 = f(y), k2 = f(y + 0.5 * h * k1), k3 = f(y + 0.5 * h * k2),
+                        k4 = f(y + h * k3);
+  return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+// A swinging chain: the hanging equilibrium between the winch and (40, 0, -10) with a
+// sideways (1 m/s) and an along-chord (0.05 m/s) velocity profile, the latter stretching the
+// segments so that the axial damping has work to do. 0.05 m/s keeps every segment taut (the
+// axial wave's strain 0.05 / sqrt(EA / mu) = 2.4e-5 is below the static 7e-5): a segment
+// going slack makes the right-hand side only continuous, and RK4 then loses its order.
+Eigen::VectorXd swinging_chain(const LumpedTether& t, const Vec3& top) {
+  Eigen::VectorXd y = equilibrium_dynamic_state(t, top, 0.0);
+  const int N = t.segments();
+  for (int j = 1; j < N; ++j) {
+    const double u = static_cast<double>(j) / N;
+    y.segment<3>(velocity_index(t, j)) =
+        Vec3(0.05 * std::sin(2.0 * M_PI * u), 1.0 * std::sin(M_PI * u), 0.0);
+  }
+  return y;
+}
+
+TEST(DynamicTether, EnergyIsConservedWithoutDampingAndDecreasesWithIt) {
+  // No wind, no drag, no ground. Undamped: RK4 with h = 1e-4 s against the highest axial
+  // frequency 2 sqrt(EA / (L0 m)) = 680 rad/s (omega h = 0.068). Its energy error is O(h^4):
+  // measured 6.5e-11 of the kinetic energy given at h = 1e-4 and 3.1e-12 at h = 5e-5 (a
+  // factor 21, i.e. the fourth order plus rounding). 1e-9 of the kinetic energy bounds the
+  // drift with a margin of 15. Damped (C = 150 N s): the energy must never rise by more than
+  // that bound between samples, and must have lost much more (> 100 times; measured 1e-3 of
+  // the kinetic energy) by the end. Every segment must stay taut (see swinging_chain).
+  const Vec3 top(40.0, 0.0, -10.0);
+  const double h = 1e-4, duration = 2.0;
+  const int steps = static_cast<int>(duration / h), samples = 100;
+  double drift_bound = 0.0;
+  for (double C : {0.0, 150.0}) {
+    SCOPED_TRACE(fmt::format("C = {} N s", C));
+    TetherParameters p = hanging_chain(10);
+    p.axial_damping = C;
+    const LumpedTether t(p);
+    Eigen::VectorXd y = swinging_chain(t, top);
+    const double E0 = dynamic_energy(t, y, top);
+    const double E_rest = dynamic_energy(t, equilibrium_dynamic_state(t, top, 0.0), top);
+    const double kinetic = E0 - E_rest;
+    ASSERT_GT(kinetic, 0.0);
+    if (C == 0.0) drift_bound = 1e-9 * kinetic;
+    double E_previous = E0, max_rise = 0.0, max_drift = 0.0;
+    for (int i = 1; i <= steps; ++i) {
+      y = rk4_step(t, y, top, 0.0, h);
+      for (int seg = 0; seg < t.segments(); ++seg) {
+        const Vec3 a = seg == 0 ? Vec3::Zero() : Vec3(y.segment<3>(position_index(t, seg)));
+        const Vec3 b = seg + 1 == t.segments() ? top : Vec3(y.segment<3>(position_index(t, seg + 1)));
+        ASSERT_GT((b - a).norm(), t.segment_length()) << "segment " << seg << " went slack";
+      }
+      if (i % (steps / samples) == 0) {
+        const double E = dynamic_energy(t, y, top);
+        max_rise = std::max(max_rise, E - E_previous);
+        max_drift = std::max(max_drift, std::abs(E - E0));
+        E_previous = E;
+      }
+    }
+    if (C == 0.0) {
+      EXPECT_LT(max_drift, drift_bound) << "kinetic energy given " << kinetic << " J";
+    } else {
+      EXPECT_LT(max_rise, drift_bound);
+      EXPECT_LT(E_previous, E0 - 100.0 * drift_bound);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kytoon::sim

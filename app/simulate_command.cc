@@ -1,0 +1,127 @@
+#include "app/simulate_command.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/output_files.h"
+#include "app/scenario_file.h"
+#include "app/sweep_command.h"
+#include "app/version.h"
+#include "models/errors.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+
+void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress) {
+  std::vector<CaseConfig> cases = load_input(request.input);
+  CaseConfig c = cases.front();
+  for (const auto& s : request.sets) apply_parameter_override(s, c);
+  validate_case(c);
+  sim::SimulationConfig config = request.config;
+  if (request.tether == "dynamic")
+    config.tether = sim::TetherKind::dynamic;
+  else if (request.tether == "quasi-static")
+    config.tether = sim::TetherKind::quasi_static;
+  else
+    throw InputError("--tether", 0, "--tether",
+                     fmt::format("expected quasi-static or dynamic, got '{}'", request.tether));
+  if (request.added_mass == "body")
+    config.dynamics.added_mass = sim::AddedMass::body;
+  else if (request.added_mass == "report")
+    config.dynamics.added_mass = sim::AddedMass::report;
+  else
+    throw InputError("--added-mass", 0, "--added-mass",
+                     fmt::format("expected report or body, got '{}'", request.added_mass));
+  config.dynamics.cm_alphadot = c.options.cm_alphadot;
+  if (!(request.tether_output_interval > 0.0))
+    throw InputError("--tether-interval", 0, "--tether-interval", "must be positive");
+
+  const fs::path dir = request.out ? fs::path(*request.out)
+                                   : fs::path("kytoon-results") /
+                                         (fs::path(request.input).stem().string() + "-simulation");
+  check_replaceable(dir);
+
+  sim::SimulationResult r;
+  try {
+    r = sim::simulate(c.params, c.aero, config, [&](double t, double T) {
+      if (show_progress) std::cerr << fmt::format("\r  simulated {:.1f} / {:.1f} s", t, T) << std::flush;
+    });
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError("command line", 0, e.key(), e.detail());
+  }
+  if (show_progress) std::cerr << "\n";
+
+  StagedDirectory staged(dir);
+  CsvTable traj(staged.path() / "trajectory.csv",
+                {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "p", "q", "r",
+                 "airspeed", "alpha_deg", "beta_deg", "tension_top", "tension_winch",
+                 "contact_force"});
+  CsvTable nodes(staged.path() / "tether.csv", {"t", "node", "x", "y", "z"});
+  double next_tether = 0.0;
+  for (const auto& s : r.samples) {
+    traj.number(s.t).number(s.cm_E.x()).number(s.cm_E.y()).number(s.cm_E.z());
+    traj.number(s.euler_deg.x()).number(s.euler_deg.y()).number(s.euler_deg.z());
+    traj.number(s.rates_B.x()).number(s.rates_B.y()).number(s.rates_B.z());
+    traj.number(s.airspeed).number(s.alpha_deg).number(s.beta_deg);
+    traj.number(s.tension_top).number(s.tension_winch).number(s.contact_force);
+    traj.end_row();
+    if (s.t + 1e-9 >= next_tether) {
+      for (std::size_t k = 0; k < s.nodes.size(); ++k) {
+        nodes.number(s.t).number(static_cast<double>(k));
+        nodes.number(s.nodes[k].x()).number(s.nodes[k].y()).number(s.nodes[k].z());
+        nodes.end_row();
+      }
+      next_tether += request.tether_output_interval;
+    }
+  }
+  traj.write();
+  nodes.write();
+  const auto& st = r.stats;
+  nlohmann::json j = {
+      {"kytoon", {{"version", kVersion}}},
+      {"case", {{"title", c.title}, {"source", c.source}}},
+      {"simulation",
+       {{"wind_speed", config.wind_speed},
+        {"duration", config.duration},
+        {"output_interval", config.output_interval},
+        {"tether", request.tether},
+        {"segments", config.segments},
+        {"axial_stiffness", config.axial_stiffness},
+        {"axial_damping", config.axial_damping},
+        {"added_mass", request.added_mass},
+        {"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing ? "listing" : "equation"},
+        {"hull_contact", config.hull_contact},
+        {"relative_tolerance", config.relative_tolerance},
+        {"absolute_tolerance", config.absolute_tolerance},
+        {"disturbance",
+         {{"pitch_deg", config.disturbance.pitch_deg},
+          {"yaw_deg", config.disturbance.yaw_deg},
+          {"roll_deg", config.disturbance.roll_deg},
+          {"offset", {config.disturbance.offset.x(), config.disturbance.offset.y(), config.disturbance.offset.z()}},
+          {"gust", config.disturbance.gust}}}}},
+      {"equilibrium",
+       {{"trim_pitch_deg", r.trim_pitch * 180.0 / M_PI},
+        {"cm", {r.equilibrium_cm_E.x(), r.equilibrium_cm_E.y(), r.equilibrium_cm_E.z()}}}},
+      {"integrator",
+       {{"method", "CVODE BDF, dense direct solver, difference-quotient Jacobian"},
+        {"steps", st.steps},
+        {"rhs_evaluations", st.rhs_evaluations},
+        {"jacobian_evaluations", st.jacobian_evaluations},
+        {"nonlinear_iterations", st.nonlinear_iterations},
+        {"error_test_failures", st.error_test_failures},
+        {"last_step", st.last_step}}}};
+  write_text_file(staged.path() / "summary.json", j.dump(2) + "\n");
+  staged.commit();
+  out << fmt::format(
+      "{}\n  simulated {:g} s at V = {:g} m/s ({} tether, {} segments, {} added mass); "
+      "results in {}/\n  trim pitch {:.4f} deg; {} steps, {} right-hand-side evaluations\n",
+      c.title, config.duration, config.wind_speed, request.tether, config.segments,
+      request.added_mass, dir.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations);
+}
+
+}  // namespace kytoon::app

@@ -1,0 +1,29 @@
+// `kytoon simulate INPUT`: a time-domain run of the nonlinear model (sim/simulation.h) for
+// the balloon of a scenario or card deck, from its static equilibrium at the wind speed,
+// with an optional disturbance. Composition only.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "sim/simulation.h"
+
+namespace kytoon::app {
+
+struct SimulateRequest {
+  std::string input;                  // scenario (.toml) or card deck: the balloon
+  std::vector<std::string> sets;      // NAME=VALUE overrides of NAMELIST variables
+  std::optional<std::string> out;     // default kytoon-results/<input stem>-simulation
+  std::string tether = "quasi-static";    // or "dynamic"
+  std::string added_mass = "report";      // or "body"
+  double tether_output_interval = 1.0;    // s between tether.csv samples
+  sim::SimulationConfig config;
+};
+
+// Throws InputError (exit 2) or NumericalError (exit 1); writes nothing unless the run
+// completed. Progress goes to `progress` when it is a terminal.
+void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress);
+
+}  // namespace kytoon::app

@@ -1,0 +1,78 @@
+// A time-domain run of the nonlinear model: the balloon (sim/balloon_dynamics.h) on a
+// lumped-mass tether (sim/lumped_tether.h, quasi-static or dynamic), hull and cable in
+// contact with the ground (sim/ground_contact.h), integrated by CVODE
+// (sim/ode_integrator.h), starting from the static equilibrium at the wind speed
+// (sim/static_equilibrium.h) with an optional disturbance.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/balloon_dynamics.h"
+#include "sim/ode_integrator.h"
+
+namespace kytoon::sim {
+
+enum class TetherKind { quasi_static, dynamic };
+
+struct Disturbance {
+  double pitch_deg = 0.0;      // added to the trim pitch at t = 0, deg
+  double yaw_deg = 0.0;        // deg
+  double roll_deg = 0.0;       // deg
+  Vec3 offset = Vec3::Zero();  // c.m. displacement at t = 0, earth axes, m (the tether
+                               // follows: quasi-static at once, dynamic from its shape)
+  double gust = 0.0;           // step of the wind speed at t = 0, m/s
+};
+
+struct SimulationConfig {
+  double wind_speed = 20.0;        // V before the gust, m/s (> 0)
+  double duration = 60.0;          // s
+  double output_interval = 0.05;   // s between samples
+  TetherKind tether = TetherKind::quasi_static;
+  int segments = 20;               // N
+  double axial_stiffness = 1.5e5;  // EA of the dynamic tether, N (lumped_tether.h)
+  double axial_damping = 150.0;    // axial damping of the dynamic tether, N s
+  DynamicsOptions dynamics;
+  double relative_tolerance = 1e-6;  // CVODE
+  double absolute_tolerance = 1e-8;  // CVODE (m, m/s, rad, rad/s)
+  bool hull_contact = true;          // the hull (a capsule) collides with the ground
+  Disturbance disturbance;
+};
+
+struct Sample {
+  double t = 0.0;               // s
+  Vec3 cm_E;                    // c.m. position, m
+  Vec3 euler_deg;               // roll, pitch, yaw relative to facing the wind, deg
+  Vec3 rates_B;                 // p, q, r, rad/s
+  double airspeed = 0.0;        // m/s
+  double alpha_deg = 0.0, beta_deg = 0.0;
+  double tension_top = 0.0;     // N
+  double tension_winch = 0.0;   // N
+  double contact_force = 0.0;   // total ground force on tether and hull, N
+  std::vector<Vec3> nodes;      // tether node positions 0 .. N, m
+};
+
+struct SimulationResult {
+  std::vector<Sample> samples;
+  IntegratorStats stats;
+  double trim_pitch = 0.0;      // rad, of the static equilibrium
+  Vec3 equilibrium_cm_E;        // m
+};
+
+// Progress: called after each output sample with (t, duration).
+using Progress = std::function<void(double t, double duration)>;
+
+// Throws InputError for a configuration out of range, NumericalError (naming the time and
+// the quantity) if the integration fails, a value is not finite, or the balloon leaves
+// physical bounds (below the ground by more than its radius, or farther from the winch
+// than the cable length allows).
+SimulationResult simulate(const models::BalloonParameters& p, const models::AeroModel& aero,
+                          const SimulationConfig& config, const Progress& progress = {});
+
+// Euler angles (roll, pitch, yaw; rad) of an attitude relative to facing the wind.
+Vec3 euler_relative_to_wind(const Quat& attitude);
+
+}  // namespace kytoon::sim
