@@ -10,6 +10,7 @@
 #include "app/sweep_command.h"
 
 #include "linear/mode_tracking.h"
+#include "sim/simulation.h"
 #include "linear/sweep.h"
 
 namespace {
@@ -75,6 +76,41 @@ void BM_PlotsBothAxes(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_PlotsBothAxes)->Unit(benchmark::kMillisecond);
+
+// The benchmark of the nonlinear simulator: 60 s of simulated time at V = 30 m/s
+// with a 20-segment dynamic tether, from the equilibrium with a 1 deg pitch disturbance.
+void BM_Simulate60sDynamicTether20AtV30(benchmark::State& state) {
+  sim::SimulationConfig c;
+  c.wind_speed = 30.0;
+  c.duration = 60.0;
+  c.output_interval = 0.05;
+  c.tether = sim::TetherKind::dynamic;
+  c.segments = 20;
+  c.disturbance.pitch_deg = 1.0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        sim::simulate(models::BalloonParameters{}, models::AeroModel::lrc_reference(), c));
+  state.counters["real_time_factor"] = benchmark::Counter(
+      60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Simulate60sDynamicTether20AtV30)->Unit(benchmark::kMillisecond);
+
+// The same with the quasi-static tether (a Newton solve of the node equilibrium in every
+// right-hand side).
+void BM_Simulate60sQuasiStaticTether20AtV30(benchmark::State& state) {
+  sim::SimulationConfig c;
+  c.wind_speed = 30.0;
+  c.duration = 60.0;
+  c.tether = sim::TetherKind::quasi_static;
+  c.segments = 20;
+  c.disturbance.pitch_deg = 1.0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        sim::simulate(models::BalloonParameters{}, models::AeroModel::lrc_reference(), c));
+  state.counters["real_time_factor"] = benchmark::Counter(
+      60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Simulate60sQuasiStaticTether20AtV30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

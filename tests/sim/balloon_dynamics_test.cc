@@ -137,3 +137,49 @@ TEST(BalloonDynamics, AlphaRateLiftActsAsTheReportsApparentMass) {
 
 }  // namespace
 }  // namespace kytoon::sim
+
+namespace kytoon::sim {
+namespace {
+
+// A buoyant pendulum: a point-mass balloon with net lift B - W on a link of length l in
+// still air swings about the vertical with period 2 pi sqrt(M l / (B - W)),
+// M = TMASS + AXMASS (its mass along the swing at zero pitch, body x horizontal). The link
+// is a stiff radial spring (1e5 N/m, its stretch (B - W)/k = 1.3 mm) with radial damping.
+TEST(BalloonDynamics, BuoyantPendulumSwingsAtItsPeriod) {
+  auto p = point_mass();
+  p.WTS = 60.0;  // net lift B - W = 130 N
+  p.BUOY = 190.0;
+  const auto body = BalloonBody::from(p);
+  DynamicsOptions opt;
+  opt.aerodynamics = false;
+  opt.added_mass = AddedMass::body;
+  const double k = 1e5, c = 2.0 * std::sqrt(k * 40.0);  // N/m, N s/m (critical, radial)
+  const double l = p.CLC * (1.0 + (p.BUOY - p.WTS) / (k * p.CLC)), amplitude = 0.02;
+  BalloonState s0;
+  s0.attitude = balloon_attitude_for(0.0);
+  s0.position_E = Vec3(l * std::sin(amplitude), 0.0, -l * std::cos(amplitude));
+  OdeIntegrator ode(kBodyStateSize, [&](double, const double* y, double* dy) {
+    const auto s = BalloonState::unpack(y);
+    const Vec3 r = confluence_position(body, s), v = confluence_velocity(body, s);
+    const Vec3 e = r.normalized();
+    const Vec3 link = -(k * (r.norm() - p.CLC) + c * v.dot(e)) * e;
+    const auto d = balloon_derivatives(p, kAero, body, opt, 0.0, s, link);
+    std::copy(d.dy.data(), d.dy.data() + kBodyStateSize, dy);
+  }, 1e-10, 1e-12);
+  ode.reset(0.0, to_vector(s0.pack()));
+  const double M = p.TMASS + p.AXMASS;
+  const double period = 2.0 * M_PI * std::sqrt(M * l / (p.BUOY - p.WTS));
+  std::vector<double> y;
+  ode.advance(period, y);
+  // Back at the start after one period: the finite-amplitude lengthening of the period,
+  // a^2/16 = 2.5e-5 of it, leaves x short by about l a (2 pi)^2 a^2 / 32 ... ~ 1e-5 m.
+  EXPECT_NEAR(y[0], s0.position_E.x(), 1e-4);
+  ode.advance(1.25 * period, y);  // a quarter later: through the vertical at 0.4 m/s
+  // Off the vertical by the timing of the swing: besides a^2/16, the anisotropic added mass
+  // (the tangent tilts towards body z, where AZMASS is 18.8 kg more than AXMASS) lengthens
+  // the period by ~1e-4: 2-3 ms at 0.4 m/s, about 1 mm.
+  EXPECT_NEAR(y[0], 0.0, 2e-3);
+}
+
+}  // namespace
+}  // namespace kytoon::sim

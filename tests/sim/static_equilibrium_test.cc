@@ -3,9 +3,11 @@
 // loads are balanced there.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "models/equilibrium.h"
+#include "sim/lumped_tether.h"
 #include "sim/neumark_tether.h"
 #include "sim/static_equilibrium.h"
 
@@ -80,6 +82,44 @@ TEST(StaticEquilibrium, WithNeumarksCableItIsTheReportsEquilibrium) {
     EXPECT_NEAR(tether.last().gamma1, report.tether.gamma1, 1e-6) << "V=" << V;
     EXPECT_NEAR(tether.last().T0, report.tether.T0, 1e-6 * report.tether.T0) << "V=" << V;
     EXPECT_NEAR(tether.last().gamma0, report.tether.gamma0, 1e-6) << "V=" << V;
+  }
+}
+
+// With the lumped quasi-static tether the equilibrium approaches the report's as N grows
+// (second order: the lumped tether's own error at a given top, docs/tether-convergence.md).
+TEST(StaticEquilibrium, WithTheLumpedTetherItConvergesToTheReportsAsNGrows) {
+  const double V = 20.0;
+  Diagnostics d;
+  const auto report = models::solve_equilibrium(kParams, kAero, V, d);
+  double previous = 0.0;
+  for (const int N : {20, 40, 80}) {
+    const LumpedTether tether(TetherParameters::from(kParams, N));
+    QuasiStaticSolution last;
+    bool have = false;
+    const auto eq = solve_static_equilibrium(
+        kParams, kAero, V,
+        [&](const Vec3& r) {
+          last = solve_quasi_static(tether, r, V, have ? &last : nullptr);
+          have = true;
+          return last.force_on_balloon;
+        },
+        Vec3(report.tether.x1, 0.0, -report.tether.z1), report.trim.alpha);
+    const double errors[] = {
+        std::abs(eq.pitch / report.trim.alpha - 1.0),
+        std::abs(eq.confluence_E.x() / report.tether.x1 - 1.0),
+        std::abs(altitude(eq.confluence_E) / report.tether.z1 - 1.0),
+        std::abs(last.T1 / report.tether.T1 - 1.0),
+        std::abs(last.gamma1 / report.tether.gamma1 - 1.0),
+        std::abs(last.T0 / report.tether.T0 - 1.0),
+        std::abs(last.gamma0 / report.tether.gamma0 - 1.0)};
+    const double worst = *std::max_element(std::begin(errors), std::end(errors));
+    if (previous > 0.0) {
+      EXPECT_GT(previous / worst, 3.0) << "N=" << N;  // ~4 per doubling
+    }
+    if (N == 80) {
+      EXPECT_LT(worst, 1e-4);  // the 1e-4 relative
+    }
+    previous = worst;
   }
 }
 
