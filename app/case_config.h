@@ -13,6 +13,20 @@
 
 namespace kytoon::app {
 
+// The [simulation] table of a scenario (docs/simulation.md): settings of `kytoon simulate`
+// that a command-line option overrides. Absent values keep the simulator's defaults.
+struct SimulationSettings {
+  std::optional<double> speed, duration, output_interval, tether_interval;  // m/s, s, s, s
+  std::optional<std::string> tether;      // "quasi-static" | "dynamic"
+  std::optional<int> nodes;               // segments
+  std::optional<std::string> added_mass;  // "report" | "body"
+  std::optional<double> rtol, atol, ea, axial_damping;  // -, -, N, N s
+  std::optional<bool> hull_contact;
+  std::optional<double> pitch_deg, yaw_deg, roll_deg, gust;  // deg, deg, deg, m/s
+  std::optional<std::vector<double>> offset;                 // m, earth axes (3 values)
+  std::map<std::string, int> set_at;                         // key -> line, for messages
+};
+
 struct CaseConfig {
   std::string title;   // the identification card, or the scenario's title
   std::string source;  // the file the case came from
@@ -26,6 +40,7 @@ struct CaseConfig {
   std::map<std::string, int> set_at;
   // Source of each coefficient that is not the report's curve fit: name -> description.
   std::map<std::string, std::string> aero_overrides;
+  SimulationSettings simulation;  // the [simulation] table, if any
 };
 
 // The wind speeds of a case: the explicit list if given, else VMIN + i DELV, i < NVEL.

@@ -116,8 +116,9 @@ int main(int argc, char** argv) {
   auto& sc = simulate.config;
   sim_cmd->add_option("INPUT", simulate.input, "scenario (.toml) or card deck: the balloon")
       ->required();
-  sim_cmd->add_option("--speed", sc.wind_speed, "wind speed V, m/s")->required();
-  sim_cmd->add_option("--duration", sc.duration, "simulated time, s")->required();
+  sim_cmd->add_option("--speed", sc.wind_speed,
+                      "wind speed V, m/s (or speed in the scenario's [simulation] table)");
+  sim_cmd->add_option("--duration", sc.duration, "simulated time, s (or duration in [simulation])");
   sim_cmd->add_option("--tether", simulate.tether,
                       "quasi-static (massless nodes in equilibrium at every instant, default) or\n"
                       "dynamic (node masses, EA, axial damping, drag on the moving cable)")
@@ -179,6 +180,8 @@ int main(int argc, char** argv) {
     if (*sim_cmd) {
       if (offset.size() == 3) sc.disturbance.offset = {offset[0], offset[1], offset[2]};
       sc.hull_contact = !no_hull_contact;
+      for (const auto* o : sim_cmd->get_options())
+        if (o->count() > 0 && !o->get_lnames().empty()) simulate.given.insert("--" + o->get_lnames()[0]);
       kytoon::app::run_simulate_command(simulate, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);

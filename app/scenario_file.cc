@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -222,6 +223,69 @@ struct Reader {
     }
   }
 
+  void read_simulation(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    check_keys(t, where,
+               {"speed", "duration", "output_interval", "tether_interval", "tether", "nodes",
+                "added_mass", "rtol", "atol", "ea", "axial_damping", "hull_contact", "disturbance"});
+    auto& s = c.simulation;
+    const auto num = [&](const char* key, std::optional<double>& out) {
+      if (const auto* n = t.get(key)) {
+        out = number(*n, where + "." + key);
+        s.set_at[key] = line_of(*n);
+      }
+    };
+    num("speed", s.speed);
+    num("duration", s.duration);
+    num("output_interval", s.output_interval);
+    num("tether_interval", s.tether_interval);
+    num("rtol", s.rtol);
+    num("atol", s.atol);
+    num("ea", s.ea);
+    num("axial_damping", s.axial_damping);
+    if (const auto* n = t.get("nodes")) {
+      const double x = number(*n, where + ".nodes");
+      if (x != std::floor(x)) fail(*n, where + ".nodes", fmt::format("expected an integer, got {}", x));
+      s.nodes = static_cast<int>(x);
+      s.set_at["nodes"] = line_of(*n);
+    }
+    const auto choice = [&](const char* key, std::initializer_list<std::string_view> allowed,
+                            std::optional<std::string>& out) {
+      if (const auto* n = t.get(key)) {
+        const std::string v = string(*n, where + "." + key);
+        bool ok = false;
+        for (auto a : allowed) ok = ok || a == v;
+        if (!ok)
+          fail(*n, where + "." + key,
+               fmt::format("expected one of {}, got \"{}\"", fmt::join(allowed, ", "), v));
+        out = v;
+      }
+    };
+    choice("tether", {"quasi-static", "dynamic"}, s.tether);
+    choice("added_mass", {"report", "body"}, s.added_mass);
+    if (const auto* n = t.get("hull_contact")) {
+      const auto b = n->value_exact<bool>();
+      if (!b) fail(*n, where + ".hull_contact", "expected true or false");
+      s.hull_contact = *b;
+    }
+    if (const auto* n = t.get("disturbance")) {
+      const std::string w = where + ".disturbance";
+      const toml::table& d = table(*n, w);
+      check_keys(d, w, {"pitch_deg", "yaw_deg", "roll_deg", "gust", "offset"});
+      const auto dnum = [&](const char* key, std::optional<double>& out) {
+        if (const auto* x = d.get(key)) out = number(*x, w + "." + key);
+      };
+      dnum("pitch_deg", s.pitch_deg);
+      dnum("yaw_deg", s.yaw_deg);
+      dnum("roll_deg", s.roll_deg);
+      dnum("gust", s.gust);
+      if (const auto* x = d.get("offset")) {
+        auto v = numbers(*x, w + ".offset");
+        if (v.size() != 3) fail(*x, w + ".offset", "expected 3 numbers [dx, dy, dz] in m");
+        s.offset = v;
+      }
+    }
+  }
+
   // The settings common to the top level and to each [[case]].
   void read_settings(const toml::table& t, const std::string& where, CaseConfig& c) const {
     const auto sub = [&](const char* k) { return where.empty() ? std::string(k) : where + "." + k; };
@@ -231,6 +295,8 @@ struct Reader {
     if (const auto* n = t.get("speeds")) read_speeds(table(*n, sub("speeds")), sub("speeds"), c);
     if (const auto* n = t.get("options")) read_options(table(*n, sub("options")), sub("options"), c);
     if (const auto* n = t.get("aero")) read_aero(table(*n, sub("aero")), sub("aero"), c);
+    if (const auto* n = t.get("simulation"))
+      read_simulation(table(*n, sub("simulation")), sub("simulation"), c);
   }
 };
 
@@ -245,7 +311,8 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
                      fmt::format("TOML syntax: {}", e.description()));
   }
   const Reader r{file};
-  r.check_keys(root, "", {"title", "axes", "parameters", "speeds", "options", "aero", "case"});
+  r.check_keys(root, "",
+               {"title", "axes", "parameters", "speeds", "options", "aero", "simulation", "case"});
   CaseConfig base;
   base.source = file;
   base.line = 1;
@@ -262,7 +329,7 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto& t = *arr->get(i)->as_table();
     const std::string where = fmt::format("case[{}]", i + 1);
-    r.check_keys(t, where, {"title", "axes", "parameters", "speeds", "options", "aero"});
+    r.check_keys(t, where, {"title", "axes", "parameters", "speeds", "options", "aero", "simulation"});
     CaseConfig c = base;
     c.line = line_of(t);
     c.title = fmt::format("{} - case {}", base.title, i + 1);

@@ -21,23 +21,48 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   CaseConfig c = cases.front();
   for (const auto& s : request.sets) apply_parameter_override(s, c);
   validate_case(c);
-  sim::SimulationConfig config = request.config;
-  if (request.tether == "dynamic")
-    config.tether = sim::TetherKind::dynamic;
-  else if (request.tether == "quasi-static")
-    config.tether = sim::TetherKind::quasi_static;
-  else
-    throw InputError("--tether", 0, "--tether",
-                     fmt::format("expected quasi-static or dynamic, got '{}'", request.tether));
-  if (request.added_mass == "body")
-    config.dynamics.added_mass = sim::AddedMass::body;
-  else if (request.added_mass == "report")
-    config.dynamics.added_mass = sim::AddedMass::report;
-  else
-    throw InputError("--added-mass", 0, "--added-mass",
-                     fmt::format("expected report or body, got '{}'", request.added_mass));
+  // Defaults, then the scenario's [simulation] table, then the command line.
+  sim::SimulationConfig config;
+  const SimulationSettings& ss = c.simulation;
+  const sim::SimulationConfig& cli = request.config;
+  const auto given = [&](const char* option) { return request.given.count(option) > 0; };
+  const auto pick = [&](const char* option, const std::optional<double>& scenario,
+                        double cli_value, double& target) {
+    if (given(option)) target = cli_value;
+    else if (scenario) target = *scenario;
+  };
+  pick("--speed", ss.speed, cli.wind_speed, config.wind_speed);
+  pick("--duration", ss.duration, cli.duration, config.duration);
+  pick("--output-interval", ss.output_interval, cli.output_interval, config.output_interval);
+  pick("--rtol", ss.rtol, cli.relative_tolerance, config.relative_tolerance);
+  pick("--atol", ss.atol, cli.absolute_tolerance, config.absolute_tolerance);
+  pick("--ea", ss.ea, cli.axial_stiffness, config.axial_stiffness);
+  pick("--axial-damping", ss.axial_damping, cli.axial_damping, config.axial_damping);
+  pick("--pitch", ss.pitch_deg, cli.disturbance.pitch_deg, config.disturbance.pitch_deg);
+  pick("--yaw", ss.yaw_deg, cli.disturbance.yaw_deg, config.disturbance.yaw_deg);
+  pick("--roll", ss.roll_deg, cli.disturbance.roll_deg, config.disturbance.roll_deg);
+  pick("--gust", ss.gust, cli.disturbance.gust, config.disturbance.gust);
+  double tether_interval = 1.0;
+  pick("--tether-interval", ss.tether_interval, request.tether_output_interval, tether_interval);
+  if (given("--nodes")) config.segments = cli.segments;
+  else if (ss.nodes) config.segments = *ss.nodes;
+  if (given("--offset")) config.disturbance.offset = cli.disturbance.offset;
+  else if (ss.offset) config.disturbance.offset = {(*ss.offset)[0], (*ss.offset)[1], (*ss.offset)[2]};
+  if (given("--no-hull-contact")) config.hull_contact = cli.hull_contact;
+  else if (ss.hull_contact) config.hull_contact = *ss.hull_contact;
+  const std::string tether = given("--tether") ? request.tether : ss.tether.value_or("quasi-static");
+  const std::string added_mass =
+      given("--added-mass") ? request.added_mass : ss.added_mass.value_or("report");
+  if (!given("--speed") && !ss.speed)
+    throw InputError(c.source, 0, "speed",
+                     "the wind speed is missing: give --speed V or speed in [simulation]");
+  if (!given("--duration") && !ss.duration)
+    throw InputError(c.source, 0, "duration",
+                     "the duration is missing: give --duration T or duration in [simulation]");
+  config.tether = tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
+  config.dynamics.added_mass = added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
   config.dynamics.cm_alphadot = c.options.cm_alphadot;
-  if (!(request.tether_output_interval > 0.0))
+  if (!(tether_interval > 0.0))
     throw InputError("--tether-interval", 0, "--tether-interval", "must be positive");
 
   const fs::path dir = request.out ? fs::path(*request.out)
@@ -52,6 +77,10 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
     });
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
+    // A simulation setting out of range: name the scenario's line if it came from there.
+    const auto it = ss.set_at.find(e.key());
+    if (it != ss.set_at.end() && !given(("--" + e.key()).c_str()))
+      throw InputError(c.source, it->second, "simulation." + e.key(), e.detail());
     throw InputError("command line", 0, e.key(), e.detail());
   }
   if (show_progress) std::cerr << "\n";
@@ -76,7 +105,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
         nodes.number(s.nodes[k].x()).number(s.nodes[k].y()).number(s.nodes[k].z());
         nodes.end_row();
       }
-      next_tether += request.tether_output_interval;
+      next_tether += tether_interval;
     }
   }
   traj.write();
@@ -89,11 +118,11 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
        {{"wind_speed", config.wind_speed},
         {"duration", config.duration},
         {"output_interval", config.output_interval},
-        {"tether", request.tether},
+        {"tether", tether},
         {"segments", config.segments},
         {"axial_stiffness", config.axial_stiffness},
         {"axial_damping", config.axial_damping},
-        {"added_mass", request.added_mass},
+        {"added_mass", added_mass},
         {"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing ? "listing" : "equation"},
         {"hull_contact", config.hull_contact},
         {"relative_tolerance", config.relative_tolerance},
@@ -120,8 +149,8 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   out << fmt::format(
       "{}\n  simulated {:g} s at V = {:g} m/s ({} tether, {} segments, {} added mass); "
       "results in {}/\n  trim pitch {:.4f} deg; {} steps, {} right-hand-side evaluations\n",
-      c.title, config.duration, config.wind_speed, request.tether, config.segments,
-      request.added_mass, dir.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations);
+      c.title, config.duration, config.wind_speed, tether, config.segments, added_mass,
+      dir.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations);
 }
 
 }  // namespace kytoon::app

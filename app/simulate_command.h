@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -19,7 +20,10 @@ struct SimulateRequest {
   std::string tether = "quasi-static";    // or "dynamic"
   std::string added_mass = "report";      // or "body"
   double tether_output_interval = 1.0;    // s between tether.csv samples
-  sim::SimulationConfig config;
+  sim::SimulationConfig config;           // the command line's values
+  // The command-line options given ("--speed", "--pitch", ...): they override the
+  // scenario's [simulation] table, which overrides the defaults.
+  std::set<std::string> given;
 };
 
 // Throws InputError (exit 2) or NumericalError (exit 1); writes nothing unless the run

@@ -322,6 +322,17 @@ TEST_F(SweepCommand, CommandLineExitCodes) {
   EXPECT_FALSE(fs::exists(dir_ / "sim0"));
   EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --speed 20 --duration 1 --nodes 0"), 2);
   EXPECT_EQ(status("simulate " + kScenarios + "lrc-reference.toml --duration 1"), 2);
+  // The scenario's [simulation] table, overridden by the command line.
+  const fs::path sc = write("sim.toml",
+                            "[simulation]\nspeed = 15.0\nduration = 0.5\ntether = \"dynamic\"\n"
+                            "nodes = 4\ndisturbance = { yaw_deg = 1.0 }\n");
+  EXPECT_EQ(status("simulate " + sc.string() + " --nodes 6 --out " + (dir_ / "simsc").string()), 0);
+  const auto s = read_json(dir_ / "simsc/summary.json");
+  EXPECT_EQ(s["simulation"]["wind_speed"].get<double>(), 15.0);
+  EXPECT_EQ(s["simulation"]["segments"].get<int>(), 6);
+  EXPECT_EQ(s["simulation"]["tether"], "dynamic");
+  EXPECT_EQ(s["simulation"]["disturbance"]["yaw_deg"].get<double>(), 1.0);
+  EXPECT_EQ(status("simulate " + write("bad.toml", "[simulation]\nspeeed = 3.0\n").string()), 2);
 }
 
 }  // namespace
