@@ -77,14 +77,13 @@ void BM_PlotsBothAxes(benchmark::State& state) {
 }
 BENCHMARK(BM_PlotsBothAxes)->Unit(benchmark::kMillisecond);
 
-// The benchmark of the nonlinear simulator: 60 s of simulated time at V = 30 m/s
-// with a 20-segment dynamic tether, from the equilibrium with a 1 deg pitch disturbance.
-void BM_Simulate60sDynamicTether20AtV30(benchmark::State& state) {
+// 60 s of simulated time at V = 30 m/s with a 20-segment tether, from the equilibrium with
+// a 1 deg pitch disturbance; the counter is the real-time factor.
+void simulate_60s_at_30(benchmark::State& state, sim::TetherKind tether) {
   sim::SimulationConfig c;
   c.wind_speed = 30.0;
   c.duration = 60.0;
-  c.output_interval = 0.05;
-  c.tether = sim::TetherKind::dynamic;
+  c.tether = tether;
   c.segments = 20;
   c.disturbance.pitch_deg = 1.0;
   for (auto _ : state)
@@ -93,22 +92,16 @@ void BM_Simulate60sDynamicTether20AtV30(benchmark::State& state) {
   state.counters["real_time_factor"] = benchmark::Counter(
       60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+// The benchmark of the nonlinear simulator: the dynamic tether.
+void BM_Simulate60sDynamicTether20AtV30(benchmark::State& state) {
+  simulate_60s_at_30(state, sim::TetherKind::dynamic);
+}
 BENCHMARK(BM_Simulate60sDynamicTether20AtV30)->Unit(benchmark::kMillisecond);
 
-// The same with the quasi-static tether (a Newton solve of the node equilibrium in every
-// right-hand side).
+// The quasi-static tether: a Newton solve of the node equilibrium in every right-hand side.
 void BM_Simulate60sQuasiStaticTether20AtV30(benchmark::State& state) {
-  sim::SimulationConfig c;
-  c.wind_speed = 30.0;
-  c.duration = 60.0;
-  c.tether = sim::TetherKind::quasi_static;
-  c.segments = 20;
-  c.disturbance.pitch_deg = 1.0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(
-        sim::simulate(models::BalloonParameters{}, models::AeroModel::lrc_reference(), c));
-  state.counters["real_time_factor"] = benchmark::Counter(
-      60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  simulate_60s_at_30(state, sim::TetherKind::quasi_static);
 }
 BENCHMARK(BM_Simulate60sQuasiStaticTether20AtV30)->Unit(benchmark::kMillisecond);
 

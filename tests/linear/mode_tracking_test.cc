@@ -193,13 +193,8 @@ int coordinate_of(const AxisSweep& ax, std::size_t s, Complex r) {
   return best;
 }
 
-TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
-  // Steps of 0.7 so that no speed falls on an event.
-  const auto ax = Synthetic::sweep(range(0.35, 0.7, 10));
-  const auto problem = Synthetic::problem();
-  const auto t = track_modes(ax, problem);
-  // Every branch stays on one coordinate over the whole sweep, through the frequency
-  // crossing of x and y at V = 2 and the split of z's pair at V = 3.
+// Every branch of a decoupled system moves one coordinate throughout.
+void expect_branches_keep_their_coordinate(const AxisSweep& ax, const ModeTracking& t) {
   std::map<int, int> coordinate;
   for (std::size_t s = 0; s < ax.points.size(); ++s)
     for (int k = 0; k < 6; ++k) {
@@ -208,20 +203,23 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
       if (!coordinate.count(b)) coordinate[b] = c;
       EXPECT_EQ(coordinate[b], c) << t.names[b] << " at V=" << ax.points[s].V;
     }
+}
+
+TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
+  // Steps of 0.7 so that no speed falls on an event.
+  const auto ax = Synthetic::sweep(range(0.35, 0.7, 10));
+  const auto problem = Synthetic::problem();
+  const auto t = track_modes(ax, problem);
+  // Every branch stays on one coordinate over the whole sweep, through the frequency
+  // crossing of x and y at V = 2 and the split of z's pair at V = 3.
+  expect_branches_keep_their_coordinate(ax, t);
   // The reverse: swept downwards the two real roots of z merge into a pair at V = 3, the
   // larger taking Im > 0, and every branch still keeps its coordinate.
   std::vector<double> down = range(0.35, 0.7, 10);
   std::reverse(down.begin(), down.end());
   const auto rev = Synthetic::sweep(down);
   const auto tr = track_modes(rev, problem);
-  std::map<int, int> coordinate_down;
-  for (std::size_t s = 0; s < rev.points.size(); ++s)
-    for (int k = 0; k < 6; ++k) {
-      const int b = tr.branch_of[s][k];
-      const int c = coordinate_of(rev, s, rev.points[s].eigen.roots[k]);
-      if (!coordinate_down.count(b)) coordinate_down[b] = c;
-      EXPECT_EQ(coordinate_down[b], c) << tr.names[b] << " at V=" << rev.points[s].V;
-    }
+  expect_branches_keep_their_coordinate(rev, tr);
   // At the first (highest) speed z's real roots are branches of their own: the larger one
   // continues as the root with Im > 0 below V = 3.
   const auto& top = rev.points.front().eigen.roots;
