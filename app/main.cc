@@ -146,6 +146,10 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--axial-damping", sc.axial_damping,
                       "tether axial damping, N s (dynamic; default 150)");
   sim_cmd->add_flag("--no-hull-contact", no_hull_contact, "the hull does not touch the ground");
+  sim_cmd->add_option("--jacobian", simulate.jacobian,
+                      "automatic (automatic differentiation, default) or difference-quotient\n"
+                      "(grouped by the tether's sparsity): the integrator's Newton matrix")
+      ->check(CLI::IsMember({"automatic", "difference-quotient"}));
   sim_cmd->add_option("--set", simulate.sets, "NAME=VALUE: override a NAMELIST variable")
       ->allow_extra_args(false);
 

@@ -62,6 +62,8 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   config.tether = tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
   config.dynamics.added_mass = added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
   config.dynamics.cm_alphadot = c.options.cm_alphadot;
+  config.jacobian = request.jacobian == "difference-quotient" ? sim::JacobianKind::difference_quotient
+                                                             : sim::JacobianKind::automatic;
   if (!(tether_interval > 0.0))
     throw InputError("--tether-interval", 0, "--tether-interval", "must be positive");
 
@@ -137,7 +139,8 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
        {{"trim_pitch_deg", r.trim_pitch * 180.0 / M_PI},
         {"cm", {r.equilibrium_cm_E.x(), r.equilibrium_cm_E.y(), r.equilibrium_cm_E.z()}}}},
       {"integrator",
-       {{"method", "CVODE BDF, dense direct solver, difference-quotient Jacobian"},
+       {{"method", "CVODE BDF, Newton iteration, dense direct solver"},
+        {"jacobian", request.jacobian},
         {"steps", st.steps},
         {"rhs_evaluations", st.rhs_evaluations},
         {"jacobian_evaluations", st.jacobian_evaluations},

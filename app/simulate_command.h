@@ -19,6 +19,7 @@ struct SimulateRequest {
   std::optional<std::string> out;     // default kytoon-results/<input stem>-simulation
   std::string tether = "quasi-static";    // or "dynamic"
   std::string added_mass = "report";      // or "body"
+  std::string jacobian = "automatic";     // or "difference-quotient"
   double tether_output_interval = 1.0;    // s between tether.csv samples
   sim::SimulationConfig config;           // the command line's values
   // The command-line options given ("--speed", "--pitch", ...): they override the

@@ -5,76 +5,90 @@
 #include <fmt/format.h>
 
 #include "models/errors.h"
+#include "sim/autodiff.h"
 
 namespace kytoon::sim {
 
-BodyState BalloonState::pack() const {
-  BodyState y;
+template <class S>
+Eigen::Matrix<S, kBodyStateSize, 1> BalloonStateT<S>::pack() const {
+  Eigen::Matrix<S, kBodyStateSize, 1> y;
   y << position_E, attitude.w(), attitude.x(), attitude.y(), attitude.z(), velocity_E, rates_B;
   return y;
 }
 
-BalloonState BalloonState::unpack(const double* y) {
-  BalloonState s;
-  s.position_E = Vec3(y[0], y[1], y[2]);
-  s.attitude = Quat(y[3], y[4], y[5], y[6]);
-  const double n = s.attitude.norm();
+template <class S>
+BalloonStateT<S> BalloonStateT<S>::unpack(const S* y) {
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  BalloonStateT<S> s;
+  s.position_E = V3(y[0], y[1], y[2]);
+  s.attitude = Eigen::Quaternion<S>(y[3], y[4], y[5], y[6]);
+  const double n = value_of(s.attitude.norm());
   if (!(n > 0.0) || !std::isfinite(n)) throw NumericalError("the attitude quaternion is degenerate");
-  s.attitude.normalize();
-  s.velocity_E = Vec3(y[7], y[8], y[9]);
-  s.rates_B = Vec3(y[10], y[11], y[12]);
+  s.attitude.coeffs() /= s.attitude.norm();
+  s.velocity_E = V3(y[7], y[8], y[9]);
+  s.rates_B = V3(y[10], y[11], y[12]);
   return s;
 }
 
-Vec3 confluence_position(const BalloonBody& body, const BalloonState& s) {
-  return s.position_E + s.attitude * body.confluence;
+template <class S>
+Eigen::Matrix<S, 3, 1> confluence_position(const BalloonBody& body, const BalloonStateT<S>& s) {
+  return s.position_E + s.attitude.toRotationMatrix() * body.confluence.cast<S>();
 }
 
-Vec3 confluence_velocity(const BalloonBody& body, const BalloonState& s) {
-  return s.velocity_E + s.attitude * s.rates_B.cross(body.confluence);
+template <class S>
+Eigen::Matrix<S, 3, 1> confluence_velocity(const BalloonBody& body, const BalloonStateT<S>& s) {
+  return s.velocity_E + s.attitude.toRotationMatrix() * s.rates_B.cross(body.confluence.cast<S>());
 }
 
 namespace {
 
-Eigen::Matrix3d skew(const Vec3& a) {
-  Eigen::Matrix3d m;
-  m << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+template <class S>
+Eigen::Matrix<S, 3, 3> skew(const Eigen::Matrix<S, 3, 1>& a) {
+  Eigen::Matrix<S, 3, 3> m;
+  m << S(0.0), -a.z(), a.y(), a.z(), S(0.0), -a.x(), -a.y(), a.x(), S(0.0);
   return m;
 }
 
 }  // namespace
 
-BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
-                                    const models::AeroModel& aero, const BalloonBody& body,
-                                    const DynamicsOptions& options, double wind_speed,
-                                    const BalloonState& s, const Vec3& tether_force_E) {
-  const Eigen::Matrix3d R = s.attitude.toRotationMatrix();
-  const Vec3& w = s.rates_B;
-  const Vec3 wind(wind_speed, 0.0, 0.0);
-  const Vec3 u_cm = R.transpose() * (s.velocity_E - wind);  // c.m. velocity through the air
+template <class S>
+BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
+                                        const models::AeroModel& aero, const BalloonBody& body,
+                                        const DynamicsOptions& options, double wind_speed,
+                                        const BalloonStateT<S>& s,
+                                        const Eigen::Matrix<S, 3, 1>& tether_force_E) {
+  using std::cos;
+  using std::sin;
+  using V3 = Eigen::Matrix<S, 3, 1>;
+  using M3 = Eigen::Matrix<S, 3, 3>;
+  const M3 R = s.attitude.toRotationMatrix();
+  const V3& w = s.rates_B;
+  const V3 wind(S(wind_speed), S(0.0), S(0.0));
+  const V3 u_cm = R.transpose() * (s.velocity_E - wind);  // c.m. velocity through the air
 
-  BalloonMotion m{s.attitude, s.velocity_E, w, 0.0, 0.0};
-  BodyDerivatives d;
+  BalloonMotionT<S> m{s.attitude, s.velocity_E, w, S(0.0), S(0.0)};
+  BodyDerivativesT<S> d;
   d.air = air_data(body, m, wind_speed);
-  const double a = d.air.alpha;
+  const S a = d.air.alpha;
 
   // Loads and their (linear) dependence on alphadot and betadot.
-  Loads l0, la, lb;
+  LoadsT<S> l0, la, lb;
   if (options.aerodynamics) {
     l0 = balloon_loads(p, aero, body, m, wind_speed);
-    m.alpha_dot = 1.0;
+    m.alpha_dot = S(1.0);
     la = balloon_loads(p, aero, body, m, wind_speed);
-    m.alpha_dot = 0.0;
-    m.beta_dot = 1.0;
+    m.alpha_dot = S(0.0);
+    m.beta_dot = S(1.0);
     lb = balloon_loads(p, aero, body, m, wind_speed);
     la.force_B -= l0.force_B, la.moment_B -= l0.moment_B;
     lb.force_B -= l0.force_B, lb.moment_B -= l0.moment_B;
 
   } else {
-    const Vec3 weight_B = R.transpose() * Vec3(0.0, 0.0, body.structural_weight);
-    const Vec3 buoyancy_B = R.transpose() * Vec3(0.0, 0.0, -body.buoyancy);
+    const V3 weight_B = R.transpose() * V3(S(0.0), S(0.0), S(body.structural_weight));
+    const V3 buoyancy_B = R.transpose() * V3(S(0.0), S(0.0), S(-body.buoyancy));
     l0.force_B = weight_B + buoyancy_B;
-    l0.moment_B = body.structure_cm.cross(weight_B) + body.buoyancy_centre.cross(buoyancy_B);
+    l0.moment_B = body.structure_cm.cast<S>().cross(weight_B) +
+                  body.buoyancy_centre.cast<S>().cross(buoyancy_B);
   }
   d.loads = l0;
 
@@ -82,74 +96,89 @@ BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
   // P (the c.m., or the reference point), u_P = u_cm + omega x r_P:
   //   d(u_P)/dt = R^T dv/dt - omega x u_cm + domega/dt x r_P  (+ omega x (omega x r_P)... the
   // last is a velocity-only term, neglected as second order in the rates).
-  const Vec3 u = d.air.velocity_B;
-  const double V = d.air.speed;
-  const double uxz2 = u.x() * u.x() + u.z() * u.z();
-  const Vec3 g_alpha = uxz2 > 0.0 ? Vec3(Vec3(-u.z(), 0.0, u.x()) / uxz2) : Vec3(Vec3::Zero());
-  const double cb = std::cos(d.air.beta);
-  const Vec3 g_beta = (V > 0.0 && cb > 0.0)
-                          ? Vec3((Vec3::UnitY() / V - u.y() * u / (V * V * V)) / cb)
-                          : Vec3(Vec3::Zero());
-  const Vec3 known_rate = -w.cross(u_cm);                  // part not from accelerations
-  const Eigen::Matrix3d rref_x = options.rates_at_reference_point
-                                     ? skew(body.reference_point)  // domega x r = -[r]x domega
-                                     : Eigen::Matrix3d::Zero();
+  const V3 u = d.air.velocity_B;
+  const S V = d.air.speed;
+  const S uxz2 = u.x() * u.x() + u.z() * u.z();
+  const V3 g_alpha = value_of(uxz2) > 0.0 ? V3(V3(-u.z(), S(0.0), u.x()) / uxz2) : V3(V3::Zero());
+  const S cb = cos(d.air.beta);
+  const V3 g_beta = (value_of(V) > 0.0 && value_of(cb) > 0.0)
+                        ? V3((V3(S(0.0), S(1.0), S(0.0)) / V - u.y() * u / (V * V * V)) / cb)
+                        : V3(V3::Zero());
+  const V3 known_rate = -w.cross(u_cm);                  // part not from accelerations
+  const M3 rref_x = options.rates_at_reference_point
+                        ? skew<S>(body.reference_point.cast<S>())  // domega x r = -[r]x domega
+                        : M3(M3::Zero());
 
   // Translational mass, earth axes.
-  Eigen::Matrix3d Ma_B;
+  M3 Ma_B;
   if (options.added_mass == AddedMass::body) {
-    Ma_B = body.apparent_mass.asDiagonal();
+    Ma_B = body.apparent_mass.cast<S>().asDiagonal();
   } else {
-    const double ca = std::cos(a), sa = std::sin(a);
-    const double mxa = body.apparent_mass.x() * ca * ca + body.apparent_mass.z() * sa * sa;
-    const double mza = body.apparent_mass.z() * ca * ca + body.apparent_mass.x() * sa * sa;
-    Eigen::Matrix3d S;  // stability axes in body axes
-    S << ca, 0, -sa, 0, 1, 0, sa, 0, ca;
-    Ma_B = S * Vec3(mxa, body.apparent_mass.y(), mza).asDiagonal() * S.transpose();
+    const S ca = cos(a), sa = sin(a);
+    const S mxa = body.apparent_mass.x() * ca * ca + body.apparent_mass.z() * sa * sa;
+    const S mza = body.apparent_mass.z() * ca * ca + body.apparent_mass.x() * sa * sa;
+    M3 St;  // stability axes in body axes
+    St << ca, S(0.0), -sa, S(0.0), S(1.0), S(0.0), sa, S(0.0), ca;
+    Ma_B = St * V3(mxa, S(body.apparent_mass.y()), mza).asDiagonal() * St.transpose();
   }
-  const Eigen::Matrix3d mass_E = body.mass * Eigen::Matrix3d::Identity() + R * Ma_B * R.transpose();
-  Vec3 coupling_E = Vec3::Zero();
+  const M3 mass_E = body.mass * M3::Identity() + R * Ma_B * R.transpose();
+  V3 coupling_E = V3::Zero();
   if (options.added_mass == AddedMass::body)
     coupling_E = -R * (w.cross(Ma_B * u_cm) - Ma_B * w.cross(u_cm));
 
   // Unknowns x = (dv/dt (earth), domega/dt (body)).
-  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> rhs;
-  const Eigen::Matrix3d& I = body.inertia;
+  Eigen::Matrix<S, 6, 6> A = Eigen::Matrix<S, 6, 6>::Zero();
+  Eigen::Matrix<S, 6, 1> rhs;
+  const M3 I = body.inertia.cast<S>();
   // d(u_ref)/dt = R^T dv - rref_x domega + known_rate.
-  const Eigen::Matrix<double, 1, 3> av = g_alpha.transpose() * R.transpose();
-  const Eigen::Matrix<double, 1, 3> aw = -g_alpha.transpose() * rref_x;
-  const Eigen::Matrix<double, 1, 3> bv = g_beta.transpose() * R.transpose();
-  const Eigen::Matrix<double, 1, 3> bw = -g_beta.transpose() * rref_x;
-  const double a0 = g_alpha.dot(known_rate), b0 = g_beta.dot(known_rate);
-  const Vec3 Fa_E = R * la.force_B, Fb_E = R * lb.force_B;
-  A.topLeftCorner<3, 3>() = mass_E - Fa_E * av - Fb_E * bv;
-  A.topRightCorner<3, 3>() = -Fa_E * aw - Fb_E * bw;
-  A.bottomLeftCorner<3, 3>() = -la.moment_B * av - lb.moment_B * bv;
+  const Eigen::Matrix<S, 1, 3> av = g_alpha.transpose() * R.transpose();
+  const Eigen::Matrix<S, 1, 3> aw = -g_alpha.transpose() * rref_x;
+  const Eigen::Matrix<S, 1, 3> bv = g_beta.transpose() * R.transpose();
+  const Eigen::Matrix<S, 1, 3> bw = -g_beta.transpose() * rref_x;
+  const S a0 = g_alpha.dot(known_rate), b0 = g_beta.dot(known_rate);
+  const V3 Fa_E = R * la.force_B, Fb_E = R * lb.force_B;
+  A.template topLeftCorner<3, 3>() = mass_E - Fa_E * av - Fb_E * bv;
+  A.template topRightCorner<3, 3>() = -Fa_E * aw - Fb_E * bw;
+  A.template bottomLeftCorner<3, 3>() = -la.moment_B * av - lb.moment_B * bv;
   // The listing's A(3,2) = -rho S cbar^2 Cm_alphadot / (2 I_y) is twice eq. (3)'s term: it
   // doubles the alpha-rate moment about the c.m. (C_m,alphadot,R - x_t/cbar C_L,alphadot)
   // where alphadot comes from the translational acceleration (the z-double-dot term), not
   // from the pitch rate (B(3,3) has the single C_m,alphadot).
   if (options.aerodynamics && options.cm_alphadot == linear::CmAlphadotFactor::listing)
-    A.bottomLeftCorner<3, 3>() -= Vec3(0.0, la.moment_B.y(), 0.0) * av;
-  A.bottomRightCorner<3, 3>() = I - la.moment_B * aw - lb.moment_B * bw;
-  const Vec3 tether_B = R.transpose() * tether_force_E;
-  Vec3 moment = l0.moment_B + body.confluence.cross(tether_B) - w.cross(I * w);
+    A.template bottomLeftCorner<3, 3>() -= V3(S(0.0), la.moment_B.y(), S(0.0)) * av;
+  A.template bottomRightCorner<3, 3>() = I - la.moment_B * aw - lb.moment_B * bw;
+  const V3 tether_B = R.transpose() * tether_force_E;
+  V3 moment = l0.moment_B + body.confluence.cast<S>().cross(tether_B) - w.cross(I * w);
   if (options.munk_moment && options.added_mass == AddedMass::body)
     moment += u_cm.cross(Ma_B * u_cm);
-  rhs.head<3>() = R * l0.force_B + tether_force_E + coupling_E + Fa_E * a0 + Fb_E * b0;
-  rhs.tail<3>() = moment + la.moment_B * a0 + lb.moment_B * b0;
-  const Eigen::Matrix<double, 6, 1> x = A.partialPivLu().solve(rhs);
-  if (!x.allFinite())
-    throw NumericalError("the balloon's mass matrix (with the alpha- and beta-rate terms) is singular");
+  rhs.template head<3>() = R * l0.force_B + tether_force_E + coupling_E + Fa_E * a0 + Fb_E * b0;
+  rhs.template tail<3>() = moment + la.moment_B * a0 + lb.moment_B * b0;
+  const Eigen::Matrix<S, 6, 1> x = A.partialPivLu().solve(rhs);
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(value_of(x(i))))
+      throw NumericalError(
+          "the balloon's mass matrix (with the alpha- and beta-rate terms) is singular");
 
-  const Vec3 dv = x.head<3>(), dw = x.tail<3>();
-  const Vec3 du_ref = R.transpose() * dv - rref_x * dw + known_rate;
+  const V3 dv = x.template head<3>(), dw = x.template tail<3>();
+  const V3 du_ref = R.transpose() * dv - rref_x * dw + known_rate;
   d.alpha_dot = g_alpha.dot(du_ref);
   d.beta_dot = g_beta.dot(du_ref);
-  const Quat qd = s.attitude * Quat(0.0, w.x(), w.y(), w.z());
-  d.dy << s.velocity_E, 0.5 * qd.w(), 0.5 * qd.x(), 0.5 * qd.y(), 0.5 * qd.z(), dv, dw;
+  const Eigen::Quaternion<S> qd = s.attitude * Eigen::Quaternion<S>(S(0.0), w.x(), w.y(), w.z());
+  d.dy << s.velocity_E, S(0.5) * qd.w(), S(0.5) * qd.x(), S(0.5) * qd.y(), S(0.5) * qd.z(), dv, dw;
   return d;
 }
+
+#define KYTOON_INSTANTIATE(S)                                                                  \
+  template struct BalloonStateT<S>;                                                           \
+  template BodyDerivativesT<S> balloon_derivatives(                                          \
+      const models::BalloonParameters&, const models::AeroModel&, const BalloonBody&,        \
+      const DynamicsOptions&, double, const BalloonStateT<S>&, const Eigen::Matrix<S, 3, 1>&); \
+  template Eigen::Matrix<S, 3, 1> confluence_position(const BalloonBody&,                    \
+                                                      const BalloonStateT<S>&);              \
+  template Eigen::Matrix<S, 3, 1> confluence_velocity(const BalloonBody&, const BalloonStateT<S>&);
+KYTOON_INSTANTIATE(double)
+KYTOON_INSTANTIATE(AD13)
+KYTOON_INSTANTIATE(AD18)
+#undef KYTOON_INSTANTIATE
 
 }  // namespace kytoon::sim

@@ -48,31 +48,48 @@ struct DynamicsOptions {
 inline constexpr int kBodyStateSize = 13;
 using BodyState = Eigen::Matrix<double, kBodyStateSize, 1>;
 
-struct BalloonState {
-  Vec3 position_E = Vec3::Zero();
-  Quat attitude = Quat::Identity();
-  Vec3 velocity_E = Vec3::Zero();
-  Vec3 rates_B = Vec3::Zero();
+// Scalar-generic state and derivatives (double, or AD13 of sim/autodiff.h).
+template <class S>
+struct BalloonStateT {
+  Eigen::Matrix<S, 3, 1> position_E = Eigen::Matrix<S, 3, 1>::Zero();
+  Eigen::Quaternion<S> attitude = Eigen::Quaternion<S>::Identity();
+  Eigen::Matrix<S, 3, 1> velocity_E = Eigen::Matrix<S, 3, 1>::Zero();
+  Eigen::Matrix<S, 3, 1> rates_B = Eigen::Matrix<S, 3, 1>::Zero();
 
-  BodyState pack() const;
-  static BalloonState unpack(const double* y);  // normalises the quaternion
+  Eigen::Matrix<S, kBodyStateSize, 1> pack() const;
+  static BalloonStateT unpack(const S* y);  // normalises the quaternion
 };
+using BalloonState = BalloonStateT<double>;
 
-struct BodyDerivatives {
-  BodyState dy = BodyState::Zero();
-  double alpha_dot = 0.0, beta_dot = 0.0;  // rad/s
-  AirData air;
-  Loads loads;                             // at these rates, without the tether
+template <class S>
+struct BodyDerivativesT {
+  Eigen::Matrix<S, kBodyStateSize, 1> dy = Eigen::Matrix<S, kBodyStateSize, 1>::Zero();
+  S alpha_dot = S(0.0), beta_dot = S(0.0);  // rad/s
+  AirDataT<S> air;
+  LoadsT<S> loads;                           // at these rates, without the tether
 };
+using BodyDerivatives = BodyDerivativesT<double>;
 
 // The state derivative for a tether force `tether_force_E` at the confluence point.
-BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
-                                    const models::AeroModel& aero, const BalloonBody& body,
-                                    const DynamicsOptions& options, double wind_speed,
-                                    const BalloonState& s, const Vec3& tether_force_E);
+template <class S>
+BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
+                                        const models::AeroModel& aero, const BalloonBody& body,
+                                        const DynamicsOptions& options, double wind_speed,
+                                        const BalloonStateT<S>& s,
+                                        const Eigen::Matrix<S, 3, 1>& tether_force_E);
+
+// The double version, accepting any expression for the force.
+inline BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
+                                           const models::AeroModel& aero, const BalloonBody& body,
+                                           const DynamicsOptions& options, double wind_speed,
+                                           const BalloonState& s, const Vec3& tether_force_E) {
+  return balloon_derivatives<double>(p, aero, body, options, wind_speed, s, tether_force_E);
+}
 
 // Position of the confluence point and its velocity, earth axes.
-Vec3 confluence_position(const BalloonBody& body, const BalloonState& s);
-Vec3 confluence_velocity(const BalloonBody& body, const BalloonState& s);
+template <class S>
+Eigen::Matrix<S, 3, 1> confluence_position(const BalloonBody& body, const BalloonStateT<S>& s);
+template <class S>
+Eigen::Matrix<S, 3, 1> confluence_velocity(const BalloonBody& body, const BalloonStateT<S>& s);
 
 }  // namespace kytoon::sim

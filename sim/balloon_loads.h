@@ -28,31 +28,43 @@
 
 namespace kytoon::sim {
 
-struct BalloonMotion {
-  Quat attitude = Quat::Identity();  // q_EB
-  Vec3 velocity = Vec3::Zero();      // c.m. velocity, earth axes, m/s
-  Vec3 rates = Vec3::Zero();         // angular velocity p, q, r, body axes, rad/s
-  double alpha_dot = 0.0;            // rad/s
-  double beta_dot = 0.0;             // rad/s
+// Scalar-generic (double, or Eigen's AutoDiffScalar for the integrator's Jacobian).
+template <class S>
+struct BalloonMotionT {
+  Eigen::Quaternion<S> attitude = Eigen::Quaternion<S>::Identity();  // q_EB
+  Eigen::Matrix<S, 3, 1> velocity = Eigen::Matrix<S, 3, 1>::Zero();  // c.m., earth axes, m/s
+  Eigen::Matrix<S, 3, 1> rates = Eigen::Matrix<S, 3, 1>::Zero();     // p, q, r, body, rad/s
+  S alpha_dot = S(0.0);                                              // rad/s
+  S beta_dot = S(0.0);                                               // rad/s
 };
 
-struct AirData {
-  double speed = 0.0;  // V, airspeed at the reference point, m/s
-  double alpha = 0.0;  // angle of attack, rad
-  double beta = 0.0;   // sideslip, rad
-  Vec3 velocity_B = Vec3::Zero();  // u_B, body velocity relative to the air, m/s
+template <class S>
+struct AirDataT {
+  S speed = S(0.0);  // V, airspeed at the reference point, m/s
+  S alpha = S(0.0);  // angle of attack, rad
+  S beta = S(0.0);   // sideslip, rad
+  Eigen::Matrix<S, 3, 1> velocity_B = Eigen::Matrix<S, 3, 1>::Zero();  // body velocity
+                                                                      // relative to the air
 };
 
-struct Loads {
-  Vec3 force_B = Vec3::Zero();   // total force, body axes, N
-  Vec3 moment_B = Vec3::Zero();  // total moment about the c.m., body axes, N m
+template <class S>
+struct LoadsT {
+  Eigen::Matrix<S, 3, 1> force_B = Eigen::Matrix<S, 3, 1>::Zero();   // total force, body, N
+  Eigen::Matrix<S, 3, 1> moment_B = Eigen::Matrix<S, 3, 1>::Zero();  // about the c.m., N m
 };
 
-AirData air_data(const BalloonBody& body, const BalloonMotion& m, double wind_speed);
+using BalloonMotion = BalloonMotionT<double>;
+using AirData = AirDataT<double>;
+using Loads = LoadsT<double>;
+
+template <class S>
+AirDataT<S> air_data(const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed);
 
 // Aerodynamic, weight and buoyancy loads (not the tether). Throws NumericalError if the
-// airspeed is zero (the coefficient model has no meaning there).
-Loads balloon_loads(const models::BalloonParameters& p, const models::AeroModel& aero,
-                    const BalloonBody& body, const BalloonMotion& m, double wind_speed);
+// airspeed is zero (the coefficient model has no meaning there). Instantiated for double
+// and for the AutoDiffScalar types of sim/autodiff.h.
+template <class S>
+LoadsT<S> balloon_loads(const models::BalloonParameters& p, const models::AeroModel& aero,
+                        const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed);
 
 }  // namespace kytoon::sim

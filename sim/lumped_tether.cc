@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <string>
 
 #include "models/errors.h"
 
@@ -186,9 +187,89 @@ struct QuasiStaticSystem {
 // the polygon through the nodes has the cable's length (or the chord when it is too short),
 // lifted onto the ground where it would be below it; force densities from the least-squares
 // node equilibrium at those positions.
+// Force densities from the least-squares node equilibrium at the positions in X (the node
+// equilibrium is linear in q at fixed positions), floored at q_min: a slack or compressed
+// guess would start Newton on the wrong branch.
+void fit_force_densities(const QuasiStaticSystem& sys, Eigen::VectorXd& X, double q_min) {
+  const int N = sys.N, m = sys.m;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, N);
+  X.tail(N).setZero();  // q = 0: the residual holds the loads only
+  const Eigen::VectorXd loads = sys.residual(X).head(3 * m);
+  for (int s = 0; s < N; ++s) {
+    const Vec3 d = sys.node(X, s + 1) - sys.node(X, s);
+    if (s >= 1) A.block<3, 1>(3 * (s - 1), s) += d;
+    if (s + 1 <= m) A.block<3, 1>(3 * s, s) -= d;
+  }
+  const Eigen::VectorXd q = A.colPivHouseholderQr().solve(-loads);
+  for (int s = 0; s < N; ++s) X[3 * m + s] = std::isfinite(q[s]) ? std::max(q[s], q_min) : q_min;
+}
+
+// The height of the resting nodes' centres: a node sphere sunk by its static sinking.
+double resting_level(const LumpedTether& t) {
+  return t.parameters().ground.sinking - t.node_radius();
+}
+
+// The touch-down solution of a heavy cable without wind (the analytic model of the slack on
+// the ground): a catenary of parameter a = H / w with its vertex at the touch-down point, the
+// rest of the cable straight on the ground (at the resting level, tension H) from the winch
+// to the touch-down along the horizontal line winch -> attachment. With h the attachment's
+// height above the resting level and X its horizontal distance, the flying part spans
+// D = a acosh(1 + h / a) with arc s = sqrt(h^2 + 2 a h), and a solves
+//   miss(a) = D(a) + l - s(a) - X = 0,
+// increasing in a from l - h - X (a -> 0: the cable vertical under the attachment) to l - X
+// (a -> infinity). A root needs l < X + h; the touch-down needs a grounded length X - D > 0.
+// Returns false where there is none (the cable flies, or it is too long for a taut solution).
+struct TouchDown {
+  double a = 0.0, grounded = 0.0, level = 0.0;
+  Vec3 direction = Vec3::UnitX();  // horizontal unit vector winch -> attachment
+};
+bool touch_down(const LumpedTether& t, const Vec3& top, TouchDown& out) {
+  if (!t.ground_enabled()) return false;
+  const double l = t.parameters().length;
+  const double level = resting_level(t);
+  const double X = std::hypot(top.x(), top.y()), h = level - top.z();
+  if (!(h > 0.0) || !(X > 0.0) || !(l < X + h) || !(l > std::hypot(X, h))) return false;
+  auto miss = [&](double a) {
+    return a * std::acosh(1.0 + h / a) + l - std::sqrt(h * h + 2.0 * a * h) - X;
+  };
+  double lo = 1e-9 * l, hi = 1e9 * l;
+  if (!(miss(lo) < 0.0) || !(miss(hi) > 0.0)) return false;
+  for (int i = 0; i < 200 && hi - lo > 1e-14 * hi; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (miss(mid) < 0.0 ? lo : hi) = mid;
+  }
+  out.a = 0.5 * (lo + hi);
+  out.grounded = X - out.a * std::acosh(1.0 + h / out.a);
+  out.level = level;
+  out.direction = Vec3(top.x() / X, top.y() / X, 0.0);
+  return out.grounded > 0.0;
+}
+
+// First guess on the touch-down solution: nodes at arc lengths j L0 on it.
+Eigen::VectorXd touch_down_guess(const QuasiStaticSystem& sys, const TouchDown& td) {
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(sys.n);
+  for (int j = 1; j <= sys.m; ++j) {
+    const double s = j * sys.L0;
+    Vec3 r;
+    if (s <= td.grounded) {
+      r = s * td.direction;
+    } else {
+      const double sigma = s - td.grounded;
+      r = (td.grounded + td.a * std::asinh(sigma / td.a)) * td.direction;
+      r.z() = -(std::hypot(td.a, sigma) - td.a);
+    }
+    r.z() += td.level;
+    X.segment<3>(3 * (j - 1)) = r;
+  }
+  fit_force_densities(sys, X, 0.5 * sys.t.parameters().weight_per_length * td.a / sys.L0);
+  return X;
+}
+
 Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
   const int N = sys.N, m = sys.m;
   const double l = sys.t.parameters().length;
+  TouchDown td;
+  if (touch_down(sys.t, sys.top, td)) return touch_down_guess(sys, td);
   auto shape = [&](double sag, int j) {
     const double u = static_cast<double>(j) / N;
     Vec3 r = u * sys.top;
@@ -214,20 +295,9 @@ Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
     if (sys.t.ground_enabled()) r.z() = std::min(r.z(), lift);
     X.segment<3>(3 * (j - 1)) = r;
   }
-  // Node equilibrium is linear in q at fixed positions: A q = -(loads).
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, N);
-  Eigen::VectorXd X0 = X;  // q = 0: the residual holds the loads only
-  const Eigen::VectorXd loads = sys.residual(X0).head(3 * m);
-  for (int s = 0; s < N; ++s) {
-    const Vec3 d = sys.node(X, s + 1) - sys.node(X, s);
-    if (s >= 1) A.block<3, 1>(3 * (s - 1), s) += d;
-    if (s + 1 <= m) A.block<3, 1>(3 * s, s) -= d;
-  }
-  Eigen::VectorXd q = A.colPivHouseholderQr().solve(-loads);
   // A slack or compressed guess would start Newton on the wrong branch: floor the force
   // densities at the one that carries a node weight over a segment.
-  const double q_min = sys.t.node_weight() / sys.L0;
-  for (int s = 0; s < N; ++s) X[3 * m + s] = std::isfinite(q[s]) ? std::max(q[s], q_min) : q_min;
+  fit_force_densities(sys, X, sys.t.node_weight() / sys.L0);
   return X;
 }
 
@@ -309,6 +379,29 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
         "cable of {:.6g} m",
         where(), attachment.norm(), tether.parameters().length));
 
+  // Too much slack for a taut cable on the frictionless ground of the statics (friction needs
+  // a velocity): with h the attachment's height above the resting nodes and X its horizontal
+  // distance, a taut cable with a straight grounded part is monotone in both, so l < X + h.
+  // Without wind the horizontal tension is the same in every segment, hence a longer cable
+  // has none (H = 0: the flying part hangs vertically and the rest lies slack, in no
+  // definite shape: no isolated equilibrium). With wind the drag could hold a taut cable
+  // running upwind from the winch and back in the air; where Newton fails the message says so.
+  const double level = resting_level(tether);
+  const double reach = std::hypot(attachment.x(), attachment.y()) + (level - attachment.z());
+  const bool too_slack = tether.ground_enabled() && level - attachment.z() > 0.0 &&
+                         tether.parameters().length >= reach;
+  auto slack_note = [&]() -> std::string {
+    if (!too_slack) return "";
+    return fmt::format(
+        "; the cable of {:.6g} m is longer than the horizontal distance plus the height of the "
+        "attachment ({:.6g} m): on the frictionless ground of the statics the extra {:.6g} m "
+        "has no taut equilibrium (without wind it lies slack, in no definite shape)",
+        tether.parameters().length, reach, tether.parameters().length - reach);
+  };
+  if (too_slack && wind_speed == 0.0)
+    throw NumericalError(fmt::format("quasi-static tether: no static equilibrium at {}{}", where(),
+                                     slack_note()));
+
   Eigen::VectorXd X = (warm_start != nullptr && warm_start->unknowns.size() == sys.n)
                           ? warm_start->unknowns
                           : initial_guess(sys);
@@ -319,14 +412,14 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
     if (iteration >= options.max_iterations)
       throw NumericalError(fmt::format(
           "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
-          "residual {:.3e} (tolerance {:.1e})",
-          options.max_iterations, where(), norm, options.tolerance));
+          "residual {:.3e} (tolerance {:.1e}){}",
+          options.max_iterations, where(), norm, options.tolerance, slack_note()));
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
     const Eigen::VectorXd step = lu.solve(-lin.R);
     if (!step.allFinite())
       throw NumericalError(fmt::format(
-          "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}", where(),
-          norm));
+          "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}{}", where(),
+          norm, slack_note()));
     const double merit = sys.merit(lin.R);
     double alpha = 1.0;
     Eigen::VectorXd trial;
@@ -343,7 +436,8 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
       // No decrease along the Newton direction: at the rounding floor, accept; else fail.
       if (norm < 1e3 * options.tolerance) break;
       throw NumericalError(fmt::format(
-          "quasi-static tether: line search failed at {}: scaled residual {:.3e}", where(), norm));
+          "quasi-static tether: line search failed at {}: scaled residual {:.3e}{}", where(), norm,
+          slack_note()));
     }
     X = trial;
     lin = sys.linearise(X);

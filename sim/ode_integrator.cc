@@ -45,10 +45,17 @@ struct OdeIntegrator::Impl {
   std::vector<double> y_work, f_work;
   long jacobian_rhs = 0;  // right-hand-side evaluations of the grouped Jacobian
 
+  Jacobian analytic;  // set by set_jacobian()
+
   static int jacobian(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector,
                       N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
     try {
+      if (self->analytic) {
+        const auto n = static_cast<Eigen::Index>(self->n);
+        self->analytic(t, N_VGetArrayPointer(y), Eigen::Map<Eigen::MatrixXd>(SUNDenseMatrix_Data(J), n, n));
+        return 0;
+      }
       const double* y0 = N_VGetArrayPointer(y);
       const double* f0 = N_VGetArrayPointer(fy);
       SUNMatZero(J);
@@ -142,6 +149,11 @@ void OdeIntegrator::set_jacobian_sparsity(std::vector<std::vector<int>> groups,
     if (s != 1) throw std::invalid_argument("Jacobian sparsity: the groups must partition the columns");
   impl_->groups = std::move(groups);
   impl_->rows_of_column = std::move(rows_of_column);
+  check(CVodeSetJacFn(impl_->cvode, &Impl::jacobian), "CVodeSetJacFn");
+}
+
+void OdeIntegrator::set_jacobian(Jacobian jacobian) {
+  impl_->analytic = std::move(jacobian);
   check(CVodeSetJacFn(impl_->cvode, &Impl::jacobian), "CVodeSetJacFn");
 }
 

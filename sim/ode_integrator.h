@@ -2,11 +2,13 @@
 // RAII interface (STYLE.md items 6-7). The right-hand side is a C++ callable; an exception
 // thrown from it is caught at the C boundary, the step is refused, and advance() rethrows
 // it as a NumericalError naming the time. Every SUNDIALS return value is checked and the
-// failing function named. The Jacobian is CVODE's dense difference quotient, or, given the
-// sparsity of the right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that
-// perturbs structurally independent columns together.
+// failing function named. The Jacobian is a callable (the simulator's automatic
+// differentiation), CVODE's dense difference quotient, or, given the sparsity of the
+// right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that perturbs
+// structurally independent columns together.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
@@ -38,6 +40,11 @@ class OdeIntegrator {
   // do not overlap; one right-hand-side evaluation per group.
   void set_jacobian_sparsity(std::vector<std::vector<int>> groups,
                              std::vector<std::vector<int>> rows_of_column);
+
+  // An analytic (e.g. automatic-differentiation) Jacobian: fill the dense n x n matrix J =
+  // d(dy/dt)/dy at (t, y). Replaces the difference quotients.
+  using Jacobian = std::function<void(double t, const double* y, Eigen::Map<Eigen::MatrixXd> J)>;
+  void set_jacobian(Jacobian jacobian);
 
   // Starts (or restarts) at time t0 from y0.
   void reset(double t0, const std::vector<double>& y0);

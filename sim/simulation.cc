@@ -8,6 +8,7 @@
 #include "models/errors.h"
 #include "sim/ground_contact.h"
 #include "sim/lumped_tether.h"
+#include "sim/autodiff.h"
 #include "sim/static_equilibrium.h"
 
 namespace kytoon::sim {
@@ -167,43 +168,104 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
   };
 
   OdeIntegrator ode(y0.size(), rhs, config.relative_tolerance, config.absolute_tolerance);
-  if (dynamic) {
-    // Sparsity: a tether node's state moves its own and its neighbours' derivatives (and the
-    // balloon's, for the node next to it); the balloon's state moves everything. Nodes three
-    // apart share groups: 13 + 18 evaluations per Jacobian instead of 13 + 6 (N - 1).
-    const int n = nb + nt, interior = tether.interior_nodes();
-    std::vector<std::vector<int>> rows(static_cast<std::size_t>(n)), groups;
+  // Column groups of the tether's state: a node's state moves its own and its neighbours'
+  // derivatives (and the balloon's, for the node next to it), so nodes three apart share a
+  // group: 3 residues x 6 components.
+  const int interior = tether.interior_nodes();
+  auto group_of = [&](int node, int component) { return ((node - 1) % 3) * 6 + component; };
+  auto column_of = [&](int node, int component) {
+    return component < 3 ? position_index(tether, node) + component
+                         : velocity_index(tether, node) + component - 3;
+  };
+  if (config.jacobian == JacobianKind::difference_quotient && dynamic) {
+    const int n = nb + nt;
+    std::vector<std::vector<int>> rows(static_cast<std::size_t>(n)), groups(18);
     std::vector<int> all(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+    std::vector<std::vector<int>> body_groups;
     for (int j = 0; j < nb; ++j) {
       rows[static_cast<std::size_t>(j)] = all;
-      groups.push_back({j});
+      body_groups.push_back({j});
     }
-    auto node_rows = [&](int k, std::vector<int>& out) {
-      if (k < 1 || k > interior) return;
-      for (int c = 0; c < 3; ++c) {
-        out.push_back(nb + position_index(tether, k) + c);
-        out.push_back(nb + velocity_index(tether, k) + c);
-      }
-    };
     for (int k = 1; k <= interior; ++k) {
       std::vector<int> r;
-      for (int m = k - 1; m <= k + 1; ++m) node_rows(m, r);
+      for (int m = std::max(1, k - 1); m <= std::min(interior, k + 1); ++m)
+        for (int c = 0; c < 6; ++c) r.push_back(nb + column_of(m, c));
       if (k == interior)
         for (int i = 0; i < nb; ++i) r.push_back(i);
-      for (int c = 0; c < 3; ++c) {
-        rows[static_cast<std::size_t>(nb + position_index(tether, k) + c)] = r;
-        rows[static_cast<std::size_t>(nb + velocity_index(tether, k) + c)] = r;
+      for (int c = 0; c < 6; ++c) {
+        rows[static_cast<std::size_t>(nb + column_of(k, c))] = r;
+        groups[static_cast<std::size_t>(group_of(k, c))].push_back(nb + column_of(k, c));
       }
     }
-    for (int residue = 0; residue < 3; ++residue)
-      for (int c = 0; c < 6; ++c) {
-        std::vector<int> g;
-        for (int k = 1 + residue; k <= interior; k += 3)
-          g.push_back(nb + (c < 3 ? position_index(tether, k) + c : velocity_index(tether, k) + c - 3));
-        if (!g.empty()) groups.push_back(std::move(g));
+    std::erase_if(groups, [](const std::vector<int>& g) { return g.empty(); });
+    body_groups.insert(body_groups.end(), groups.begin(), groups.end());
+    ode.set_jacobian_sparsity(std::move(body_groups), std::move(rows));
+  } else if (config.jacobian == JacobianKind::automatic) {
+    ode.set_jacobian([&](double, const double* y, Eigen::Map<Eigen::MatrixXd> J) {
+      J.setZero();
+      // Columns of the body's 13 states: AD13 through the balloon and the tether's top.
+      std::array<AD13, kBodyStateSize> yb;
+      for (int i = 0; i < nb; ++i) yb[static_cast<std::size_t>(i)] = AD13(y[i], nb, i);
+      const auto sa = BalloonStateT<AD13>::unpack(yb.data());
+      const Vector3<AD13> rc = confluence_position(body, sa), vc = confluence_velocity(body, sa);
+      const Vec3 rc0(rc.x().value(), rc.y().value(), rc.z().value());
+      Vector3<AD13> F;
+      if (dynamic) {
+        VectorX<AD13> yt(nt), ydt;
+        for (int i = 0; i < nt; ++i) yt(i) = AD13(y[nb + i], Eigen::Matrix<double, 13, 1>::Zero());
+        dynamic_derivatives<AD13>(tether, yt, rc, vc, V, ydt, F);
+        for (int r = 0; r < nt; ++r) J.row(nb + r).head(nb) = ydt(r).derivatives().transpose();
+      } else {
+        // The quasi-static tether's force moves with the attachment by its exact spring
+        // matrix K = -dF/dr (sim/lumped_tether.h).
+        const QuasiStaticSolution sol = qs_force(rc0, V);
+        for (int i = 0; i < 3; ++i) {
+          F(i) = AD13(sol.force_on_balloon(i), Eigen::Matrix<double, 13, 1>::Zero());
+          for (int k = 0; k < 3; ++k)
+            F(i) -= sol.stiffness(i, k) * (rc(k) - rc0(k));
+        }
       }
-    ode.set_jacobian_sparsity(std::move(groups), std::move(rows));
+      const auto bd = balloon_derivatives<AD13>(p, aero, body, config.dynamics, V, sa, F);
+      for (int r = 0; r < nb; ++r) J.row(r).head(nb) = bd.dy(r).derivatives().transpose();
+      if (!dynamic) return;
+      // Columns of the tether's state: AD18 along the column groups, decompressed by rows.
+      const BalloonState s = BalloonState::unpack(y);
+      const Vec3 rcv = confluence_position(body, s), vcv = confluence_velocity(body, s);
+      using D18 = Eigen::Matrix<double, 18, 1>;
+      VectorX<AD18> yt(nt), ydt;
+      for (int k = 1; k <= interior; ++k)
+        for (int c = 0; c < 6; ++c)
+          yt(column_of(k, c)) = AD18(y[nb + column_of(k, c)], 18, group_of(k, c));
+      Vector3<AD18> r18, v18, F18;
+      for (int i = 0; i < 3; ++i) {
+        r18(i) = AD18(rcv(i), D18::Zero());
+        v18(i) = AD18(vcv(i), D18::Zero());
+      }
+      dynamic_derivatives<AD18>(tether, yt, r18, v18, V, ydt, F18);
+      for (int k = 1; k <= interior; ++k)
+        for (int c = 0; c < 6; ++c) {
+          const int col = column_of(k, c), g = group_of(k, c);
+          for (int m = std::max(1, k - 1); m <= std::min(interior, k + 1); ++m)
+            for (int cc = 0; cc < 6; ++cc) {
+              const int row = column_of(m, cc);
+              J(nb + row, nb + col) = ydt(row).derivatives()(g);
+            }
+        }
+      BalloonStateT<AD18> s18;
+      s18.position_E = s.position_E.cast<AD18>();
+      s18.attitude = Eigen::Quaternion<AD18>(AD18(s.attitude.w(), D18::Zero()),
+                                             AD18(s.attitude.x(), D18::Zero()),
+                                             AD18(s.attitude.y(), D18::Zero()),
+                                             AD18(s.attitude.z(), D18::Zero()));
+      s18.velocity_E = s.velocity_E.cast<AD18>();
+      s18.rates_B = s.rates_B.cast<AD18>();
+      const auto b18 = balloon_derivatives<AD18>(p, aero, body, config.dynamics, V, s18, F18);
+      for (int c = 0; c < 6; ++c) {  // only the node next to the balloon moves its force
+        const int col = column_of(interior, c), g = group_of(interior, c);
+        for (int r = 0; r < nb; ++r) J(r, nb + col) = b18.dy(r).derivatives()(g);
+      }
+    });
   }
   ode.reset(0.0, y0);
   SimulationResult result;
@@ -213,7 +275,7 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
     std::vector<double> dy(y.size());
     rhs(t, y.data(), dy.data());  // refreshes `last` at the output state
     const BalloonState s = BalloonState::unpack(y.data());
-    const AirData air = air_data(body, {s.attitude, s.velocity_E, s.rates_B, 0.0, 0.0}, V);
+    const AirData air = air_data(body, BalloonMotion{s.attitude, s.velocity_E, s.rates_B, 0.0, 0.0}, V);
     Sample smp;
     smp.t = t;
     smp.cm_E = s.position_E;

@@ -18,6 +18,11 @@ namespace kytoon::sim {
 
 enum class TetherKind { quasi_static, dynamic };
 
+// The integrator's Jacobian: automatic differentiation of the right-hand side (the body's
+// equations by AutoDiffScalar, the dynamic tether's along its 18 column groups, the
+// quasi-static tether through its exact spring matrix), or grouped difference quotients.
+enum class JacobianKind { automatic, difference_quotient };
+
 struct Disturbance {
   double pitch_deg = 0.0;      // added to the trim pitch at t = 0, deg
   double yaw_deg = 0.0;        // deg
@@ -39,6 +44,8 @@ struct SimulationConfig {
   double relative_tolerance = 1e-6;  // CVODE
   double absolute_tolerance = 1e-8;  // CVODE (m, m/s, rad, rad/s)
   bool hull_contact = true;          // the hull (a capsule) collides with the ground
+  JacobianKind jacobian = JacobianKind::automatic;  // the hull contact's derivative is left
+                                                    // out of it (it only steers Newton)
   Disturbance disturbance;
 };
 

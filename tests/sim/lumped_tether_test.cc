@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
@@ -285,6 +286,153 @@ TEST(QuasiStaticTether, GroundedCableWithoutWindMatchesTheTouchDownCatenary) {
   }
 }
 
+// The analytic touch-down solution without wind (as in the test above): a = H / w for the
+// attachment at horizontal distance X and height Z above the resting nodes, cable length l.
+double touch_down_a(double X, double Z, double l) {
+  auto miss = [&](double a) {
+    const double c = 1.0 + Z / a;
+    return a * std::acosh(c) - X + l - a * std::sqrt(c * c - 1.0);
+  };
+  double lo = 1e-6, hi = 1e6;
+  for (int i = 0; i < 300; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    (miss(mid) < 0.0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+TEST(QuasiStaticTether, LongCableWithMostOfItOnTheGround) {
+  // 400 m of cable with 40-75 % of it on the ground (l < X + h: a taut solution exists), at
+  // V = 0 and 2 m/s. The solve starts from the analytic touch-down solution; the old parabola
+  // guess failed (line search) in this regime. Checks, N = 20:
+  //  - force balance of the whole cable (weight + drag + contacts + end forces) < 1e-8 N;
+  //  - grounded nodes within the penalty sinking of the ground (allowance as above for the
+  //    first segment, which rises from the winch at z = 0);
+  //  - the grounded part straight along the wind (y = 0, at the resting level) and taut with
+  //    a constant tension (to 1e-8 relative: no drag on segments along the wind, no
+  //    friction; the node next to the touch-down is lifted by ~1e-6 m, which tilts its
+  //    segment by ~1e-7 rad and changes its tension by ~1e-9), equal to the horizontal tension of the lifted part at the touch-down within
+  //    one segment's drag c_d V^2 L0 (the horizontal load on the touch-down node); at V = 0 the
+  //    horizontal tension is the same in every segment.
+  const double l = 400.0;
+  for (double V : {0.0, 2.0}) {
+    for (const Vec3& top : {Vec3(300, 0, -150), Vec3(360, 0, -60), Vec3(350, 0, -100)}) {
+      SCOPED_TRACE(fmt::format("V = {}, top ({}, {})", V, top.x(), top.z()));
+      models::BalloonParameters bp;
+      bp.CLC = l;
+      const int N = 20;
+      const LumpedTether t(TetherParameters::from(bp, N));
+      const QuasiStaticSolution s = solve_quasi_static(t, top, V);
+      EXPECT_LT(s.iterations, 15);
+      Vec3 contact = Vec3::Zero(), drag = Vec3::Zero();
+      int last_grounded = 0;
+      const double level = t.parameters().ground.sinking - t.node_radius();
+      const double allowance = s.T0 * t.node_radius() / t.segment_length();
+      for (int j = 1; j < N; ++j) {
+        const Vec3& f = s.contact_forces[static_cast<std::size_t>(j)];
+        const Vec3& r = s.nodes[static_cast<std::size_t>(j)];
+        contact += f;
+        if (f.norm() > 0.0) {
+          EXPECT_EQ(last_grounded, j - 1) << "the grounded nodes are contiguous from the winch";
+          last_grounded = j;
+          EXPECT_LE(r.z() + t.node_radius(),
+                    t.parameters().ground.sinking * (1.0 + allowance / t.node_weight()));
+          EXPECT_NEAR(r.y(), 0.0, 1e-9);
+        }
+      }
+      ASSERT_GE(last_grounded, N / 3) << "most of the slack must lie on the ground";
+      for (int seg = 0; seg < N; ++seg) {
+        const Vec3 d = s.nodes[static_cast<std::size_t>(seg + 1)] - s.nodes[static_cast<std::size_t>(seg)];
+        drag += d.norm() * tether_detail::normal_drag<double>(d.normalized(), Vec3(V, 0.0, 0.0),
+                                                              t.drag_factor());
+      }
+      const Vec3 weight(0.0, 0.0, t.parameters().weight_per_length * l);
+      EXPECT_LT((weight + drag + contact - s.winch_pull - s.force_on_balloon).norm(), 1e-8);
+      // Straight and taut on the ground: segments 1 .. last_grounded - 1 join resting nodes.
+      const double H = s.tensions[1];
+      EXPECT_GT(H, 0.0);
+      for (int seg = 1; seg < last_grounded; ++seg) {
+        EXPECT_NEAR(s.tensions[seg] / H, 1.0, 1e-8) << seg;
+        EXPECT_NEAR(s.nodes[static_cast<std::size_t>(seg)].z(), level, 1e-2 * t.parameters().ground.sinking);
+      }
+      const Vec3 lift = s.nodes[static_cast<std::size_t>(last_grounded + 1)] -
+                        s.nodes[static_cast<std::size_t>(last_grounded)];
+      const double H_lift = s.tensions[last_grounded] * lift.x() / lift.norm();
+      EXPECT_NEAR(H_lift, H, t.drag_factor() * V * V * t.segment_length() + 1e-9 * H);
+      if (V == 0.0) {  // against the analytic touch-down catenary: within the lumping
+        const double a = touch_down_a(top.x(), level - top.z(), l);
+        const double w = t.parameters().weight_per_length;
+        EXPECT_NEAR(H / (w * a), 1.0, 0.1);
+        EXPECT_NEAR(s.T1 / (w * (a + level - top.z())), 1.0, 0.02);
+      }
+    }
+  }
+}
+
+TEST(QuasiStaticTether, LongGroundedCableConvergesAsNGrows) {
+  // T1 for N = 20, 40, 80, 160 against the analytic touch-down catenary at V = 0 (its
+  // attachment 300 m out, 150 m up, and 360 m out, 60 m up). Observed relative errors
+  // 6.1e-3, 1.4e-3, 2.1e-4, 7.2e-5 (orders 2.2, 2.7, 1.5: the lumping's second order) for
+  // (300, -150); for (360, -60) 6.4e-3, 3.3e-3, 3.7e-3, 5.6e-4 (orders 1.0, -0.2, 2.7): the
+  // error oscillates with N where the touch-down falls between nodes (the touch-down node is
+  // partly carried by the ground, as in the 61 m test above), about first order on average.
+  // The same attachments at V = 2 must converge too. Checked: error below 2 / N, and below
+  // 2e-3 at N = 160.
+  const double l = 400.0;
+  for (const Vec3& top : {Vec3(300, 0, -150), Vec3(360, 0, -60)}) {
+    SCOPED_TRACE(fmt::format("top ({}, {})", top.x(), top.z()));
+    std::vector<double> errors;
+    for (int N : {20, 40, 80, 160}) {
+      models::BalloonParameters bp;
+      bp.CLC = l;
+      const LumpedTether t(TetherParameters::from(bp, N));
+      const double level = t.parameters().ground.sinking - t.node_radius();
+      const double Z = level - top.z();
+      const double T1 = t.parameters().weight_per_length * (touch_down_a(top.x(), Z, l) + Z);
+      const QuasiStaticSolution s = solve_quasi_static(t, top, 0.0);
+      errors.push_back(std::abs(s.T1 / T1 - 1.0));
+      EXPECT_LT(errors.back(), 2.0 / N) << N;
+      // The same attachment with wind converges too.
+      EXPECT_NO_THROW(solve_quasi_static(t, top, 2.0)) << N;
+    }
+    EXPECT_LT(errors.back(), 2e-3);
+    std::string line;
+    for (std::size_t i = 0; i < errors.size(); ++i)
+      line += fmt::format(" {:.2e}", errors[i]) +
+              (i > 0 ? fmt::format(" (order {:.2f})", std::log2(errors[i - 1] / errors[i])) : "");
+    RecordProperty(fmt::format("T1_errors_{}_{}", top.x(), -top.z()), line);
+    std::printf("T1 relative errors, top (%g, %g), N = 20 .. 160:%s\n", top.x(), top.z(),
+                line.c_str());
+  }
+}
+
+TEST(QuasiStaticTether, TooMuchSlackForATautCableFailsWithAnExplanation) {
+  // 400 m of cable to an attachment 50 m out and 200 m up (or 10 / 100, 50 / 230): the cable
+  // is longer than the horizontal distance plus the height, so no taut cable reaches: a cable
+  // with a straight grounded part is monotone in x and z. Without wind the horizontal tension
+  // is the same in all segments, so it is zero: the flying part hangs vertically and 150 m of
+  // cable lie slack in no definite shape on the frictionless ground of the statics (no
+  // isolated equilibrium, Newton's matrix singular); at 2 m/s the drag (0.04 N/m, an eighth
+  // of the weight) cannot hold that slack in a taut cable either (the drift of the flying part
+  // is at most c_d V^2 / w of its length). The failure must say so.
+  models::BalloonParameters bp;
+  bp.CLC = 400.0;
+  const LumpedTether t(TetherParameters::from(bp, 20));
+  for (double V : {0.0, 2.0}) {
+    for (const Vec3& top : {Vec3(50, 0, -200), Vec3(10, 0, -100), Vec3(50, 0, -230)}) {
+      SCOPED_TRACE(fmt::format("V = {}, top ({}, {})", V, top.x(), top.z()));
+      try {
+        solve_quasi_static(t, top, V);
+        ADD_FAILURE() << "expected no equilibrium";
+      } catch (const NumericalError& e) {
+        EXPECT_NE(std::string(e.what()).find("longer than the horizontal distance plus the height"),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
 TEST(QuasiStaticTether, FailuresAreTypedAndNameTheAttachment) {
   const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 10));
   try {
@@ -311,9 +459,20 @@ TEST(DynamicTether, StartsAtRestInEquilibrium) {
     Vec3 top;
   };
   const NeumarkCase c20 = neumark_case(20.0);
-  for (const Case& k : {Case{20.0, attachment_of(c20.eq.tether)}, Case{2.0, Vec3(50, 0, -20)}}) {
-    SCOPED_TRACE(fmt::format("V = {}", k.V));
-    const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 20));
+  // Also 400 m of cable with 45 % of it on the ground (the touch-down guess) at V = 0 and 2.
+  struct LongCase {
+    double V;
+    Vec3 top;
+    double length;
+  };
+  for (const LongCase& k : {LongCase{20.0, attachment_of(c20.eq.tether), 61.0},
+                            LongCase{2.0, Vec3(50, 0, -20), 61.0},
+                            LongCase{2.0, Vec3(300, 0, -150), 400.0},
+                            LongCase{0.0, Vec3(300, 0, -150), 400.0}}) {
+    SCOPED_TRACE(fmt::format("V = {}, length {}", k.V, k.length));
+    models::BalloonParameters bp;
+    bp.CLC = k.length;
+    const LumpedTether t(TetherParameters::from(bp, 20));
     QuasiStaticSolution s;
     const Eigen::VectorXd y = equilibrium_dynamic_state(t, k.top, k.V, &s);
     ASSERT_EQ(y.size(), dynamic_state_size(t));

@@ -65,6 +65,33 @@ TEST(Simulation, PitchDisturbanceOscillatesAtTheLinearFrequency) {
   EXPECT_NEAR(2.0 * M_PI / period, im, 0.005 * im);
 }
 
+TEST(Simulation, AutomaticAndDifferenceQuotientJacobiansGiveTheSameMotion) {
+  // The Jacobian only steers CVODE's Newton iteration: both give the same trajectory to the
+  // integration tolerance (rtol 1e-8 here), for both tethers, with a yaw disturbance so that
+  // every coordinate moves.
+  for (const auto kind : {TetherKind::quasi_static, TetherKind::dynamic}) {
+    SimulationConfig c;
+    c.wind_speed = 25.0;
+    c.duration = 5.0;
+    c.output_interval = 0.5;
+    c.tether = kind;
+    c.segments = 8;
+    c.relative_tolerance = 1e-8;
+    c.absolute_tolerance = 1e-10;
+    c.disturbance.pitch_deg = 1.0;
+    c.disturbance.yaw_deg = 2.0;
+    c.jacobian = JacobianKind::automatic;
+    const auto ad = simulate(kParams, kAero, c);
+    c.jacobian = JacobianKind::difference_quotient;
+    const auto dq = simulate(kParams, kAero, c);
+    ASSERT_EQ(ad.samples.size(), dq.samples.size());
+    for (std::size_t k = 0; k < ad.samples.size(); ++k) {
+      EXPECT_LT((ad.samples[k].cm_E - dq.samples[k].cm_E).norm(), 1e-5) << "t=" << ad.samples[k].t;
+      EXPECT_LT((ad.samples[k].euler_deg - dq.samples[k].euler_deg).norm(), 1e-5);
+    }
+  }
+}
+
 TEST(Simulation, BadConfigurationIsAnInputError) {
   SimulationConfig c;
   c.wind_speed = 0.0;
