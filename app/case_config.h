@@ -22,6 +22,8 @@ struct SimulationSettings {
   std::optional<std::string> added_mass;  // "report" | "body"
   std::optional<double> rtol, atol, ea, axial_damping;  // -, -, N, N s
   std::optional<bool> hull_contact;
+  std::optional<bool> munk_moment;               // DynamicsOptions::munk_moment
+  std::optional<bool> rates_at_reference_point;  // DynamicsOptions::rates_at_reference_point
   std::optional<double> pitch_deg, yaw_deg, roll_deg, gust;  // deg, deg, deg, m/s
   std::optional<std::vector<double>> offset;                 // m, earth axes (3 values)
   std::map<std::string, int> set_at;                         // key -> line, for messages

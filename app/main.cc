@@ -146,6 +146,12 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--axial-damping", sc.axial_damping,
                       "tether axial damping, N s (dynamic; default 150)");
   sim_cmd->add_flag("--no-hull-contact", no_hull_contact, "the hull does not touch the ground");
+  sim_cmd->add_flag("--munk-moment", sc.dynamics.munk_moment,
+                    "add the Munk moment u x (M_a u) (body added mass; off: the measured\n"
+                    "C_m,alpha contains it)");
+  sim_cmd->add_flag("--rates-at-reference-point", sc.dynamics.rates_at_reference_point,
+                    "take alphadot and betadot at the reference point, not at the c.m. as the\n"
+                    "report's equations do");
   sim_cmd->add_option("--jacobian", simulate.jacobian,
                       "automatic (automatic differentiation, default) or difference-quotient\n"
                       "(grouped by the tether's sparsity): the integrator's Newton matrix")

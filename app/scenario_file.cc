@@ -226,7 +226,8 @@ struct Reader {
   void read_simulation(const toml::table& t, const std::string& where, CaseConfig& c) const {
     check_keys(t, where,
                {"speed", "duration", "output_interval", "tether_interval", "tether", "nodes",
-                "added_mass", "rtol", "atol", "ea", "axial_damping", "hull_contact", "disturbance"});
+                "added_mass", "rtol", "atol", "ea", "axial_damping", "hull_contact", "munk_moment",
+                "rates_at_reference_point", "disturbance"});
     auto& s = c.simulation;
     const auto num = [&](const char* key, std::optional<double>& out) {
       if (const auto* n = t.get(key)) {
@@ -262,11 +263,16 @@ struct Reader {
     };
     choice("tether", {"quasi-static", "dynamic"}, s.tether);
     choice("added_mass", {"report", "body"}, s.added_mass);
-    if (const auto* n = t.get("hull_contact")) {
-      const auto b = n->value_exact<bool>();
-      if (!b) fail(*n, where + ".hull_contact", "expected true or false");
-      s.hull_contact = *b;
-    }
+    const auto flag = [&](const char* key, std::optional<bool>& out) {
+      if (const auto* n = t.get(key)) {
+        const auto b = n->value_exact<bool>();
+        if (!b) fail(*n, where + "." + key, "expected true or false");
+        out = *b;
+      }
+    };
+    flag("hull_contact", s.hull_contact);
+    flag("munk_moment", s.munk_moment);
+    flag("rates_at_reference_point", s.rates_at_reference_point);
     if (const auto* n = t.get("disturbance")) {
       const std::string w = where + ".disturbance";
       const toml::table& d = table(*n, w);

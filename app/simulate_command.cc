@@ -50,6 +50,12 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   else if (ss.offset) config.disturbance.offset = {(*ss.offset)[0], (*ss.offset)[1], (*ss.offset)[2]};
   if (given("--no-hull-contact")) config.hull_contact = cli.hull_contact;
   else if (ss.hull_contact) config.hull_contact = *ss.hull_contact;
+  if (given("--munk-moment")) config.dynamics.munk_moment = cli.dynamics.munk_moment;
+  else if (ss.munk_moment) config.dynamics.munk_moment = *ss.munk_moment;
+  if (given("--rates-at-reference-point"))
+    config.dynamics.rates_at_reference_point = cli.dynamics.rates_at_reference_point;
+  else if (ss.rates_at_reference_point)
+    config.dynamics.rates_at_reference_point = *ss.rates_at_reference_point;
   const std::string tether = given("--tether") ? request.tether : ss.tether.value_or("quasi-static");
   const std::string added_mass =
       given("--added-mass") ? request.added_mass : ss.added_mass.value_or("report");
@@ -127,6 +133,8 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
         {"added_mass", added_mass},
         {"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing ? "listing" : "equation"},
         {"hull_contact", config.hull_contact},
+        {"munk_moment", config.dynamics.munk_moment},
+        {"rates_at_reference_point", config.dynamics.rates_at_reference_point},
         {"relative_tolerance", config.relative_tolerance},
         {"absolute_tolerance", config.absolute_tolerance},
         {"disturbance",

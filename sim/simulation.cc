@@ -83,9 +83,14 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
     have_warm = true;
     return sol;
   };
-  const StaticEquilibrium eq = solve_static_equilibrium(
-      p, aero, V0, [&](const Vec3& r) { return qs_force(r, V0).force_on_balloon; },
-      Vec3(report.tether.x1, 0.0, -report.tether.z1), report.trim.alpha);
+  StaticEquilibrium eq;
+  try {
+    eq = solve_static_equilibrium(
+        p, aero, V0, [&](const Vec3& r) { return qs_force(r, V0).force_on_balloon; },
+        Vec3(report.tether.x1, 0.0, -report.tether.z1), report.trim.alpha, config.dynamics);
+  } catch (const NumericalError& e) {
+    throw NumericalError(fmt::format("the initial static equilibrium at V = {} m/s: {}", V0, e.what()));
+  }
 
   // Initial state with the disturbance.
   const Disturbance& d = config.disturbance;
@@ -273,7 +278,11 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
   result.equilibrium_cm_E = eq.cm_E;
   auto sample_at = [&](double t, const std::vector<double>& y) {
     std::vector<double> dy(y.size());
-    rhs(t, y.data(), dy.data());  // refreshes `last` at the output state
+    try {
+      rhs(t, y.data(), dy.data());  // refreshes `last` at the output state
+    } catch (const NumericalError& e) {
+      throw NumericalError(fmt::format("at t = {:.6g} s: {}", t, e.what()));
+    }
     const BalloonState s = BalloonState::unpack(y.data());
     const AirData air = air_data(body, BalloonMotion{s.attitude, s.velocity_E, s.rates_B, 0.0, 0.0}, V);
     Sample smp;

@@ -1,8 +1,9 @@
 // Static equilibrium of the balloon on its tether in a steady wind, in the vertical plane of
 // the wind: Newton on the confluence point's position (x downwind, altitude h) and the
-// pitch theta, with residuals the force balance (earth x, z) and the moment balance about
-// the c.m. (body y) of the loads of sim/balloon_loads.h and the tether force. Its trim is
-// the report's eq. (7) solved with the full nonlinear loads.
+// pitch theta, with residuals the balloon's accelerations at rest (earth x, z and the pitch
+// acceleration) from the same equations of motion the integrator uses
+// (sim/balloon_dynamics.h, with its options), so that the equilibrium is a rest state of
+// the simulation. Its trim is the report's eq. (7) solved with the full nonlinear loads.
 #pragma once
 
 #include <functional>
@@ -10,6 +11,7 @@
 #include "models/aero_coefficients.h"
 #include "models/balloon_parameters.h"
 #include "sim/balloon_body.h"
+#include "sim/balloon_dynamics.h"
 #include "sim/balloon_loads.h"
 
 namespace kytoon::sim {
@@ -23,16 +25,17 @@ struct StaticEquilibrium {
   Vec3 cm_E;                 // c.m., earth axes, m
   Quat attitude;             // q_EB
   Vec3 tether_force_E;       // on the balloon, N
-  double residual = 0.0;     // final max |force| (N) or |moment| (N m) imbalance
+  double residual = 0.0;     // final max |acceleration| (m/s^2 or rad/s^2)
   int iterations = 0;
 };
 
 // `guess_confluence_E`, `guess_pitch`: start of the iteration (e.g. the report's
 // equilibrium, models::solve_equilibrium). Throws NumericalError naming the residual if
-// Newton does not converge to 1e-9 of the loads' scale in 50 steps.
+// Newton does not bring the accelerations below 1e-10 of (BUOY/TMASS) in 50 steps.
 StaticEquilibrium solve_static_equilibrium(const models::BalloonParameters& p,
                                            const models::AeroModel& aero, double wind_speed,
                                            const QuasiStaticTetherForce& tether,
-                                           const Vec3& guess_confluence_E, double guess_pitch);
+                                           const Vec3& guess_confluence_E, double guess_pitch,
+                                           const DynamicsOptions& options = {});
 
 }  // namespace kytoon::sim
