@@ -12,8 +12,9 @@
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "kytoon: linear stability of a balloon tethered in a wind, after the 1973 NASA report\n"
-      "(Bennett, Bland, Redd: programs STABTY/STBLTY2), with Neumark's flying-cable tether.\n"};
+      "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
+      "report (Bennett, Bland, Redd: programs STABTY/STBLTY2, VPLOT, RTLOCUS, CALBALM, CALBLM2)\n"
+      "with Neumark's flying-cable tether, and a nonlinear time-domain simulator.\n"};
   app.set_version_flag("--version", std::string("kytoon ") + kytoon::app::kVersion);
   app.require_subcommand(1);
   app.footer(
