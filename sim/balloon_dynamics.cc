@@ -56,7 +56,8 @@ BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
                                         const models::AeroModel& aero, const BalloonBody& body,
                                         const DynamicsOptions& options, double wind_speed,
                                         const BalloonStateT<S>& s,
-                                        const Eigen::Matrix<S, 3, 1>& tether_force_E) {
+                                        const Eigen::Matrix<S, 3, 1>& tether_force_E,
+                                        const ExternalLoadsT<S>& external) {
   using std::cos;
   using std::sin;
   using V3 = Eigen::Matrix<S, 3, 1>;
@@ -148,10 +149,12 @@ BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
     A.template bottomLeftCorner<3, 3>() -= V3(S(0.0), la.moment_B.y(), S(0.0)) * av;
   A.template bottomRightCorner<3, 3>() = I - la.moment_B * aw - lb.moment_B * bw;
   const V3 tether_B = R.transpose() * tether_force_E;
-  V3 moment = l0.moment_B + body.confluence.cast<S>().cross(tether_B) - w.cross(I * w);
+  V3 moment = l0.moment_B + body.confluence.cast<S>().cross(tether_B) + external.moment_B -
+              w.cross(I * w);
   if (options.munk_moment && options.added_mass == AddedMass::body)
     moment += u_cm.cross(Ma_B * u_cm);
-  rhs.template head<3>() = R * l0.force_B + tether_force_E + coupling_E + Fa_E * a0 + Fb_E * b0;
+  rhs.template head<3>() =
+      R * l0.force_B + tether_force_E + external.force_E + coupling_E + Fa_E * a0 + Fb_E * b0;
   rhs.template tail<3>() = moment + la.moment_B * a0 + lb.moment_B * b0;
   const Eigen::Matrix<S, 6, 1> x = A.partialPivLu().solve(rhs);
   for (int i = 0; i < 6; ++i)
@@ -172,7 +175,8 @@ BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
   template struct BalloonStateT<S>;                                                           \
   template BodyDerivativesT<S> balloon_derivatives(                                          \
       const models::BalloonParameters&, const models::AeroModel&, const BalloonBody&,        \
-      const DynamicsOptions&, double, const BalloonStateT<S>&, const Eigen::Matrix<S, 3, 1>&); \
+      const DynamicsOptions&, double, const BalloonStateT<S>&, const Eigen::Matrix<S, 3, 1>&,  \
+      const ExternalLoadsT<S>&);                                                             \
   template Eigen::Matrix<S, 3, 1> confluence_position(const BalloonBody&,                    \
                                                       const BalloonStateT<S>&);              \
   template Eigen::Matrix<S, 3, 1> confluence_velocity(const BalloonBody&, const BalloonStateT<S>&);

@@ -70,20 +70,33 @@ struct BodyDerivativesT {
 };
 using BodyDerivatives = BodyDerivativesT<double>;
 
-// The state derivative for a tether force `tether_force_E` at the confluence point.
+// Further loads on the balloon, e.g. ground contact of the hull: a force through the c.m.
+// (earth axes, N) and a moment about the c.m. (body axes, N m).
+template <class S>
+struct ExternalLoadsT {
+  Eigen::Matrix<S, 3, 1> force_E = Eigen::Matrix<S, 3, 1>::Zero();
+  Eigen::Matrix<S, 3, 1> moment_B = Eigen::Matrix<S, 3, 1>::Zero();
+};
+using ExternalLoads = ExternalLoadsT<double>;
+
+// The state derivative for a tether force `tether_force_E` at the confluence point and
+// `external` loads.
 template <class S>
 BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
                                         const models::AeroModel& aero, const BalloonBody& body,
                                         const DynamicsOptions& options, double wind_speed,
                                         const BalloonStateT<S>& s,
-                                        const Eigen::Matrix<S, 3, 1>& tether_force_E);
+                                        const Eigen::Matrix<S, 3, 1>& tether_force_E,
+                                        const ExternalLoadsT<S>& external = {});
 
 // The double version, accepting any expression for the force.
 inline BodyDerivatives balloon_derivatives(const models::BalloonParameters& p,
                                            const models::AeroModel& aero, const BalloonBody& body,
                                            const DynamicsOptions& options, double wind_speed,
-                                           const BalloonState& s, const Vec3& tether_force_E) {
-  return balloon_derivatives<double>(p, aero, body, options, wind_speed, s, tether_force_E);
+                                           const BalloonState& s, const Vec3& tether_force_E,
+                                           const ExternalLoads& external = {}) {
+  return balloon_derivatives<double>(p, aero, body, options, wind_speed, s, tether_force_E,
+                                     external);
 }
 
 // Position of the confluence point and its velocity, earth axes.

@@ -111,6 +111,9 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
     std::copy(t0.data(), t0.data() + nt, y0.begin() + nb);
   }
 
+  // The hull's contact law: 1 cm of static sinking under the balloon's own mass.
+  const ContactParameters hull_law = ContactParameters::for_mass(body.mass, 9.80665, 0.01);
+
   // Right-hand side; `last` keeps the tether data of the latest evaluation for the output.
   struct Last {
     double T_top = 0, T_winch = 0, contact = 0;
@@ -150,25 +153,23 @@ SimulationResult simulate(const models::BalloonParameters& p, const models::Aero
       last.T_winch = sol.T0;
       for (const Vec3& f : sol.contact_forces) contact += f.norm();
     }
-    Vec3 F_hull = Vec3::Zero(), M_hull_B = Vec3::Zero();
+    ExternalLoads hull_loads;  // through the c.m. and about it
     if (config.hull_contact) {
       const Capsule hull = hull_capsule(p, body, s);
       if (hull.centre.z() + 0.5 * hull.length > 0.0) {  // near the ground: ask ODE
-        const ContactParameters hull_law = ContactParameters::for_mass(body.mass, 9.80665, 0.01);
         for (const ContactPoint& c : ground->capsule_contacts(hull)) {
           const Vec3 arm_B = s.attitude.conjugate() * (c.position - s.position_E);
           const Vec3 v_point = s.velocity_E + s.attitude * s.rates_B.cross(arm_B);
           const Vec3 f = penalty_force(c, v_point, hull_law);
-          F_hull += f;
-          M_hull_B += arm_B.cross(s.attitude.conjugate() * f);
+          hull_loads.force_E += f;
+          hull_loads.moment_B += arm_B.cross(s.attitude.conjugate() * f);
           contact += f.norm();
         }
       }
     }
     last.contact = contact;
-    BodyDerivatives bd = balloon_derivatives(p, aero, body, config.dynamics, V, s, F_tether + F_hull);
-    if (config.hull_contact && M_hull_B.squaredNorm() > 0.0)
-      bd.dy.segment<3>(10) += body.inertia.inverse() * M_hull_B;  // contact moment, inertia only
+    const BodyDerivatives bd =
+        balloon_derivatives(p, aero, body, config.dynamics, V, s, F_tether, hull_loads);
     std::copy(bd.dy.data(), bd.dy.data() + nb, dy);
   };
 
