@@ -220,6 +220,28 @@ std::vector<double> sweep_speeds(const RootPlotData& data) {
   return v;
 }
 
+namespace {
+
+// The decay-rate and frequency axes: the ranges given, else the bulk of the points drawn
+// with about `re_ticks` and `im_ticks` ticks.
+std::pair<Range, Range> root_axes(const RootPlotOptions& o, const std::vector<double>& res,
+                                  const std::vector<double>& ims, int re_ticks, int im_ticks) {
+  Range rr{-1, 1}, ir{0, 1};
+  if (auto g = given(o.re_range)) {
+    rr = *g;
+  } else if (auto b = bulk_range(res)) {
+    rr = decay_range(*b, re_ticks);
+  }
+  if (auto g = given(o.im_range)) {
+    ir = *g;
+  } else if (auto b = bulk_range(ims)) {
+    ir = frequency_range(*b, im_ticks);
+  }
+  return {rr, ir};
+}
+
+}  // namespace
+
 Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   check_input(data, o);
   const auto speeds = sweep_speeds(data);
@@ -240,23 +262,14 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
     }
   }
   const auto styles = branch_styles(data, shown);
-  Range vr{0, 1}, rr{-1, 1}, ir{0, 1};
+  Range vr{0, 1};
   if (auto g = given(o.v_range)) {
     vr = *g;
   } else if (!vs.empty()) {
     const auto [lo, hi] = std::minmax_element(vs.begin(), vs.end());
     vr = padded_nice_range({*lo, *hi}, 10);
   }
-  if (auto g = given(o.re_range)) {
-    rr = *g;
-  } else if (auto b = bulk_range(res)) {
-    rr = decay_range(*b, 7);
-  }
-  if (auto g = given(o.im_range)) {
-    ir = *g;
-  } else if (auto b = bulk_range(ims)) {
-    ir = frequency_range(*b, 7);
-  }
+  const auto [rr, ir] = root_axes(o, res, ims, 7, 7);
 
   Figure fig;
   fig.width = o.width;
@@ -354,17 +367,7 @@ Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
     }
   }
   const auto styles = branch_styles(data, shown);
-  Range rr{-1, 1}, ir{0, 1};
-  if (auto g = given(o.re_range)) {
-    rr = *g;
-  } else if (auto b = bulk_range(res)) {
-    rr = decay_range(*b, 10);
-  }
-  if (auto g = given(o.im_range)) {
-    ir = *g;
-  } else if (auto b = bulk_range(ims)) {
-    ir = frequency_range(*b, 8);
-  }
+  const auto [rr, ir] = root_axes(o, res, ims, 10, 8);
 
   Figure fig;
   fig.width = o.width;
