@@ -10,7 +10,8 @@ add_library(kytoon_app
   sweep_command.cc
   plot_command.cc
   modeplot_command.cc
-  simulate_command.cc)
+  simulate_command.cc
+  crosscheck_command.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app

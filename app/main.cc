@@ -3,6 +3,7 @@
 #include <iostream>
 #include <unistd.h>
 
+#include "app/crosscheck_command.h"
 #include "app/modeplot_command.h"
 #include "app/plot_command.h"
 #include "app/simulate_command.h"
@@ -14,7 +15,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
       "report (Bennett, Bland, Redd: programs STABTY/STBLTY2, VPLOT, RTLOCUS, CALBALM, CALBLM2)\n"
-      "with Neumark's flying-cable tether, and a nonlinear time-domain simulator.\n"};
+      "with Neumark's flying-cable tether, a nonlinear time-domain simulator, and the check of\n"
+      "the one against the other (linearize, crosscheck).\n"};
   app.set_version_flag("--version", std::string("kytoon ") + kytoon::app::kVersion);
   app.require_subcommand(1);
   app.footer(
@@ -160,6 +162,55 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--set", simulate.sets, "NAME=VALUE: override a NAMELIST variable")
       ->allow_extra_args(false);
 
+  // Options shared by crosscheck and linearize.
+  kytoon::app::CrosscheckRequest check;
+  const auto model_options = [&](CLI::App* c) {
+    c->add_option("INPUT", check.input, "scenario (.toml) or card deck: the balloon")->required();
+    c->add_option("--tether", check.tether,
+                  "quasi-static (the report-consistent tether, default) or dynamic")
+        ->check(CLI::IsMember({"quasi-static", "dynamic"}));
+    c->add_option("--nodes", check.settings.segments, "number of tether segments N (default 40)");
+    c->add_option("--added-mass", check.added_mass,
+                  "report (eqs. 4-5, default) or body (body-axis tensor with Kirchhoff coupling)")
+        ->check(CLI::IsMember({"report", "body"}));
+    c->add_option("--set", check.sets, "NAME=VALUE: override a NAMELIST variable")
+        ->allow_extra_args(false);
+  };
+  auto* check_cmd = app.add_subcommand(
+      "crosscheck",
+      "The linear analysis against the nonlinear model, per mode: the linear module's root\n"
+      "(report), the nonlinear model's eigenvalue at its equilibrium (linearized), and the growth\n"
+      "rate and frequency fitted to its response to a perturbation along the eigenvector\n"
+      "(fitted). Writes crosscheck.json and crosscheck.csv (docs/validation.md).");
+  model_options(check_cmd);
+  check_cmd->add_option("--axis", check.axis, "longitudinal (default) or lateral")
+      ->check(CLI::IsMember({"longitudinal", "lateral"}));
+  check_cmd->add_option("--speed", check.speeds, "wind speed(s) V, m/s")->expected(1, 1000);
+  check_cmd->add_option("--speed-range", check.speed_range, "VMIN VMAX DV: a sweep of speeds, m/s")
+      ->expected(3);
+  check_cmd->add_option("--mode", check.mode,
+                        "a tracked mode name (long-1, lat-3, ... as in a sweep's modes.csv) or\n"
+                        "all (default)");
+  check_cmd->add_option("--amplitude", check.settings.amplitude_deg,
+                        "perturbation of the mode's normalising coordinate (theta or psi), deg\n"
+                        "(default 0.5)");
+  check_cmd->add_option("--max-amplitude", check.settings.max_amplitude_deg,
+                        "the fit window ends where a growing response passes this, deg (default 2)");
+  check_cmd->add_option("--out", check.out,
+                        "result folder (default kytoon-results/<input name>-crosscheck)");
+  bool no_fit = false;
+  check_cmd->add_flag("--no-fit", no_fit, "linearization only: no simulation, no fit");
+  auto* lin_cmd = app.add_subcommand(
+      "linearize",
+      "The nonlinear model's state matrix at its static equilibrium (automatic differentiation of\n"
+      "the integrator's right-hand side), its eigenvalues and eigenvectors in the report's\n"
+      "coordinates (x, z, theta; y, phi, psi), matched to the linear module's modes. Writes\n"
+      "linearization.json, eigenvalues.csv, state_matrix.csv.");
+  model_options(lin_cmd);
+  lin_cmd->add_option("--speed", check.speeds, "wind speed V, m/s")->required()->expected(1);
+  lin_cmd->add_option("--out", check.out,
+                      "result folder (default kytoon-results/<input name>-linearization)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -196,6 +247,11 @@ int main(int argc, char** argv) {
       kytoon::app::run_simulate_command(simulate, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);
+    if (*check_cmd) {
+      check.settings.fit = !no_fit;
+      kytoon::app::run_crosscheck_command(check, std::cout, ::isatty(STDERR_FILENO) != 0);
+    }
+    if (*lin_cmd) kytoon::app::run_linearize_command(check, std::cout);
     return 0;
   } catch (const kytoon::InputError& e) {
     std::cerr << "kytoon: error: " << e.what() << "\n";

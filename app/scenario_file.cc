@@ -111,20 +111,38 @@ struct Reader {
       }
   }
 
-  void read_options(const toml::table& t, const std::string& where, CaseConfig& c) const {
-    check_keys(t, where, {"cm_alphadot"});
-    if (const auto* n = t.get("cm_alphadot")) {
-      const std::string s = string(*n, where + ".cm_alphadot");
-      if (s == "listing")
-        c.options.cm_alphadot = linear::CmAlphadotFactor::listing;
-      else if (s == "equation")
-        c.options.cm_alphadot = linear::CmAlphadotFactor::equation;
-      else
-        fail(*n, where + ".cm_alphadot",
-             fmt::format("expected \"listing\" (the report's program, default) or \"equation\" "
-                         "(eq. 3 as printed), got \"{}\"",
-                         s));
+  // One option: a string naming one of `choices` (the first is the default).
+  template <class E>
+  void read_choice(const toml::table& t, const std::string& where, const char* key,
+                   std::initializer_list<std::pair<const char*, E>> choices, E& out) const {
+    const auto* n = t.get(key);
+    if (!n) return;
+    const std::string s = string(*n, where + "." + key);
+    std::string names;
+    for (const auto& [name, value] : choices) {
+      if (s == name) {
+        out = value;
+        return;
+      }
+      names += fmt::format("{}\"{}\"", names.empty() ? "" : " or ", name);
     }
+    fail(*n, where + "." + key, fmt::format("expected {}, got \"{}\"", names, s));
+  }
+
+  void read_options(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    check_keys(t, where, {"cm_alphadot", "lateral_drag", "pitch_rate_drag"});
+    read_choice(t, where, "cm_alphadot",
+                {std::pair{"listing", linear::CmAlphadotFactor::listing},
+                 std::pair{"equation", linear::CmAlphadotFactor::equation}},
+                c.options.cm_alphadot);
+    read_choice(t, where, "lateral_drag",
+                {std::pair{"listing", linear::LateralDrag::listing},
+                 std::pair{"relative_wind", linear::LateralDrag::relative_wind}},
+                c.options.lateral_drag);
+    read_choice(t, where, "pitch_rate_drag",
+                {std::pair{"listing", linear::PitchRateDrag::listing},
+                 std::pair{"reference_point", linear::PitchRateDrag::reference_point}},
+                c.options.pitch_rate_drag);
   }
 
   // alpha0 in rad, or alpha0_deg in degrees (same for arrays: alpha / alpha_deg).

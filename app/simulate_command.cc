@@ -131,7 +131,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
         {"axial_stiffness", config.axial_stiffness},
         {"axial_damping", config.axial_damping},
         {"added_mass", added_mass},
-        {"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing ? "listing" : "equation"},
+        {"cm_alphadot", linear::option_name(c.options.cm_alphadot)},
         {"hull_contact", config.hull_contact},
         {"munk_moment", config.dynamics.munk_moment},
         {"rates_at_reference_point", config.dynamics.rates_at_reference_point},

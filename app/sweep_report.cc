@@ -12,6 +12,12 @@
 
 namespace kytoon::app {
 
+nlohmann::json options_json(const linear::LinearOptions& o) {
+  return {{"cm_alphadot", linear::option_name(o.cm_alphadot)},
+          {"lateral_drag", linear::option_name(o.lateral_drag)},
+          {"pitch_rate_drag", linear::option_name(o.pitch_rate_drag)}};
+}
+
 namespace fs = std::filesystem;
 using linear::Axis;
 using linear::Complex;
@@ -131,10 +137,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
       {"parameters", params},
       {"aero_about_reference_point", aero},
       {"speeds", run.speeds},
-      {"options",
-       {{"cm_alphadot", c.options.cm_alphadot == linear::CmAlphadotFactor::listing
-                            ? "listing"
-                            : "equation"}}}};
+      {"options", options_json(c.options)}};
   json axes = json::array();
   for (const auto& a : run.sweep.axes)
     if (!axis || a.axis == *axis) axes.push_back(linear::axis_name(a.axis));

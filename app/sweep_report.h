@@ -32,6 +32,9 @@ void write_case(const CaseRun& run, const std::filesystem::path& dir, bool class
 // versions, speeds, diagnostics, critical speeds, trim range, least-stable root.
 nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
 
+// The linear module's options as scenario files spell them (summary.json "options").
+nlohmann::json options_json(const linear::LinearOptions& options);
+
 // A few lines for the terminal: where the results went, trim range, least-stable root and
 // critical speed of each axis, number of diagnostics.
 std::string terminal_summary(const CaseRun& run, const std::filesystem::path& dir);

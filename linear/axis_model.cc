@@ -1,5 +1,6 @@
 #include "linear/axis_model.h"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <numbers>
 
@@ -40,6 +41,16 @@ const std::vector<std::string_view>& coordinates(Axis axis) {
   return axis == Axis::longitudinal ? lon : lat;
 }
 
+std::string_view option_name(CmAlphadotFactor v) {
+  return v == CmAlphadotFactor::listing ? "listing" : "equation";
+}
+std::string_view option_name(LateralDrag v) {
+  return v == LateralDrag::listing ? "listing" : "relative_wind";
+}
+std::string_view option_name(PitchRateDrag v) {
+  return v == PitchRateDrag::listing ? "listing" : "reference_point";
+}
+
 namespace {
 
 // Weight-buoyancy moments about the c.m.: M_s1 of eq. (6) and M_s2 of eq. (9).
@@ -66,7 +77,9 @@ AxisModel longitudinal_model(const BalloonParameters& p, const AeroModel&, const
 
   // Rate derivatives transferred to the c.m., eqs. (10a), (10c), (10e), (10f).
   const double x = t.xoc, z = t.zoc;
-  const double CLQ = p.CLQR + 2.0 * (x * CLA - z * (2.0 * CL + p.CLU));
+  const bool rate_drag = options.pitch_rate_drag == PitchRateDrag::reference_point;
+  const double CLQ = p.CLQR + 2.0 * (x * (CLA + (rate_drag ? CD : 0.0)) - z * (2.0 * CL + p.CLU));
+  const double CDQ = rate_drag ? 2.0 * (x * (CDA - CL) - z * (2.0 * CD + p.CDU)) : 0.0;
   const double CMU = p.CMUR + z * p.CDU - x * p.CLU;
   const double CMAD = p.CMADR - x * p.CLAD;
   const double CMQ = p.CMQR - x * (p.CLQR - 2.0 * CMA) - 2.0 * z * (2.0 * CM + CMU);
@@ -97,7 +110,7 @@ AxisModel longitudinal_model(const BalloonParameters& p, const AeroModel&, const
   auto& s = m.system;
   s.A.setIdentity();
   s.A(2, 1) = -rho * S * cbar * cbar * CMAD / (alphadot_divisor * Iy);
-  s.B << fx * (2.0 * CD + p.CDU), fx * (CDA - CL), 0.0,                                   //
+  s.B << fx * (2.0 * CD + p.CDU), fx * (CDA - CL), 0.5 * cbar * fx * CDQ,                                 //
       fz * (2.0 * CL + p.CLU), fz * (CLA + CD), 0.5 * cbar * fz * (p.CLAD + CLQ),          //
       -fm * (2.0 * CM + CMU), -fm * CMA, -0.5 * cbar * fm * (CMAD + CMQ);
   s.C << k.kxx / mx, k.kxz / mx, (kxt + qS * CDA) / mx,                                   //
@@ -110,7 +123,7 @@ AxisModel longitudinal_model(const BalloonParameters& p, const AeroModel&, const
 }
 
 AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const Equilibrium& eq,
-                        const LinearOptions&) {
+                        const LinearOptions& options) {
   const auto& t = eq.trim;
   const double V = eq.V, rho = p.RHO, S = p.S, cbar = p.CBAR, a = t.alpha;
   const double sa = t.sin_alpha, ca = t.cos_alpha;
@@ -166,6 +179,22 @@ AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const
   s.C << kyy / my, (kyp - qS * CL) / my, (kys + qS * (CYB + CD)) / my,    //
       kyp / Ix, (kpp + hk2 * T1s1 + ms.ms1) / Ix, (kps + qS * (cbar * CLB - hk2 * CD)) / Ix,  //
       kys / Iz, (kps + ms.ms2 - hk1 * T1s1) / Iz, (kss + qS * (cbar * CNB + hk1 * CD)) / Iz;
+
+  if (options.lateral_drag == LateralDrag::relative_wind) {
+    // The lateral drag -D (v_y,ref / V - psi) in body axes: in the side-force equation
+    // (inertial) only its air-velocity part, -D v_y,ref / V, replacing the listing's -D psi;
+    // in the moment equations the reference point's share of it, through r_ref.
+    const double D = qS * CD, D_ref = qS * (CD - p.CDINS - p.DELCD);
+    const double xr = -x * cbar, zr = -z * cbar;
+    const Eigen::Vector3d force(D / my, 0.0, 0.0);
+    const Eigen::Vector3d moment(0.0, -zr * D_ref / Ix, xr * D_ref / Iz);
+    const Eigen::Vector3d rate = force + moment;  // per unit of v_y,ref / V
+    s.C(0, 2) -= D / my;
+    s.C.col(2) -= moment;  // the body-axis drag of a yaw, at the reference point
+    s.B.col(0) += rate / V;
+    s.B.col(1) += -zr * rate / V;
+    s.B.col(2) += xr * rate / V;
+  }
 
   m.aero = {a * kDeg, CD, CL, CLB, CLBD, CLP, CLR, CNB, CNBD, CNP, CNR, CYB, CYBD, CYP, CYR};
   m.springs = {kyy, kyp, kys, kpp, kps, kss};

@@ -27,8 +27,42 @@ std::string_view axis_name(Axis axis);  // "longitudinal" / "lateral"
 //   equation: -rho S cbar^2 Cm_alphadot / (4 I_y)   (eq. 3 as printed in the text)
 enum class CmAlphadotFactor { listing, equation };
 
+// The drag in the lateral equations (docs/validation.md, "Level 1"):
+//   listing:       as the report's eqs. (19)-(21) and program: the side-force equation has
+//                  q S C_D psi (the drag turning with the body's yaw) and no drag term in the
+//                  rates, and the moment equations none;
+//   relative_wind: the drag follows the air velocity at the reference point, as any
+//                  consistent rigid-body model has it: the side force gets -D v_y,ref / V
+//                  (v_y,ref = y' + x_r psi' - z_r phi') instead of -D psi, and the part of the
+//                  drag acting at the reference point, D_ref = q S (C_D - CDINS - DELCD), turns
+//                  with the sideslip in body axes and has a moment about the c.m. through the
+//                  arm r_ref = -cbar (x_t, 0, z_t).
+enum class LateralDrag { listing, relative_wind };
+
+// The drag's share of the pitch-rate terms (the longitudinal equations):
+//   listing:         eq. (10a) transfers C_Lq to the c.m. with C_L,alpha alone and the
+//                    x-equation has no pitch-rate term;
+//   reference_point: the pitch rate's air velocity at the reference point, q x r_ref, moves
+//                    drag and lift as the same velocity of the c.m. would: C_Lq gets
+//                    2 x_t C_D, and the x-equation a C_Dq = 2 [x_t (C_D,alpha - C_L)
+//                    - z_t (2 C_D + C_Du)] (per unit of q cbar / 2V).
+enum class PitchRateDrag { listing, reference_point };
+
+// The option's value as scenario files spell it ("listing", "equation", "relative_wind", ...).
+std::string_view option_name(CmAlphadotFactor v);
+std::string_view option_name(LateralDrag v);
+std::string_view option_name(PitchRateDrag v);
+
 struct LinearOptions {
   CmAlphadotFactor cm_alphadot = CmAlphadotFactor::listing;
+  LateralDrag lateral_drag = LateralDrag::listing;
+  PitchRateDrag pitch_rate_drag = PitchRateDrag::listing;
+
+  // Both drag options consistent with a rigid-body model (the Level-1 configuration of the
+  // cross-check; docs/validation.md).
+  static LinearOptions consistent(CmAlphadotFactor cm_alphadot = CmAlphadotFactor::listing) {
+    return {cm_alphadot, LateralDrag::relative_wind, PitchRateDrag::reference_point};
+  }
 };
 
 struct AxisModel {

@@ -141,7 +141,10 @@ Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double 
   Eigen::Vector3cd v = Eigen::Vector3cd::Zero();
   double best = 0.0;
   for (int a = 0; a < 3; ++a) {
-    const Eigen::Vector3cd c = M.row(a).transpose().cross(M.row((a + 1) % 3).transpose());
+    // Eigen's cross() of complex vectors is conjugated (OrthoMethods.h): undo that so that
+    // r . v = 0 holds bilinearly, i.e. M v = 0.
+    const Eigen::Vector3cd c =
+        M.row(a).transpose().cross(M.row((a + 1) % 3).transpose()).conjugate();
     if (c.norm() / scale > best) best = c.norm() / scale, v = c;
   }
   if (best < 1e-8) {

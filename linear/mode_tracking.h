@@ -30,8 +30,9 @@ struct ModeTracking {
   int refinements = 0;                    // intermediate speeds solved to resolve ambiguity
 };
 
-// Vector of the mode of root lambda: the null vector of A l^2 + B l + C, unit norm, with the
-// rotations weighted by `length` (m) so that translations and rotations compare in MAC.
+// Vector of the mode of root lambda: the null vector v of A l^2 + B l + C (M v = 0), unit
+// norm, with the third coordinate (theta or psi) weighted by `length` (m); pass 1 and weight
+// each coordinate for a MAC of translations and rotations (TrackingProblem::weights).
 Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double length);
 
 // Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2), in [0, 1].

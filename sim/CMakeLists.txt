@@ -13,6 +13,10 @@ target_sources(kytoon_sim PRIVATE
   neumark_tether.cc
   static_equilibrium.cc
   ode_integrator.cc
+  response_fit.cc
+  tethered_system.cc
+  linearization.cc
+  crosscheck.cc
   simulation.cc)
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kytoon_sim PUBLIC kytoon::linear fmt::fmt

@@ -1,8 +1,7 @@
-// A time-domain run of the nonlinear model: the balloon (sim/balloon_dynamics.h) on a
-// lumped-mass tether (sim/lumped_tether.h, quasi-static or dynamic), hull and cable in
-// contact with the ground (sim/ground_contact.h), integrated by CVODE
-// (sim/ode_integrator.h), starting from the static equilibrium at the wind speed
-// (sim/static_equilibrium.h) with an optional disturbance.
+// A time-domain run of the nonlinear model (sim/tethered_system.h: the balloon on a lumped
+// tether, quasi-static or dynamic, hull and cable in contact with the ground) integrated by
+// CVODE (sim/ode_integrator.h), starting from the static equilibrium at the wind speed
+// (sim/static_equilibrium.h) with an optional disturbance, or from any state.
 #pragma once
 
 #include <functional>
@@ -13,10 +12,9 @@
 #include "models/balloon_parameters.h"
 #include "sim/balloon_dynamics.h"
 #include "sim/ode_integrator.h"
+#include "sim/tethered_system.h"
 
 namespace kytoon::sim {
-
-enum class TetherKind { quasi_static, dynamic };
 
 // The integrator's Jacobian: automatic differentiation of the right-hand side (the body's
 // equations by AutoDiffScalar, the dynamic tether's along its 18 column groups, the
@@ -47,12 +45,16 @@ struct SimulationConfig {
   JacobianKind jacobian = JacobianKind::automatic;  // the hull contact's derivative is left
                                                     // out of it (it only steers Newton)
   Disturbance disturbance;
+
+  SystemConfig system() const;  // the model's part of it
 };
 
 struct Sample {
   double t = 0.0;               // s
   Vec3 cm_E;                    // c.m. position, m
   Vec3 euler_deg;               // roll, pitch, yaw relative to facing the wind, deg
+  Quat attitude;                // q_EB
+  Vec3 velocity_E;              // c.m. velocity, m/s
   Vec3 rates_B;                 // p, q, r, rad/s
   double airspeed = 0.0;        // m/s
   double alpha_deg = 0.0, beta_deg = 0.0;
@@ -77,6 +79,12 @@ using Progress = std::function<void(double t, double duration)>;
 // physical bounds (below the ground by more than its radius, or farther from the winch
 // than the cable length allows).
 SimulationResult simulate(const models::BalloonParameters& p, const models::AeroModel& aero,
+                          const SimulationConfig& config, const Progress& progress = {});
+
+// Integrates `system` (at its current wind speed) from the state y0 at t = 0 for
+// config.duration, with config's output interval, tolerances and Jacobian; config's model
+// fields and disturbance are not used. Errors as above.
+SimulationResult simulate(TetheredSystem& system, const std::vector<double>& y0,
                           const SimulationConfig& config, const Progress& progress = {});
 
 // Euler angles (roll, pitch, yaw; rad) of an attitude relative to facing the wind.

@@ -184,6 +184,22 @@ struct Synthetic {
   }
 };
 
+// The mode vector of a complex root is a null vector of M(lambda) = A l^2 + B l + C, not its
+// conjugate (Eigen's complex cross product conjugates). Tolerance: rounding of M's entries.
+TEST(ModeVector, IsANullVectorOfTheComplexPencil) {
+  const models::BalloonParameters p;
+  const auto sweep = run_sweep(p, models::AeroModel::lrc_reference(), {30.0},
+                               {Axis::longitudinal, Axis::lateral}, {});
+  for (const auto& ax : sweep.axes)
+    for (const Complex r : ax.points[0].eigen.roots) {
+      const auto& s = ax.points[0].model.system;
+      const Eigen::Matrix3cd M =
+          s.A.cast<Complex>() * r * r + s.B.cast<Complex>() * r + s.C.cast<Complex>();
+      const Eigen::Vector3cd v = mode_vector(s, r, 1.0);
+      EXPECT_LT((M * v).norm(), 1e-12 * M.norm()) << axis_name(ax.axis) << " root " << r;
+    }
+}
+
 // Which coordinate a root moves: the largest component of its mode vector.
 int coordinate_of(const AxisSweep& ax, std::size_t s, Complex r) {
   Eigen::Vector3cd v = mode_vector(ax.points[s].model.system, r, 1.0);

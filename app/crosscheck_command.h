@@ -1,0 +1,40 @@
+// `kytoon crosscheck INPUT --axis A --speed V ...` and `kytoon linearize INPUT --speed V`:
+// the linear-versus-nonlinear cross-check (sim/crosscheck.h) of a scenario's balloon, and the
+// linearization of the nonlinear model alone (sim/linearization.h). Composition only: the
+// mode names come from a tracked linear sweep over the scenario's speeds and the checked ones.
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "sim/crosscheck.h"
+
+namespace kytoon::app {
+
+struct CrosscheckRequest {
+  std::string input;                    // scenario (.toml) or card deck
+  std::string axis = "longitudinal";    // or "lateral"
+  std::vector<double> speeds;           // --speed V [V ...]
+  std::vector<double> speed_range;      // --speed-range VMIN VMAX DV (instead of --speed)
+  std::string mode = "all";             // a tracked name (long-3, lat-1, ...) or "all"
+  std::string tether = "quasi-static";  // or "dynamic"
+  std::string added_mass = "report";    // or "body"
+  std::optional<std::string> out;       // default kytoon-results/<input stem>-crosscheck
+  std::vector<std::string> sets;        // NAME=VALUE overrides of NAMELIST variables
+  sim::CrosscheckSettings settings;     // nodes, amplitudes, tolerances, fit on or off
+};
+
+// Writes crosscheck.json and crosscheck.csv into the out folder (staged: nothing is left
+// half-written) and prints a table. Throws InputError (exit 2) or NumericalError (exit 1).
+void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
+                            bool show_progress);
+
+// `kytoon linearize`: state matrix, eigenvalues and eigenvectors in report coordinates,
+// matched to the linear module's modes of both axes, into linearization.json,
+// eigenvalues.csv and state_matrix.csv. `request.speeds` holds one speed; the fit settings
+// are not used.
+void run_linearize_command(const CrosscheckRequest& request, std::ostream& out);
+
+}  // namespace kytoon::app

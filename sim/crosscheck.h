@@ -1,0 +1,95 @@
+// The linear-versus-nonlinear cross-check of one axis at one wind speed (DESIGN.md, "The
+// cross-check contract"), per mode:
+//   report      the linear module's root, with the case's options (by default the listing's,
+//               which printed the report's tables);
+//   consistent  the linear module's root with the two drag terms of a rigid-body model
+//               (linear::LinearOptions::consistent(); docs/validation.md);
+//   linearized  the nonlinear model's eigenvalue (sim/linearization.h) matched to the mode;
+//   fitted      the growth rate and frequency of the nonlinear response to a perturbation
+//               along the linearized eigenvector (sim/response_fit.h).
+// Level 1 compares linearized with consistent (meaningful in the report-consistent
+// configuration: quasi-static tether, report added mass), Level 2 fitted with linearized;
+// the difference of linearized from report is the physics gap (Level 3).
+#pragma once
+
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "linear/axis_model.h"
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/linearization.h"
+#include "sim/response_fit.h"
+#include "sim/simulation.h"
+
+namespace kytoon::sim {
+
+// Tolerances of the contract, relative to |lambda|.
+inline constexpr double kLevel1Tolerance = 5e-3;  // linearized vs consistent
+inline constexpr double kLevel2Tolerance = 2e-2;  // fitted vs linearized
+
+struct CrosscheckSettings {
+  TetherKind tether = TetherKind::quasi_static;
+  int segments = 40;                           // N
+  AddedMass added_mass = AddedMass::report;
+  double amplitude_deg = 0.5;                  // of the normalising coordinate at t = 0, deg
+  // The fit window ends where the normalising coordinate first exceeds this (a growing
+  // mode), deg; measured in docs/validation.md ("Level 2"): at 2 deg the fitted root of the
+  // unstable mode moves by 0.1 % of |lambda|.
+  double max_amplitude_deg = 2.0;
+  // ... or where the decaying response's envelope has fallen to this fraction of its start,
+  // above the integrator's noise (its tolerances below act on ~1e-2 rad and m).
+  double decay_floor = 1e-3;
+  double periods = 8.0;                        // at most this many periods of the mode
+  double samples_per_period = 40.0;            // and per e-folding time (x 2)
+  double relative_tolerance = 1e-9;            // CVODE
+  double absolute_tolerance = 1e-12;           // CVODE (m, m/s, rad, rad/s)
+  bool fit = true;                             // false: linearization only (no simulation)
+};
+
+struct CrosscheckMode {
+  std::string mode;            // tracked name (linear/mode_tracking.h)
+  double V = 0.0;              // m/s
+  Complex report, consistent, linearized;
+  double mac = 0.0;            // linearized vs report mode vector
+  std::string normalising;     // coordinate the perturbation is scaled by ("theta", ...)
+  // The fit (valid when `fitted_ok`): root, its spread, the window and the amplitudes.
+  bool fitted_ok = false;
+  ResponseFit fit;
+  double window_begin = 0.0, window_end = 0.0;  // s
+  double amplitude_deg = 0.0;                   // at t = 0
+  double peak_amplitude_deg = 0.0;              // largest in the window
+  std::string fit_failure;                      // why there is no fit (when !fitted_ok)
+  // |a - b| / |b|.
+  double rel_linearized_consistent = 0.0, rel_linearized_report = 0.0;
+  double rel_fitted_linearized = 0.0;
+  bool level1_applicable = false;  // quasi-static tether, report added mass
+  bool level1_pass = false, level2_pass = false;
+};
+
+struct CrosscheckPoint {
+  double V = 0.0;
+  Linearization linearization;
+  std::vector<CrosscheckMode> modes;
+};
+
+// `names`: the tracked name of each root with Im >= 0 of the linear module's speed point
+// with `report_options` (linear::SpeedPoint::modes order); `wanted`: the names to check
+// (empty: all). Throws InputError for a wanted name that is not a mode of the axis at V,
+// NumericalError as the linearization and the simulation do.
+CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const models::AeroModel& aero,
+                                 linear::Axis axis, double V,
+                                 const linear::LinearOptions& report_options,
+                                 const std::vector<std::string>& names,
+                                 const std::vector<std::string>& wanted,
+                                 const CrosscheckSettings& settings);
+
+// The nonlinear response to mode `k` of `lin` perturbed to `amplitude_deg` in coordinate
+// `normalising` (a ReportCoordinate), fitted; exposed for the amplitude study. Fills the
+// fit fields of `out` (fitted_ok, fit, window, amplitudes, fit_failure).
+void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear::Axis axis,
+                       int k, int normalising, const CrosscheckSettings& settings,
+                       CrosscheckMode& out);
+
+}  // namespace kytoon::sim

@@ -1,0 +1,112 @@
+// The nonlinear model as one dynamical system dy/dt = f(y): the balloon
+// (sim/balloon_dynamics.h) on a lumped tether (sim/lumped_tether.h, quasi-static or dynamic),
+// with hull and cable in contact with the ground (sim/ground_contact.h), about the static
+// equilibrium at a wind speed (sim/static_equilibrium.h). The integrator (sim/simulation.h)
+// and the linearization (sim/linearization.h) call the same right-hand side and the same
+// automatic-differentiation Jacobian through this class.
+//
+// State: the balloon's 13 (sim/balloon_dynamics.h), then, for the dynamic tether, its
+// 6 (N - 1) node positions and velocities (sim/lumped_tether.h). The quasi-static tether has
+// no state: its nodes are solved at every evaluation (warm-started from the previous one).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "models/aero_coefficients.h"
+#include "models/balloon_parameters.h"
+#include "sim/balloon_body.h"
+#include "sim/balloon_dynamics.h"
+#include "sim/ground_contact.h"
+#include "sim/lumped_tether.h"
+#include "sim/static_equilibrium.h"
+
+namespace kytoon::sim {
+
+enum class TetherKind { quasi_static, dynamic };
+
+struct SystemConfig {
+  double wind_speed = 20.0;        // V of the equilibrium, m/s (> 0)
+  TetherKind tether = TetherKind::quasi_static;
+  int segments = 20;               // N
+  double axial_stiffness = 1.5e5;  // EA of the dynamic tether, N (lumped_tether.h)
+  double axial_damping = 150.0;    // axial damping of the dynamic tether, N s
+  DynamicsOptions dynamics;
+  bool hull_contact = true;        // the hull (a capsule) collides with the ground
+};
+
+// What one evaluation of the right-hand side saw of the tether and the ground.
+struct TetherSnapshot {
+  double tension_top = 0.0;     // N
+  double tension_winch = 0.0;   // N
+  double contact_force = 0.0;   // total ground force on tether and hull, N
+  std::vector<Vec3> nodes;      // node positions 0 .. N, m
+};
+
+class TetheredSystem {
+ public:
+  // Solves the static equilibrium at config.wind_speed on this tether, started from the
+  // report's (Neumark) equilibrium. Throws InputError for a configuration out of range,
+  // NumericalError (naming the speed) if the equilibrium is not found.
+  TetheredSystem(const models::BalloonParameters& p, const models::AeroModel& aero,
+                 const SystemConfig& config);
+
+  int size() const { return kBodyStateSize + tether_state_size_; }
+  int tether_state_size() const { return tether_state_size_; }
+  bool dynamic() const { return config_.tether == TetherKind::dynamic; }
+  const SystemConfig& config() const { return config_; }
+  const models::BalloonParameters& parameters() const { return p_; }
+  const BalloonBody& body() const { return body_; }
+  const LumpedTether& tether() const { return tether_; }
+  const StaticEquilibrium& equilibrium() const { return equilibrium_; }
+
+  // The wind the right-hand side sees (m/s); the equilibrium's by default (a gust changes it).
+  void set_wind_speed(double V) { wind_ = V; }
+  double wind_speed() const { return wind_; }
+
+  // The balloon in state `s` with the dynamic tether's nodes at rest in their equilibrium
+  // (stretched by T / EA) at the equilibrium's wind for the attachment point there.
+  std::vector<double> state_at(const BalloonState& s) const;
+  // The static equilibrium itself: state_at(balloon at rest in the equilibrium pose).
+  std::vector<double> equilibrium_state() const;
+
+  // dy = f(y). Throws NumericalError (naming the time) if the balloon leaves physical
+  // bounds (farther from the winch than the cable allows, a non-finite state).
+  void derivatives(double t, const double* y, double* dy);
+  // J = df/dy (size() x size()) by automatic differentiation: AD13 through the balloon and
+  // the tether's top, the quasi-static tether through its exact spring matrix, the dynamic
+  // tether's columns along their 18 groups. The hull contact is left out (it only steers
+  // CVODE's Newton iteration; at an equilibrium in the air it is zero).
+  void jacobian(const double* y, Eigen::Ref<Eigen::MatrixXd> J);
+
+  // Column groups and row sets of the dynamic tether's right-hand side for the integrator's
+  // grouped difference quotient (OdeIntegrator::set_jacobian_sparsity).
+  std::vector<std::vector<int>> column_groups() const;
+  std::vector<std::vector<int>> rows_of_columns() const;
+
+  // The tether and contact data of the latest derivatives() call.
+  const TetherSnapshot& last() const { return last_; }
+
+ private:
+  QuasiStaticSolution quasi_static(const Vec3& attachment, double V);
+  int group_of(int node, int component) const { return ((node - 1) % 3) * 6 + component; }
+  int column_of(int node, int component) const;
+
+  models::BalloonParameters p_;
+  models::AeroModel aero_;
+  SystemConfig config_;
+  BalloonBody body_;
+  std::shared_ptr<const GroundContact> ground_;
+  LumpedTether tether_;
+  QuasiStaticOptions qs_options_;
+  ContactParameters hull_law_;
+  int tether_state_size_ = 0;
+  double wind_ = 0.0;
+  StaticEquilibrium equilibrium_;
+  QuasiStaticSolution warm_;
+  bool have_warm_ = false;
+  TetherSnapshot last_;
+};
+
+}  // namespace kytoon::sim
