@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "app/output_files.h"
@@ -53,8 +54,13 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
 }
 
 // Tracked mode names at each checked speed: a linear sweep of the axis over the case's speeds
-// and the checked ones (names are those of the case's own sweep from its first speed on).
-std::vector<std::vector<std::string>> mode_names(const CaseConfig& c, Axis axis,
+// and the checked ones (names are those of the case's own sweep from its first speed on),
+// and the name of the least-stable mode (largest Re) there.
+struct SpeedModes {
+  std::vector<std::string> names;  // of the roots with Im >= 0, linear::SpeedPoint::modes order
+  std::string least_stable;
+};
+std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
                                                  const std::vector<double>& checked) {
   std::vector<double> speeds = case_speeds(c);
   speeds.insert(speeds.end(), checked.begin(), checked.end());
@@ -66,16 +72,20 @@ std::vector<std::vector<std::string>> mode_names(const CaseConfig& c, Axis axis,
   const auto& ax = sweep.axes.front();
   const auto tracking =
       linear::track_modes(ax, linear::balloon_tracking_problem(axis, c.params, c.aero, c.options));
-  std::vector<std::vector<std::string>> out;
+  std::vector<SpeedModes> out;
   for (double V : checked) {
     const auto it = std::find_if(speeds.begin(), speeds.end(),
                                  [&](double s) { return std::abs(s - V) <= 1e-9 * V; });
     const auto s = static_cast<std::size_t>(it - speeds.begin());
-    std::vector<std::string> names;
-    for (int k = 0; k < 6; ++k)
-      if (ax.points[s].eigen.roots[static_cast<std::size_t>(k)].imag() >= 0.0)
-        names.push_back(tracking.names[static_cast<std::size_t>(tracking.branch_of[s][k])]);
-    out.push_back(std::move(names));
+    SpeedModes m;
+    double largest = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 6; ++k) {
+      const Complex r = ax.points[s].eigen.roots[static_cast<std::size_t>(k)];
+      if (r.imag() < 0.0) continue;
+      m.names.push_back(tracking.names[static_cast<std::size_t>(tracking.branch_of[s][k])]);
+      if (r.real() > largest) largest = r.real(), m.least_stable = m.names.back();
+    }
+    out.push_back(std::move(m));
   }
   return out;
 }
@@ -123,9 +133,7 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-crosscheck");
   check_replaceable(dir);
-  const auto names = mode_names(c, axis, speeds);
-  std::vector<std::string> wanted;
-  if (request.mode != "all") wanted.push_back(request.mode);
+  const auto modes = mode_names(c, axis, speeds);
 
   std::vector<sim::CrosscheckPoint> points;
   for (std::size_t i = 0; i < speeds.size(); ++i) {
@@ -134,8 +142,11 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                                speeds.size())
                 << std::flush;
     try {
+      std::vector<std::string> wanted;
+      if (request.mode == "least-stable") wanted.push_back(modes[i].least_stable);
+      else if (request.mode != "all") wanted.push_back(request.mode);
       points.push_back(sim::crosscheck_point(c.params, c.aero, axis, speeds[i], c.options,
-                                             names[i], wanted, settings));
+                                             modes[i].names, wanted, settings));
     } catch (const InputError& e) {
       throw InputError("command line", 0, "--" + e.key(), e.detail());
     }
@@ -228,9 +239,14 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       "{}\n  cross-check, {} axis, {} tether ({} segments), {} added mass, {} deg "
       "perturbation; results in {}/\n"
       "      V  mode          report (1/s)          linearized (1/s)        fitted (1/s)"
-      "         L1   L2\n{}",
+      "         L1   L2\n{}"
+      "  report: the linear module with the case's options ({} lateral drag, {} pitch-rate "
+      "drag);\n  L1: linearized vs the consistent options within {:g} %, L2: fitted vs "
+      "linearized within {:g} % (docs/validation.md)\n",
       c.title, linear::axis_name(axis), request.tether, settings.segments, request.added_mass,
-      settings.amplitude_deg, dir.string(), table);
+      settings.amplitude_deg, dir.string(), table, linear::option_name(c.options.lateral_drag),
+      linear::option_name(c.options.pitch_rate_drag), 100 * sim::kLevel1Tolerance,
+      100 * sim::kLevel2Tolerance);
 }
 
 void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) {
@@ -263,7 +279,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   };
   std::vector<std::optional<Match>> match(static_cast<std::size_t>(lin.size()));
   for (Axis axis : {Axis::longitudinal, Axis::lateral}) {
-    const auto names = mode_names(c, axis, {V}).front();
+    const auto names = mode_names(c, axis, {V}).front().names;
     const auto pt = linear::run_sweep(c.params, c.aero, {V}, {axis}, c.options).axes[0].points[0];
     std::vector<Complex> roots;
     for (const auto& m : pt.modes) roots.push_back(m.root);

@@ -1,0 +1,104 @@
+// `kytoon crosscheck` and `kytoon linearize` end to end: files, fields, bad input.
+#include "app/crosscheck_command.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "models/errors.h"
+#include "support/temp_dir.h"
+
+namespace kytoon::app {
+namespace {
+
+const std::string kScenario = std::string(KYTOON_SOURCE_DIR) + "/scenarios/lrc-reference.toml";
+
+nlohmann::json read_json(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CrosscheckCommand, WritesOneRowPerModeAndSpeed) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.axis = "lateral";
+  r.speeds = {10.0, 30.0};
+  r.settings.fit = false;
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  const auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 8u);  // 4 lateral modes with Im >= 0 at each speed
+  for (const auto& m : j["modes"]) {
+    EXPECT_EQ(m["level1"], "pass") << m.dump();
+    EXPECT_TRUE(m["fitted"].is_null());
+    EXPECT_EQ(m["level2"], "n/a");
+  }
+  EXPECT_EQ(j["options"]["lateral_drag"], "listing");
+  std::ifstream csv(tmp.path() / "cc" / "crosscheck.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 8);
+  EXPECT_NE(out.str().find("lat-1"), std::string::npos) << out.str();
+}
+
+TEST(CrosscheckCommand, LeastStableAndFit) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.speeds = {30.0};
+  r.mode = "least-stable";
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  const auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 1u);
+  const auto& m = j["modes"][0];
+  EXPECT_EQ(m["mode"], "long-1");
+  EXPECT_GT(m["report"]["re"].get<double>(), 0.0);
+  EXPECT_EQ(m["level2"], "pass");
+  EXPECT_EQ(m["fitted"]["window"].size(), 2u);
+}
+
+TEST(CrosscheckCommand, BadInputWritesNothing) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.speeds = {30.0};
+  r.settings.fit = false;
+  r.out = (tmp.path() / "cc").string();
+  r.mode = "long-9";
+  std::ostringstream out;
+  EXPECT_THROW(run_crosscheck_command(r, out, false), InputError);
+  r.mode = "all";
+  r.speeds = {};
+  EXPECT_THROW(run_crosscheck_command(r, out, false), InputError);
+  r.speeds = {30.0};
+  r.settings.segments = 0;
+  EXPECT_THROW(run_crosscheck_command(r, out, false), InputError);
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "cc"));
+}
+
+TEST(LinearizeCommand, MatchesEveryModeOfBothAxes) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.speeds = {30.0};
+  r.out = (tmp.path() / "lin").string();
+  std::ostringstream out;
+  run_linearize_command(r, out);
+  const auto j = read_json(tmp.path() / "lin" / "linearization.json");
+  EXPECT_EQ(j["state"].size(), 12u);
+  int matched = 0;
+  for (const auto& e : j["eigenvalues"]) matched += e.contains("mode") ? 1 : 0;
+  EXPECT_EQ(matched, 8);  // 4 longitudinal + 4 lateral roots with Im >= 0
+  EXPECT_LT(j["equilibrium"]["residual"].get<double>(), 1e-6);
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "lin" / "state_matrix.csv"));
+}
+
+}  // namespace
+}  // namespace kytoon::app
