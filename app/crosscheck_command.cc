@@ -16,6 +16,7 @@
 #include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 #include "models/errors.h"
+#include "render/crosscheck_plot.h"
 
 namespace kytoon::app {
 
@@ -212,6 +213,25 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                            l1, l2);
     }
   csv.write();
+  std::vector<render::CrosscheckPlotRow> plot_rows;
+  for (const auto& pt : points)
+    for (const sim::CrosscheckMode& m : pt.modes) {
+      render::CrosscheckPlotRow row{m.V, m.mode, m.report, m.linearized, std::nullopt,
+                                    std::nullopt, std::nullopt};
+      if (m.fitted_ok) {
+        row.fitted = m.fit.root;
+        row.fitted_spread_re = m.fit.uncertainty_re;
+        row.fitted_spread_im = m.fit.uncertainty_im;
+      }
+      plot_rows.push_back(row);
+    }
+  render::CrosscheckPlotOptions po;
+  po.title = fmt::format("{}, {}", c.title, linear::axis_name(axis));
+  po.subtitle = fmt::format("linear module against the nonlinear model: {} tether ({} segments), "
+                            "{} added mass, {} deg perturbation",
+                            request.tether, settings.segments, request.added_mass,
+                            settings.amplitude_deg);
+  render::write_crosscheck_plot(plot_rows, po, staged.path() / "crosscheck");
   json j = {
       {"kytoon", {{"version", kVersion}}},
       {"case", {{"title", c.title}, {"source", c.source}}},
@@ -362,19 +382,32 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
             {"eigenvalues", modes}};
   write_text_file(staged.path() / "linearization.json", j.dump(2) + "\n");
   staged.commit();
+  // The matched modes by name (longitudinal first), then the others.
+  std::vector<int> order;
+  for (int k = 0; k < lin.size(); ++k)
+    if (match[static_cast<std::size_t>(k)]) order.push_back(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const std::string &x = match[static_cast<std::size_t>(a)]->mode,
+                      &y = match[static_cast<std::size_t>(b)]->mode;
+    return std::pair(x.rfind("long", 0) != 0, x) < std::pair(y.rfind("long", 0) != 0, y);
+  });
   std::string table;
-  for (int k = 0; k < lin.size(); ++k) {
+  int shown = 0;  // the matched eigenvalues and their conjugates
+  for (int k : order) {
+    shown += lin.eigenvalues(k).imag() == 0.0 ? 1 : 2;
     const auto& m = match[static_cast<std::size_t>(k)];
-    if (!m) continue;
     const Complex l = lin.eigenvalues(k);
     table += fmt::format("  {:8s} {:10.5f}{:+10.5f}i   report {:10.5f}{:+10.5f}i   MAC {:.4f}\n",
                          m->mode, l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac);
   }
   out << fmt::format(
       "{}\n  linearized at V = {:g} m/s ({} tether, {} segments, {} added mass): {} states, "
-      "equilibrium residual {:.2g}; results in {}/\n{}",
+      "equilibrium residual {:.2g}; results in {}/\n{}{}",
       c.title, V, request.tether, settings.segments, request.added_mass, lin.size(),
-      lin.residual, dir.string(), table);
+      lin.residual, dir.string(), table,
+      shown < lin.size()
+          ? fmt::format("  ({} further eigenvalues: the tether's)\n", lin.size() - shown)
+          : std::string());
 }
 
 }  // namespace kytoon::app

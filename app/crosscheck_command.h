@@ -27,7 +27,8 @@ struct CrosscheckRequest {
   sim::CrosscheckSettings settings;     // nodes, amplitudes, tolerances, fit on or off
 };
 
-// Writes crosscheck.json and crosscheck.csv into the out folder (staged: nothing is left
+// Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
+// into the out folder (staged: nothing is left
 // half-written) and prints a table. Throws InputError (exit 2) or NumericalError (exit 1).
 void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                             bool show_progress);

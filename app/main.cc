@@ -181,7 +181,8 @@ int main(int argc, char** argv) {
       "The linear analysis against the nonlinear model, per mode: the linear module's root\n"
       "(report), the nonlinear model's eigenvalue at its equilibrium (linearized), and the growth\n"
       "rate and frequency fitted to its response to a perturbation along the eigenvector\n"
-      "(fitted). Writes crosscheck.json and crosscheck.csv (docs/validation.md).");
+      "(fitted). Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg\n"
+      "(docs/validation.md, docs/outputs.md).");
   model_options(check_cmd);
   check_cmd->add_option("--axis", check.axis, "longitudinal (default) or lateral")
       ->check(CLI::IsMember({"longitudinal", "lateral"}));

@@ -15,10 +15,14 @@ void check_replaceable(const fs::path& dir) {
   if (!fs::exists(dir, ec)) return;
   if (!fs::is_directory(dir, ec))
     throw InputError(dir.string(), 0, "--out", "exists and is not a folder");
-  if (fs::is_empty(dir, ec) || fs::exists(dir / "summary.json", ec)) return;
+  if (fs::is_empty(dir, ec)) return;
+  // The JSON summary every command writes.
+  for (const char* marker : {"summary.json", "crosscheck.json", "linearization.json"})
+    if (fs::exists(dir / marker, ec)) return;
   throw InputError(dir.string(), 0, "--out",
-                   "exists and is not an earlier kytoon result (no summary.json); choose "
-                   "another folder, kytoon does not replace folders it did not write");
+                   "exists and is not an earlier kytoon result (no summary.json, "
+                   "crosscheck.json or linearization.json); choose another folder, kytoon "
+                   "does not replace folders it did not write");
 }
 
 StagedDirectory::StagedDirectory(fs::path final_path) : final_(std::move(final_path)) {

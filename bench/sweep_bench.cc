@@ -10,6 +10,7 @@
 #include "app/sweep_command.h"
 
 #include "linear/mode_tracking.h"
+#include "sim/crosscheck.h"
 #include "sim/simulation.h"
 #include "linear/sweep.h"
 
@@ -104,6 +105,36 @@ void BM_Simulate60sQuasiStaticTether20AtV30(benchmark::State& state) {
   simulate_60s_at_30(state, sim::TetherKind::quasi_static);
 }
 BENCHMARK(BM_Simulate60sQuasiStaticTether20AtV30)->Unit(benchmark::kMillisecond);
+
+// The linearization of the nonlinear model at 30 m/s: equilibrium, AD Jacobian, eigenvalues.
+void linearize_at_30(benchmark::State& state, sim::TetherKind tether, int segments) {
+  sim::SystemConfig c;
+  c.wind_speed = 30.0;
+  c.tether = tether;
+  c.segments = segments;
+  for (auto _ : state) {
+    sim::TetheredSystem system(models::BalloonParameters{}, models::AeroModel::lrc_reference(), c);
+    benchmark::DoNotOptimize(sim::linearize(system));
+  }
+}
+void BM_LinearizeQuasiStatic40AtV30(benchmark::State& state) {
+  linearize_at_30(state, sim::TetherKind::quasi_static, 40);
+}
+BENCHMARK(BM_LinearizeQuasiStatic40AtV30)->Unit(benchmark::kMillisecond);
+void BM_LinearizeDynamic20AtV30(benchmark::State& state) {
+  linearize_at_30(state, sim::TetherKind::dynamic, 20);
+}
+BENCHMARK(BM_LinearizeDynamic20AtV30)->Unit(benchmark::kMillisecond);
+
+// The main job's cross-check: long-1 at 30 m/s, linearized, perturbed, simulated, fitted.
+void BM_CrosscheckLeastStableLongitudinalAtV30(benchmark::State& state) {
+  const std::vector<std::string> names = {"long-2", "long-2c", "long-1", "long-3"};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sim::crosscheck_point(
+        models::BalloonParameters{}, models::AeroModel::lrc_reference(),
+        linear::Axis::longitudinal, 30.0, {}, names, {"long-1"}, sim::CrosscheckSettings{}));
+}
+BENCHMARK(BM_CrosscheckLeastStableLongitudinalAtV30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

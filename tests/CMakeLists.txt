@@ -35,6 +35,7 @@ kytoon_test(models_balloon_parameters_test models/balloon_parameters_test.cc)
 set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(render_root_plots_test render/root_plots_test.cc)
 kytoon_test(render_mode_shape_test render/mode_shape_test.cc)
+kytoon_test(render_crosscheck_plot_test render/crosscheck_plot_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::sim)
 kytoon_test(sim_lumped_tether_test sim/lumped_tether_test.cc)

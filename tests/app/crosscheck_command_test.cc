@@ -44,6 +44,11 @@ TEST(CrosscheckCommand, WritesOneRowPerModeAndSpeed) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 8);
   EXPECT_NE(out.str().find("lat-1"), std::string::npos) << out.str();
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "cc" / "crosscheck.png"));
+  // A second run replaces its own earlier result.
+  r.speeds = {20.0};
+  run_crosscheck_command(r, out, false);
+  EXPECT_EQ(read_json(tmp.path() / "cc" / "crosscheck.json")["modes"].size(), 4u);
 }
 
 TEST(CrosscheckCommand, LeastStableAndFit) {
@@ -98,6 +103,7 @@ TEST(LinearizeCommand, MatchesEveryModeOfBothAxes) {
   EXPECT_EQ(matched, 8);  // 4 longitudinal + 4 lateral roots with Im >= 0
   EXPECT_LT(j["equilibrium"]["residual"].get<double>(), 1e-6);
   EXPECT_TRUE(std::filesystem::exists(tmp.path() / "lin" / "state_matrix.csv"));
+  run_linearize_command(r, out);  // replaces its own result
 }
 
 }  // namespace
