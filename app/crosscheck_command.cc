@@ -7,6 +7,8 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "app/output_files.h"
 #include "app/scenario_file.h"
@@ -59,8 +61,19 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
 // and the name of the least-stable mode (largest Re) there.
 struct SpeedModes {
   std::vector<std::string> names;  // of the roots with Im >= 0, linear::SpeedPoint::modes order
+  std::vector<Complex> roots;      // parallel to names
   std::string least_stable;
 };
+
+// A root given as --mode "RE+IMi" / "RE-IMi" / "RE" (1/s), or nothing if `s` is a name.
+std::optional<Complex> parse_root(const std::string& s) {
+  std::istringstream in(s);
+  double re = 0.0, im = 0.0;
+  if (!(in >> re)) return std::nullopt;
+  if (in.peek() == EOF) return Complex(re, 0.0);
+  if (!(in >> im) || in.get() != 'i' || in.peek() != EOF) return std::nullopt;
+  return Complex(re, im);
+}
 std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
                                                  const std::vector<double>& checked) {
   std::vector<double> speeds = case_speeds(c);
@@ -84,6 +97,7 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
       const Complex r = ax.points[s].eigen.roots[static_cast<std::size_t>(k)];
       if (r.imag() < 0.0) continue;
       m.names.push_back(tracking.names[static_cast<std::size_t>(tracking.branch_of[s][k])]);
+      m.roots.push_back(r);
       if (r.real() > largest) largest = r.real(), m.least_stable = m.names.back();
     }
     out.push_back(std::move(m));
@@ -144,8 +158,18 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                 << std::flush;
     try {
       std::vector<std::string> wanted;
-      if (request.mode == "least-stable") wanted.push_back(modes[i].least_stable);
-      else if (request.mode != "all") wanted.push_back(request.mode);
+      if (request.mode == "least-stable") {
+        wanted.push_back(modes[i].least_stable);
+      } else if (const auto root = parse_root(request.mode)) {
+        // The mode whose linear root is nearest (conjugates count as the same mode).
+        const Complex z(root->real(), std::abs(root->imag()));
+        std::size_t best = 0;
+        for (std::size_t k = 1; k < modes[i].roots.size(); ++k)
+          if (std::abs(modes[i].roots[k] - z) < std::abs(modes[i].roots[best] - z)) best = k;
+        wanted.push_back(modes[i].names[best]);
+      } else if (request.mode != "all") {
+        wanted.push_back(request.mode);
+      }
       points.push_back(sim::crosscheck_point(c.params, c.aero, axis, speeds[i], c.options,
                                              modes[i].names, wanted, settings));
     } catch (const InputError& e) {

@@ -18,7 +18,8 @@ struct CrosscheckRequest {
   std::string axis = "longitudinal";    // or "lateral"
   std::vector<double> speeds;           // --speed V [V ...]
   std::vector<double> speed_range;      // --speed-range VMIN VMAX DV (instead of --speed)
-  std::string mode = "all";             // a tracked name (long-3, lat-1, ...), "least-stable"
+  std::string mode = "all";             // a tracked name (long-3, lat-1, ...), a root
+                                        // "RE+IMi" (the mode nearest it), "least-stable"
                                         // (largest Re at each speed) or "all"
   std::string tether = "quasi-static";  // or "dynamic"
   std::string added_mass = "report";    // or "body"

@@ -190,8 +190,9 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--speed-range", check.speed_range, "VMIN VMAX DV: a sweep of speeds, m/s")
       ->expected(3);
   check_cmd->add_option("--mode", check.mode,
-                        "a tracked mode name (long-1, lat-3, ... as in a sweep's modes.csv),\n"
-                        "least-stable (the largest Re at each speed) or all (default)");
+                        "a tracked mode name (long-1, lat-3, ... as in a sweep's modes.csv), a\n"
+                        "root RE+IMi (the mode nearest it, e.g. 0.1+1.4i), least-stable (the\n"
+                        "largest Re at each speed) or all (default)");
   check_cmd->add_option("--amplitude", check.settings.amplitude_deg,
                         "perturbation of the mode's normalising coordinate (theta or psi), deg\n"
                         "(default 0.5)");

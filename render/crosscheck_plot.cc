@@ -157,28 +157,7 @@ Figure crosscheck_figure(const std::vector<CrosscheckPlotRow>& rows, const Cross
   fig.title = o.title;
   fig.subtitle = o.subtitle;
   fig.share_x = true;
-  Panel decay, freq;
-  decay.x = {"wind speed V (m/s)", vr, 10, false};
-  freq.x = decay.x;
-  decay.y = {"decay rate Re(\u03bb) (1/s)", rr, 7, true};
-  freq.y = {"frequency Im(\u03bb) (rad/s)", ir, 7, false};
-  decay.off_scale = {"decay rate", "decay rates", false};
-  freq.off_scale = {"frequency", "frequencies", false};
-
-  if (rr.hi > 0) {
-    decay.shades.push_back({vr, {0, rr.hi}, kUnstableTint, 0.07});
-    Label lab;
-    lab.text = "Re(\u03bb) > 0: unstable";
-    for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) lab.at.push_back({vr.lo + f * (vr.hi - vr.lo), 0.5 * rr.hi});
-    lab.around = false;
-    lab.halo = false;  // on the tint, no backing needed
-    lab.within = std::make_pair(Point{vr.lo, 0.0}, Point{vr.hi, rr.hi});
-    lab.colour = {0.6, 0.25, 0.0};
-    lab.size = 14;
-    lab.priority = -1;
-    decay.labels.push_back(lab);
-  }
-  decay.rules.push_back({false, 0.0, kBlack, 1.3, {}});
+  auto [freq, decay] = speed_panels(vr, rr, ir);
 
   bool any_fitted = false, any_spread = false;
   for (std::size_t i = 0; i < modes.size(); ++i) {

@@ -242,6 +242,32 @@ std::pair<Range, Range> root_axes(const RootPlotOptions& o, const std::vector<do
 
 }  // namespace
 
+SpeedPanels speed_panels(Range vr, Range rr, Range ir) {
+  Panel freq, decay;
+  freq.x = {"wind speed V (m/s)", vr, 10, false};
+  decay.x = freq.x;
+  freq.y = {"frequency Im(\u03bb) (rad/s)", ir, 7, false};
+  decay.y = {"decay rate Re(\u03bb) (1/s)", rr, 7, true};
+  freq.off_scale = {"frequency", "frequencies", false};
+  decay.off_scale = {"decay rate", "decay rates", false};
+
+  if (rr.hi > 0) {
+    decay.shades.push_back({vr, {0, rr.hi}, kUnstableTint, 0.07});
+    Label lab;
+    lab.text = "Re(\u03bb) > 0: unstable";
+    for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) lab.at.push_back({vr.lo + f * (vr.hi - vr.lo), 0.5 * rr.hi});
+    lab.around = false;
+    lab.halo = false;  // on the tint, no backing needed
+    lab.within = std::make_pair(Point{vr.lo, 0.0}, Point{vr.hi, rr.hi});
+    lab.colour = {0.6, 0.25, 0.0};
+    lab.size = 14;
+    lab.priority = -1;
+    decay.labels.push_back(lab);
+  }
+  decay.rules.push_back({false, 0.0, kBlack, 1.3, {}});
+  return {std::move(freq), std::move(decay)};
+}
+
 Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   check_input(data, o);
   const auto speeds = sweep_speeds(data);
@@ -279,28 +305,7 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
                  "roots with Im(\u03bb) \u2265 0";
   if (o.symbol_cycling) fig.subtitle += "; symbols at every tenth speed";
   fig.share_x = true;
-  Panel freq, decay;
-  freq.x = {"wind speed V (m/s)", vr, 10, false};
-  decay.x = freq.x;
-  freq.y = {"frequency Im(\u03bb) (rad/s)", ir, 7, false};
-  decay.y = {"decay rate Re(\u03bb) (1/s)", rr, 7, true};
-  freq.off_scale = {"frequency", "frequencies", false};
-  decay.off_scale = {"decay rate", "decay rates", false};
-
-  if (rr.hi > 0) {
-    decay.shades.push_back({vr, {0, rr.hi}, kUnstableTint, 0.07});
-    Label lab;
-    lab.text = "Re(\u03bb) > 0: unstable";
-    for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) lab.at.push_back({vr.lo + f * (vr.hi - vr.lo), 0.5 * rr.hi});
-    lab.around = false;
-    lab.halo = false;  // on the tint, no backing needed
-    lab.within = std::make_pair(Point{vr.lo, 0.0}, Point{vr.hi, rr.hi});
-    lab.colour = {0.6, 0.25, 0.0};
-    lab.size = 14;
-    lab.priority = -1;
-    decay.labels.push_back(lab);
-  }
-  decay.rules.push_back({false, 0.0, kBlack, 1.3, {}});
+  auto [freq, decay] = speed_panels(vr, rr, ir);
 
   for (std::size_t i = 0; i < data.branches.size(); ++i) {
     const auto& b = data.branches[i];

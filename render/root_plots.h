@@ -78,6 +78,14 @@ std::optional<Range> bulk_range(std::vector<double> values);
 std::vector<double> sweep_speeds(const RootPlotData& data);
 
 // Scene extraction (pure): the figures the writers draw.
+// The two empty panels of a plot against wind speed: frequency Im(lambda) and decay rate
+// Re(lambda) over V range `v`, with the unstable region (Re > 0) tinted and labelled and the
+// zero rule drawn.
+struct SpeedPanels {
+  Panel frequency, decay;
+};
+SpeedPanels speed_panels(Range v, Range re, Range im);
+
 Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& options);
 Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& options);
 

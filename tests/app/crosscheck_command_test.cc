@@ -69,6 +69,25 @@ TEST(CrosscheckCommand, LeastStableAndFit) {
   EXPECT_EQ(m["fitted"]["window"].size(), 2u);
 }
 
+// A mode chosen by the root nearest to a given one.
+TEST(CrosscheckCommand, ModeByNearestRoot) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.speeds = {30.0};
+  r.settings.fit = false;
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  for (const auto& [given, name] : {std::pair{"0.1+1.4i", "long-1"}, std::pair{"-1.6-3.9i", "long-3"},
+                                    std::pair{"-5.7", "long-2c"}}) {
+    r.mode = given;
+    run_crosscheck_command(r, out, false);
+    const auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+    ASSERT_EQ(j["modes"].size(), 1u) << given;
+    EXPECT_EQ(j["modes"][0]["mode"], name) << given;
+  }
+}
+
 TEST(CrosscheckCommand, BadInputWritesNothing) {
   testing::TempDir tmp;
   CrosscheckRequest r;
