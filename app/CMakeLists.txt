@@ -5,17 +5,20 @@ add_library(kytoon_app
   namelist_deck.cc
   scenario_file.cc
   output_files.cc
+  csv_file.cc
   classic_listing.cc
   sweep_report.cc
   sweep_command.cc
   plot_command.cc
   modeplot_command.cc
   simulate_command.cc
-  crosscheck_command.cc)
+  crosscheck_command.cc
+  render_motion.cc
+  render_command.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app
-  PUBLIC kytoon::linear kytoon::render kytoon::sim nlohmann_json::nlohmann_json
+  PUBLIC kytoon::linear kytoon::render kytoon::render_gl kytoon::sim nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus kytoon_warnings)
 
 add_executable(kytoon main.cc)

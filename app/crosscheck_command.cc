@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app/output_files.h"
+#include "app/render_motion.h"
 #include "app/scenario_file.h"
 #include "app/sweep_command.h"
 #include "app/sweep_report.h"
@@ -143,7 +144,13 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
   const CaseConfig c = load_case(request);
   const Axis axis = parse_axis(request.axis);
   const std::vector<double> speeds = requested_speeds(request);
-  const sim::CrosscheckSettings settings = settings_of(request);
+  sim::CrosscheckSettings settings = settings_of(request);
+  if (request.render) {
+    if (!settings.fit)
+      throw InputError("command line", 0, "--render", "a movie needs the simulation: drop --no-fit");
+    validate(request.movie);
+    settings.keep_response = true;
+  }
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-crosscheck");
@@ -278,6 +285,24 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                     "tether, report added mass only), level 2 fitted vs linearized"}}},
       {"modes", rows}};
   write_text_file(staged.path() / "crosscheck.json", j.dump(2) + "\n");
+  std::string movies;
+  if (request.render)
+    for (const auto& pt : points)
+      for (const sim::CrosscheckMode& m : pt.modes) {
+        if (m.response.size() < 2) {
+          movies += fmt::format("  no movie of {} at {:g} m/s: {}\n", m.mode, m.V, m.fit_failure);
+          continue;
+        }
+        const double T = m.response.back().t;
+        std::vector<double> times;
+        for (int k = 0; k / request.movie.fps <= T + 1e-9; ++k) times.push_back(k / request.movie.fps);
+        const auto [solid, ghost] = crosscheck_motions(m, pt.linearization.equilibrium, times);
+        const fs::path movie = staged.path() / fmt::format("movie-{}-V{:g}", m.mode, m.V);
+        fs::create_directories(movie);
+        movies += fmt::format("  movie of {} at {:g} m/s: {}\n", m.mode, m.V,
+                              write_movie(movie, c.params, solid, &ghost, request.movie, {},
+                                          show_progress));
+      }
   staged.commit();
   out << fmt::format(
       "{}\n  cross-check, {} axis, {} tether ({} segments), {} added mass, {} deg "
@@ -286,11 +311,11 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       "         L1   L2\n{}"
       "  report: the linear module with the case's options ({} lateral drag, {} pitch-rate "
       "drag);\n  L1: linearized vs the consistent options within {:g} %, L2: fitted vs "
-      "linearized within {:g} % (docs/validation.md)\n",
+      "linearized within {:g} % (docs/validation.md)\n{}",
       c.title, linear::axis_name(axis), request.tether, settings.segments, request.added_mass,
       settings.amplitude_deg, dir.string(), table, linear::option_name(c.options.lateral_drag),
       linear::option_name(c.options.pitch_rate_drag), 100 * sim::kLevel1Tolerance,
-      100 * sim::kLevel2Tolerance);
+      100 * sim::kLevel2Tolerance, movies);
 }
 
 void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) {

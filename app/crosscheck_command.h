@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/render_command.h"
 #include "sim/crosscheck.h"
 
 namespace kytoon::app {
@@ -26,10 +27,12 @@ struct CrosscheckRequest {
   std::optional<std::string> out;       // default kytoon-results/<input stem>-crosscheck
   std::vector<std::string> sets;        // NAME=VALUE overrides of NAMELIST variables
   sim::CrosscheckSettings settings;     // nodes, amplitudes, tolerances, fit on or off
+  bool render = false;                  // a movie per mode: response solid, prediction ghost
+  MovieSettings movie;                  // its frames (render_command.h)
 };
 
 // Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
-// into the out folder (staged: nothing is left
+// into the out folder, with `render` a movie per mode in movie-<mode>-V<speed>/, (staged: nothing is left
 // half-written) and prints a table. Throws InputError (exit 2) or NumericalError (exit 1).
 void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                             bool show_progress);

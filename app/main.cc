@@ -6,6 +6,7 @@
 #include "app/crosscheck_command.h"
 #include "app/modeplot_command.h"
 #include "app/plot_command.h"
+#include "app/render_command.h"
 #include "app/simulate_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
@@ -202,6 +203,13 @@ int main(int argc, char** argv) {
                         "result folder (default kytoon-results/<input name>-crosscheck)");
   bool no_fit = false;
   check_cmd->add_flag("--no-fit", no_fit, "linearization only: no simulation, no fit");
+  check_cmd->add_flag("--render", check.render,
+                      "a movie per mode (movie-<mode>-V<speed>/): the nonlinear response solid,\n"
+                      "the linear prediction as a translucent ghost; see kytoon render");
+  check_cmd->add_option("--camera", check.movie.camera, "camera of the movie (default side)");
+  check_cmd->add_option("--width", check.movie.width, "movie frame width, px (default 1280)");
+  check_cmd->add_option("--height", check.movie.height, "movie frame height, px (default 720)");
+  check_cmd->add_flag("--mp4", check.movie.mp4, "also encode each movie as movie.mp4");
   auto* lin_cmd = app.add_subcommand(
       "linearize",
       "The nonlinear model's state matrix at its static equilibrium (automatic differentiation of\n"
@@ -212,6 +220,39 @@ int main(int argc, char** argv) {
   lin_cmd->add_option("--speed", check.speeds, "wind speed V, m/s")->required()->expected(1);
   lin_cmd->add_option("--out", check.out,
                       "result folder (default kytoon-results/<input name>-linearization)");
+
+  kytoon::app::RenderRequest render;
+  auto* render_cmd = app.add_subcommand(
+      "render",
+      "Movies of the motion, off screen (OSMesa): a linear mode of a sweep result (--case DIR\n"
+      "--mode NAME --speed V) or a nonlinear trajectory of `kytoon simulate` (--trajectory DIR).\n"
+      "Writes frame_00000.png ..., manifest.json and, with --mp4, movie.mp4 (docs/render.md).");
+  render_cmd->add_option("--case", render.case_dir, "a case folder of a `kytoon sweep` result");
+  render_cmd->add_option("--mode", render.mode,
+                         "mode name of its modes.csv (long-1, lat-2, ...) or least-stable");
+  render_cmd->add_option("--speed", render.speed, "wind speed of the mode, m/s");
+  render_cmd->add_option("--trajectory", render.trajectory, "a `kytoon simulate` result folder");
+  render_cmd->add_option("--width", render.movie.width, "frame width, px (default 1280)");
+  render_cmd->add_option("--height", render.movie.height, "frame height, px (default 720)");
+  render_cmd->add_option("--fps", render.movie.fps, "frames per second (default 30)");
+  render_cmd->add_option("--frames", render.frames, "number of frames");
+  render_cmd->add_option("--duration", render.duration, "seconds of motion (instead of --frames)");
+  render_cmd->add_option("--periods", render.periods,
+                         "periods of an oscillatory mode (default 2; instead of --frames)");
+  render_cmd->add_option("--camera", render.movie.camera,
+                         "side (default), front, plan, chase or orbit");
+  render_cmd->add_option("--amplitude", render.amplitude_deg,
+                         "theta or psi of the mode at t = 0, deg (default 5, less if it grows)");
+  render_cmd->add_flag("--steady", render.steady,
+                       "remove the mode's growth or decay so that its shape stays visible");
+  render_cmd->add_option("--antialias", render.movie.antialias, "supersampling 1..4 (default 2)");
+  render_cmd->add_flag("--axes", render.movie.axes, "draw the body axes at the c.m.");
+  bool no_trace = false;
+  render_cmd->add_flag("--no-trace", no_trace, "no track of the c.m.");
+  render_cmd->add_flag("--mp4", render.movie.mp4, "also encode movie.mp4 with ffmpeg (libx264)");
+  render_cmd->add_option("--out", render.out,
+                         "result folder (default kytoon-results/render-<mode>-V<speed> or\n"
+                         "render-<trajectory folder>)");
 
   try {
     app.parse(argc, argv);
@@ -254,6 +295,10 @@ int main(int argc, char** argv) {
       kytoon::app::run_crosscheck_command(check, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     if (*lin_cmd) kytoon::app::run_linearize_command(check, std::cout);
+    if (*render_cmd) {
+      render.movie.trace = !no_trace;
+      kytoon::app::run_render_command(render, std::cout, ::isatty(STDERR_FILENO) != 0);
+    }
     return 0;
   } catch (const kytoon::InputError& e) {
     std::cerr << "kytoon: error: " << e.what() << "\n";

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "app/csv_file.h"
 #include "app/namelist_deck.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -27,6 +28,8 @@ namespace {
 constexpr int kMaxFrames = 2000;        // a plot of more samples is unreadable
 constexpr double kSpeedTolerance = 1e-6;  // m/s, matching a requested speed to a row
 constexpr double kHullLength = 25.0 * render::kMetresPerFoot;  // of the drawn outline, m
+
+constexpr const char* kSweepCaseFolder = "the folder of one case of a `kytoon sweep` result";
 
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -251,70 +254,6 @@ class CardReader {
 
 // ---------------------------------------------------------------------------------------
 // Sweep results.
-
-struct CsvFile {
-  fs::path path;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;  // rows[i] is on line i + 2
-  std::size_t column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
-  }
-};
-
-std::vector<std::string> split_commas(const std::string& l) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t comma = l.find(',', start);
-    cells.push_back(trim(l.substr(start, comma == std::string::npos ? std::string::npos
-                                                                     : comma - start)));
-    if (comma == std::string::npos) return cells;
-    start = comma + 1;
-  }
-}
-
-CsvFile read_csv(const fs::path& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path.string(), 0, "--case",
-                     fmt::format("cannot read {}; expected the folder of one case of a "
-                                 "`kytoon sweep` result",
-                                 what));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const auto lines = split_lines(ss.str());
-  CsvFile f;
-  f.path = path;
-  if (lines.empty()) throw InputError(path.string(), 1, "header", "the file is empty");
-  f.header = split_commas(lines[0]);
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    f.rows.push_back(split_commas(lines[i]));
-    if (f.rows.back().size() != f.header.size())
-      throw InputError(path.string(), static_cast<int>(i + 1), "row",
-                       fmt::format("{} cells for the {} columns of the header",
-                                   f.rows.back().size(), f.header.size()));
-  }
-  return f;
-}
-
-double csv_number(const CsvFile& f, std::size_t row, std::size_t col) {
-  const std::string& s = f.rows[row][col];
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
-    throw InputError(f.path.string(), static_cast<int>(row + 2), f.header[col],
-                     fmt::format("\"{}\" is not a number", s));
-  return v;
-}
-
-std::size_t require_column(const CsvFile& f, const std::string& name, const std::string& hint) {
-  const std::size_t c = f.column(name);
-  if (c == f.header.size())
-    throw InputError(f.path.string(), 1, name,
-                     fmt::format("the header has no column {}{}", name, hint));
-  return c;
-}
 
 std::string speed_list(const std::vector<double>& speeds) {
   if (speeds.empty()) return "none";
@@ -545,7 +484,7 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
                                  "sweep` result",
                                  axis_word(*axis), hint));
   }
-  const CsvFile modes = read_csv(folder / "modes.csv", "modes.csv");
+  const CsvFile modes = read_csv(folder / "modes.csv", "--case", kSweepCaseFolder);
   const bool lon = *axis == ModeAxis::longitudinal;
   const std::vector<std::string> need =
       lon ? std::vector<std::string>{"V", "re", "im", "x_re", "x_im", "z_re", "z_im"}
@@ -594,7 +533,7 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
   const std::string mode_name = modes.rows[*row][mode_col];
   const double V = num(0);
 
-  const CsvFile aero = read_csv(folder / "aero.csv", "aero.csv");
+  const CsvFile aero = read_csv(folder / "aero.csv", "--case", kSweepCaseFolder);
   const std::size_t av = require_column(aero, "V", ""), aa = require_column(aero, "alpha_deg", "");
   std::optional<double> alpha;
   for (std::size_t i = 0; i < aero.rows.size() && !alpha; ++i)

@@ -9,6 +9,7 @@
 #include "app/output_files.h"
 #include "app/scenario_file.h"
 #include "app/sweep_command.h"
+#include "app/sweep_report.h"
 #include "app/version.h"
 #include "models/errors.h"
 
@@ -122,6 +123,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   nlohmann::json j = {
       {"kytoon", {{"version", kVersion}}},
       {"case", {{"title", c.title}, {"source", c.source}}},
+      {"parameters", parameters_json(c)},
       {"simulation",
        {{"wind_speed", config.wind_speed},
         {"duration", config.duration},

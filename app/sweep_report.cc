@@ -12,6 +12,27 @@
 
 namespace kytoon::app {
 
+nlohmann::json parameters_json(const CaseConfig& c) {
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& info : models::parameter_table())
+    params[std::string(info.name)] = {{"value", models::get_parameter(c.params, info)},
+                                      {"unit", info.unit},
+                                      {"given", c.set_at.count(std::string(info.name)) > 0}};
+  return params;
+}
+
+bool read_parameters_json(const nlohmann::json& params, models::BalloonParameters& p) {
+  if (!params.is_object()) return false;
+  for (const auto& info : models::parameter_table()) {
+    const auto it = params.find(std::string(info.name));
+    if (it == params.end() || !it->is_object() || !it->contains("value") ||
+        !(*it)["value"].is_number())
+      return false;
+    models::set_parameter(p, info, (*it)["value"].get<double>());
+  }
+  return true;
+}
+
 nlohmann::json options_json(const linear::LinearOptions& o) {
   return {{"cm_alphadot", linear::option_name(o.cm_alphadot)},
           {"lateral_drag", linear::option_name(o.lateral_drag)},
@@ -122,11 +143,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
                  {"boost", fmt::format("{}.{}.{}", BOOST_VERSION / 100000,
                                        BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)}};
   j["case"] = {{"title", c.title}, {"source", c.source}, {"line", c.line}};
-  json params = json::object();
-  for (const auto& info : models::parameter_table())
-    params[std::string(info.name)] = {{"value", models::get_parameter(c.params, info)},
-                                      {"unit", info.unit},
-                                      {"given", c.set_at.count(std::string(info.name)) > 0}};
+  const json params = parameters_json(c);
   json aero = json::object();
   for (auto name : models::AeroModel::names()) {
     const std::string n(name);

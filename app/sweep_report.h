@@ -32,6 +32,12 @@ void write_case(const CaseRun& run, const std::filesystem::path& dir, bool class
 // versions, speeds, diagnostics, critical speeds, trim range, least-stable root.
 nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
 
+// Every NAMELIST variable of the case: {NAME: {value, unit, given}} (summary.json
+// "inputs.parameters").
+nlohmann::json parameters_json(const CaseConfig& c);
+// Reads such an object back into `p`; false (p partly set) if a variable is missing.
+bool read_parameters_json(const nlohmann::json& params, models::BalloonParameters& p);
+
 // The linear module's options as scenario files spell them (summary.json "options").
 nlohmann::json options_json(const linear::LinearOptions& options);
 

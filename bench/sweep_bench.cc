@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "app/plot_command.h"
+#include "app/render_command.h"
 #include "app/sweep_command.h"
 
 #include "linear/mode_tracking.h"
@@ -135,6 +136,40 @@ void BM_CrosscheckLeastStableLongitudinalAtV30(benchmark::State& state) {
         linear::Axis::longitudinal, 30.0, {}, names, {"long-1"}, sim::CrosscheckSettings{}));
 }
 BENCHMARK(BM_CrosscheckLeastStableLongitudinalAtV30)->Unit(benchmark::kMillisecond);
+
+// The movie of a linear mode as `kytoon render` makes it: 60 frames of the LRC balloon
+// (long-1 at 30 m/s, side camera) at 1280 x 720 with 2 x 2 supersampling, PNG-encoded on the
+// worker threads; the counter is frames per second, rendered and encoded.
+void BM_RenderLinearMode60Frames1280x720(benchmark::State& state) {
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  const auto sweep = linear::run_sweep(p, aero, {30.0}, {linear::Axis::longitudinal}, {});
+  const auto& eq = sweep.equilibria.front();
+  const auto& mode = sweep.axes.front().points.front().modes[2];  // long-1
+  app::LinearModeInput m;
+  m.root = mode.root;
+  m.ratios = {mode.ratio(0), mode.ratio(1), mode.ratio(2)};
+  m.V = 30.0;
+  m.alpha = eq.trim.alpha;
+  m.x1 = eq.tether.x1;
+  m.z1 = eq.tether.z1;
+  m.T1 = eq.tether.T1;
+  m.gamma1 = eq.tether.gamma1;
+  std::vector<double> times;
+  for (int k = 0; k < 60; ++k) times.push_back(k / 30.0);
+  const app::Motion motion = app::linear_mode_motion(p, m, "long-1", 5.0, false, times);
+  const auto dir = std::filesystem::temp_directory_path() / "kytoon_bench_render";
+  app::MovieSettings s;
+  for (auto _ : state) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    benchmark::DoNotOptimize(app::write_movie(dir, p, motion, nullptr, s, {}, false));
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["fps"] =
+      benchmark::Counter(60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderLinearMode60Frames1280x720)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

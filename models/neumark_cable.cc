@@ -94,6 +94,23 @@ CableEquilibrium solve_flying_cable(const CableProperties& cable, double T1, dou
   return eq;
 }
 
+std::vector<CablePoint> flying_cable_shape(const CableProperties& cable, const CableEquilibrium& eq,
+                                           int points) {
+  const double w = cable.weight_per_length, n = cable.drag_per_length;
+  const CableShape shape(w / (2.0 * n));
+  const double scale = eq.T1 / (n * eq.tau1);
+  std::vector<CablePoint> out;
+  const int m = std::max(points, 2);
+  for (int k = 0; k < m; ++k) {
+    const double g = eq.gamma0 + (eq.gamma1 - eq.gamma0) * k / (m - 1);
+    const double x = scale * integrate([&](double a) { return shape.lambda_integrand(a) * std::cos(a); },
+                                       eq.gamma0, g, "tau cos/(sin^2+2p cos)");
+    const double T = eq.T1 * shape.tau(g) / eq.tau1;
+    out.push_back({x, (T - eq.T0) / w});
+  }
+  return out;
+}
+
 CableSprings longitudinal_springs(const CableProperties& cable, const CableEquilibrium& eq) {
   const double n = cable.drag_per_length, w = cable.weight_per_length, l = cable.length;
   const double s0 = std::sin(eq.gamma0), c0 = std::cos(eq.gamma0);

@@ -12,6 +12,8 @@
 // Integrals use Boost.Math adaptive Gauss-Kronrod; g0 is found by Boost's Newton-Raphson.
 #pragma once
 
+#include <vector>
+
 namespace kytoon::models {
 
 struct CableProperties {
@@ -38,6 +40,16 @@ struct CableEquilibrium {
 // Equilibrium of the cable whose upper end carries tension T1 at angle gamma1 (eq. 11).
 // Throws NumericalError if a quadrature or the root search fails.
 CableEquilibrium solve_flying_cable(const CableProperties& cable, double T1, double gamma1);
+
+// Points of the equilibrium cable from the winch (0, 0) to the attachment (x1, z1): x
+// downwind and height above the winch, m, at `points` (>= 2) cable angles evenly spaced from
+// gamma0 to gamma1 (eqs. 14-15 integrated from gamma0 to each angle). For a cable on the
+// ground (eq.on_ground) this is its flying part, as the report's equilibrium has it.
+struct CablePoint {
+  double x = 0.0, height = 0.0;  // m
+};
+std::vector<CablePoint> flying_cable_shape(const CableProperties& cable, const CableEquilibrium& eq,
+                                           int points);
 
 // Tether spring constants at the attachment point, earth axes (eqs. 16-17), N/m.
 struct CableSprings {

@@ -86,6 +86,7 @@ void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear:
   run.absolute_tolerance = settings.absolute_tolerance;
   const std::vector<double> y0 =
       state_from_coordinates(system, mode_perturbation(lin, k, normalising, eps));
+  out.perturbation = lin.eigenvectors.col(k).head<6>() / lin.eigenvectors(normalising, k) * eps;
   system.set_wind_speed(lin.wind_speed);
   SimulationResult r;
   try {
@@ -125,6 +126,10 @@ void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear:
   out.window_end = static_cast<double>(n - 1) * dt;
   out.peak_amplitude_deg = peak / unit / kRad;
   out.fitted_ok = true;
+  if (settings.keep_response) {
+    r.samples.resize(std::min(r.samples.size(), n));  // the fitted window
+    out.response = std::move(r.samples);
+  }
 }
 
 CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const models::AeroModel& aero,

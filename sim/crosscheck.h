@@ -46,6 +46,7 @@ struct CrosscheckSettings {
   double relative_tolerance = 1e-9;            // CVODE
   double absolute_tolerance = 1e-12;           // CVODE (m, m/s, rad, rad/s)
   bool fit = true;                             // false: linearization only (no simulation)
+  bool keep_response = false;                  // keep the simulated samples (for a movie)
 };
 
 struct CrosscheckMode {
@@ -61,6 +62,11 @@ struct CrosscheckMode {
   double amplitude_deg = 0.0;                   // at t = 0
   double peak_amplitude_deg = 0.0;              // largest in the window
   std::string fit_failure;                      // why there is no fit (when !fitted_ok)
+  // The linear prediction: the report coordinates q(t) = Re(perturbation e^(lambda t)) of
+  // the linearized mode as perturbed (lambda = linearized); and, with keep_response, the
+  // nonlinear response's samples.
+  Eigen::Matrix<Complex, 6, 1> perturbation = Eigen::Matrix<Complex, 6, 1>::Zero();
+  std::vector<Sample> response;
   // |a - b| / |b|.
   double rel_linearized_consistent = 0.0, rel_linearized_report = 0.0;
   double rel_fitted_linearized = 0.0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+#include <tuple>
 
 #include "linear/mode_tracking.h"
 #include "models/errors.h"
@@ -136,6 +137,15 @@ Linearization linearize(TetheredSystem& system, double residual_bound) {
   return lin;
 }
 
+std::pair<Vec3, Quat> pose_from_coordinates(const Vec3& cm_eq, const Quat& attitude_eq,
+                                            const Eigen::Matrix<double, 6, 1>& q) {
+  const Eigen::Matrix3d& P = stability_to_earth();
+  const Vec3 delta_E = P * q.segment<3>(kPhi);
+  const double angle = delta_E.norm();
+  const Quat turn = angle > 0.0 ? Quat(Eigen::AngleAxisd(angle, delta_E / angle)) : Quat::Identity();
+  return {cm_eq + P * q.segment<3>(kX), (turn * attitude_eq).normalized()};
+}
+
 std::vector<double> state_from_coordinates(const TetheredSystem& system,
                                            const Eigen::VectorXd& xi) {
   const int nt = system.tether_state_size();
@@ -146,11 +156,8 @@ std::vector<double> state_from_coordinates(const TetheredSystem& system,
   const Eigen::Matrix3d& P = stability_to_earth();
   std::vector<double> y = system.equilibrium_state();
   BalloonState s;
-  s.position_E = eq.cm_E + P * xi.segment<3>(kX);
-  const Vec3 delta_E = P * xi.segment<3>(kPhi);
-  const double angle = delta_E.norm();
-  const Quat turn = angle > 0.0 ? Quat(Eigen::AngleAxisd(angle, delta_E / angle)) : Quat::Identity();
-  s.attitude = (turn * eq.attitude).normalized();
+  std::tie(s.position_E, s.attitude) =
+      pose_from_coordinates(eq.cm_E, eq.attitude, xi.head<6>());
   s.velocity_E = P * xi.segment<3>(6 + kX);
   s.rates_B = s.attitude.conjugate() * (P * xi.segment<3>(6 + kPhi));
   const BodyState b = s.pack();

@@ -22,6 +22,7 @@
 #include <array>
 #include <complex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "linear/axis_model.h"
@@ -67,6 +68,12 @@ struct Linearization {
 // NumericalError if the residual exceeds `residual_bound` (naming it and the speed) or the
 // eigenvalue iteration fails.
 Linearization linearize(TetheredSystem& system, double residual_bound = kEquilibriumResidualBound);
+
+// The pose (c.m. position, attitude q_EB) of report coordinates q = (x, y, z, phi, theta,
+// psi) about an equilibrium pose: c.m. cm_eq + P q_xyz, attitude exp(P q_rot) attitude_eq;
+// report_coordinates() is its exact inverse.
+std::pair<Vec3, Quat> pose_from_coordinates(const Vec3& cm_eq, const Quat& attitude_eq,
+                                            const Eigen::Matrix<double, 6, 1>& q);
 
 // The state y_eq (+) xi (xi of size 12 + tether state; see the header comment).
 std::vector<double> state_from_coordinates(const TetheredSystem& system,

@@ -25,6 +25,7 @@ target_compile_definitions(app_sweep_command_test PRIVATE KYTOON_EXECUTABLE="$<T
 add_dependencies(app_sweep_command_test kytoon)
 kytoon_test(app_namelist_deck_test app/namelist_deck_test.cc)
 kytoon_test(app_crosscheck_command_test app/crosscheck_command_test.cc)
+kytoon_test(app_render_command_test app/render_command_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::models)
 kytoon_test(models_neumark_cable_test models/neumark_cable_test.cc)
@@ -36,6 +37,10 @@ set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(render_root_plots_test render/root_plots_test.cc)
 kytoon_test(render_mode_shape_test render/mode_shape_test.cc)
 kytoon_test(render_crosscheck_plot_test render/crosscheck_plot_test.cc)
+kytoon_test(render_balloon_scene_test render/balloon_scene_test.cc)
+set(KYTOON_TEST_LIBS kytoon::render_gl kytoon::app)
+kytoon_test(render_gl_renderer_test render/gl_renderer_test.cc)
+set(KYTOON_TEST_LIBS kytoon::app)
 
 set(KYTOON_TEST_LIBS kytoon::sim)
 kytoon_test(sim_lumped_tether_test sim/lumped_tether_test.cc)

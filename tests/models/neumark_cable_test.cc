@@ -429,3 +429,30 @@ TEST(NeumarkCable, CableThatCannotBeLiftedLiesOnTheGround) {
 
 }  // namespace
 }  // namespace kytoon::models
+
+namespace kytoon::models {
+namespace {
+
+// The shape ends where the equilibrium puts the attachment, starts at the winch at the
+// winch angle, and climbs monotonically (tolerances: the quadrature's 1e-12 relative).
+TEST(FlyingCableShape, RunsFromTheWinchToTheAttachment) {
+  const CableProperties cable{61.0, 0.343, 1.17 * 0.0141 * 1.225 * 0.5 * 900.0};
+  const CableEquilibrium eq = solve_flying_cable(cable, 400.0, 1.2);
+  const auto pts = flying_cable_shape(cable, eq, 50);
+  ASSERT_EQ(pts.size(), 50u);
+  EXPECT_NEAR(pts.front().x, 0.0, 1e-12);
+  EXPECT_NEAR(pts.front().height, 0.0, 1e-12);
+  EXPECT_NEAR(pts.back().x, eq.x1, 1e-9 * eq.x1);
+  EXPECT_NEAR(pts.back().height, eq.z1, 1e-9 * eq.z1);
+  double length = 0.0;
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    EXPECT_GT(pts[k].height, pts[k - 1].height);
+    length += std::hypot(pts[k].x - pts[k - 1].x, pts[k].height - pts[k - 1].height);
+  }
+  // The chords of 49 arcs are shorter than the cable by O(1/49^2) of its curvature.
+  EXPECT_LT(length, cable.length);
+  EXPECT_GT(length, 0.999 * cable.length);
+}
+
+}  // namespace
+}  // namespace kytoon::models

@@ -1,0 +1,32 @@
+// Reading back the CSV tables kytoon writes (a header row, then rows of the same number of
+// cells), for the commands that start from an earlier result (modeplot, render). Errors name
+// the file, the line and the column.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace kytoon::app {
+
+struct CsvFile {
+  std::filesystem::path path;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;  // rows[i] is on line i + 2
+  // Index of a column, header.size() if there is none.
+  std::size_t column(const std::string& name) const;
+};
+
+// Reads `path`. A missing or unreadable file is InputError(path, 0, key, "cannot read
+// <path's name>; expected <expected>"); an empty file or a row with the wrong number of cells
+// is InputError naming the line.
+CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
+                 const std::string& expected);
+
+// The number in a cell; InputError(file, line, column) if it is not a finite number.
+double csv_number(const CsvFile& f, std::size_t row, std::size_t col);
+
+// The index of a column; InputError(file, 1, name, "the header has no column NAME<hint>").
+std::size_t require_column(const CsvFile& f, const std::string& name, const std::string& hint = "");
+
+}  // namespace kytoon::app

@@ -1,0 +1,250 @@
+#include "app/render_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "app/output_files.h"
+#include "models/errors.h"
+#include "render/balloon_scene.h"
+#include "render/gl_renderer.h"
+#include "render/hud.h"
+#include "render/png_writer.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+namespace {
+
+std::string complex_text(std::complex<double> z) {
+  return fmt::format("{:.5g} {} {:.5g}i", z.real(), z.imag() < 0 ? '-' : '+', std::abs(z.imag()));
+}
+
+// The frame times: k / fps, k = 0 .. n-1.
+std::vector<double> frame_times(int n, double fps) {
+  std::vector<double> t(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) t[static_cast<std::size_t>(k)] = k / fps;
+  return t;
+}
+
+int frames_for(const RenderRequest& r, double natural_duration) {
+  const int given = (r.frames ? 1 : 0) + (r.duration ? 1 : 0) + (r.periods ? 1 : 0);
+  if (given > 1)
+    throw InputError("command line", 0, "--frames", "give one of --frames, --duration, --periods");
+  if (r.frames && *r.frames < 1)
+    throw InputError("command line", 0, "--frames", fmt::format("must be at least 1, got {}", *r.frames));
+  if (r.duration && !(*r.duration > 0.0))
+    throw InputError("command line", 0, "--duration", fmt::format("must be positive, got {}", *r.duration));
+  if (r.periods && !(*r.periods > 0.0))
+    throw InputError("command line", 0, "--periods", fmt::format("must be positive, got {}", *r.periods));
+  if (r.frames) return *r.frames;
+  const double T = r.duration ? *r.duration : natural_duration;
+  const int n = static_cast<int>(std::floor(T * r.movie.fps + 1e-9)) + 1;
+  if (n > 100000)
+    throw InputError("command line", 0, "--duration",
+                     fmt::format("{} frames is too many (at most 100000)", n));
+  return n;
+}
+
+bool ffmpeg_available() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
+
+}  // namespace
+
+void validate(const MovieSettings& s) {
+  const auto bad = [](const char* key, const std::string& what) {
+    throw InputError("command line", 0, key, what);
+  };
+  if (s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192)
+    bad("--width", fmt::format("the frame size must be 16 .. 8192 px each way, got {} x {}",
+                               s.width, s.height));
+  if (s.mp4 && (s.width % 2 || s.height % 2))
+    bad("--width", fmt::format("an MP4 (yuv420p) needs an even frame size, got {} x {}", s.width,
+                               s.height));
+  if (!(s.fps > 0.0) || s.fps > 1000.0) bad("--fps", fmt::format("expected 0 < fps <= 1000, got {}", s.fps));
+  if (!render::parse_camera(s.camera))
+    bad("--camera", fmt::format("unknown camera '{}'; the cameras are {}", s.camera,
+                                fmt::join(render::camera_names(), ", ")));
+  if (s.antialias < 1 || s.antialias > 4)
+    bad("--antialias", fmt::format("expected 1 .. 4, got {}", s.antialias));
+}
+
+std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
+                        const Motion& solid, const Motion* ghost, const MovieSettings& s,
+                        const std::vector<std::string>& hud_extra, bool show_progress) {
+  validate(s);
+  const render::CameraKind camera = *render::parse_camera(s.camera);
+  const auto geometry = render::BalloonGeometry::from(p);
+  const double tether_diameter = p.CDIAM;
+
+  // Everything that moves, over the whole movie: the frame of the cameras.
+  render::Bounds bounds;
+  for (const Motion* m : {&solid, ghost}) {
+    if (!m) continue;
+    for (const PoseFrame& f : m->frames) {
+      render::extend_by_balloon(bounds, geometry, f.cm_E, f.attitude);
+      bounds.extend(f.tether);
+    }
+  }
+  bounds.extend(Vector3d::Zero());  // the winch
+  // The chase camera follows the balloon close up: the bounds of its own motion only.
+  render::Bounds balloon_bounds;
+  for (const PoseFrame& f : solid.frames)
+    render::extend_by_balloon(balloon_bounds, geometry, f.cm_E, f.attitude);
+  const render::Bounds& framed = camera == render::CameraKind::chase ? balloon_bounds : bounds;
+  const std::size_t n = solid.frames.size();
+  const double length = n > 1 ? solid.frames.back().t - solid.frames.front().t : 1.0;
+  const double period = s.orbit_period > 0.0 ? s.orbit_period : std::max(length, 1e-3);
+
+  render::OffscreenRenderer renderer(s.width, s.height, s.antialias);
+  render::FrameWriter writer;
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<Vector3d> track;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < n; ++k) {
+    const PoseFrame& f = solid.frames[k];
+    render::Frame3d frame;
+    render::add_ground_grid(frame, bounds);
+    render::add_winch(frame);
+    render::add_tether(frame, f.tether, tether_diameter, 0.18);  // visible at ~90 m
+    render::add_balloon(frame, geometry, f.cm_E, f.attitude);
+    if (ghost) {
+      const PoseFrame& g = ghost->frames[k];
+      render::add_balloon(frame, geometry, g.cm_E, g.attitude, 0.35f, render::Rgb{0.2f, 0.45f, 0.95f});
+    }
+    if (camera != render::CameraKind::front) render::add_wind_arrow(frame, f.cm_E);
+    if (s.axes) render::add_body_axes(frame, f.cm_E, f.attitude);
+    track.push_back(f.cm_E);
+    if (s.trace) render::add_trace(frame, track);
+    frame.camera = render::frame_camera(camera, framed, s.width, s.height, f.t, period, f.cm_E);
+
+    std::vector<std::string> hud = {
+        fmt::format("t = {:7.3f} s    V = {:g} m/s    {} camera", f.t, solid.V, s.camera)};
+    hud.push_back(fmt::format("{}{}{}", solid.source, solid.mode.empty() ? "" : " " + solid.mode,
+                              solid.lambda ? "    lambda = " + complex_text(*solid.lambda) + " 1/s" : ""));
+    if (ghost)
+      hud.push_back(fmt::format("ghost: {} {}{}", ghost->source, ghost->mode,
+                                ghost->lambda ? "    lambda = " + complex_text(*ghost->lambda) + " 1/s" : ""));
+    hud.insert(hud.end(), hud_extra.begin(), hud_extra.end());
+    render::Image image = renderer.render(frame);
+    render::draw_hud(image, hud);
+    const std::string file = fmt::format("frame_{:05d}.png", k);
+    writer.submit(dir / file, std::move(image));
+    nlohmann::json row = {{"frame", k}, {"file", file}, {"t", f.t}, {"camera", s.camera},
+                          {"source", solid.source}};
+    if (solid.lambda) row["lambda"] = {{"re", solid.lambda->real()}, {"im", solid.lambda->imag()}};
+    if (ghost) row["ghost"] = ghost->source;
+    frames.push_back(row);
+    if (show_progress && (k % 10 == 0 || k + 1 == n))
+      std::cerr << fmt::format("\r  rendered {} / {} frames", k + 1, n) << std::flush;
+  }
+  writer.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (show_progress) std::cerr << "\n";
+
+  std::string mp4 = "not asked (--mp4)";
+  if (s.mp4) {
+    if (!ffmpeg_available()) {
+      mp4 = "ffmpeg was not found on PATH: no movie.mp4 (the PNG frames are written; install "
+            "ffmpeg, or encode them with any tool)";
+    } else {
+      const std::string cmd = fmt::format(
+          "ffmpeg -y -loglevel error -framerate {} -i '{}' -c:v libx264 -pix_fmt yuv420p '{}'",
+          s.fps, (dir / "frame_%05d.png").string(), (dir / "movie.mp4").string());
+      if (std::system(cmd.c_str()) != 0)
+        throw NumericalError(fmt::format("ffmpeg failed to encode the frames: {}", cmd));
+      mp4 = "movie.mp4 (libx264, yuv420p)";
+    }
+  }
+  std::vector<std::string> notes = solid.notes;
+  if (ghost) notes.insert(notes.end(), ghost->notes.begin(), ghost->notes.end());
+  notes.insert(notes.end(), geometry.notes.begin(), geometry.notes.end());
+  const nlohmann::json manifest = {{"width", s.width},
+                                   {"height", s.height},
+                                   {"fps", s.fps},
+                                   {"camera", s.camera},
+                                   {"antialias", s.antialias},
+                                   {"renderer", renderer.renderer_info()},
+                                   {"source", solid.source},
+                                   {"mode", solid.mode},
+                                   {"V", solid.V},
+                                   {"mp4", mp4},
+                                   {"notes", notes},
+                                   {"frames", frames}};
+  write_text_file(dir / "manifest.json", manifest.dump(2) + "\n");
+  return fmt::format("{} frames of {} x {} ({:.1f} frames/s rendered and encoded); MP4: {}", n,
+                     s.width, s.height, static_cast<double>(n) / std::max(seconds, 1e-9), mp4);
+}
+
+void run_render_command(const RenderRequest& r, std::ostream& out, bool show_progress) {
+  validate(r.movie);
+  const bool linear = r.case_dir.has_value();
+  if (linear == r.trajectory.has_value())
+    throw InputError("command line", 0, "render",
+                     "give either --case DIR --mode NAME --speed V (a linear mode) or "
+                     "--trajectory DIR (a `kytoon simulate` result)");
+  models::BalloonParameters p;
+  Motion motion;
+  std::string stem;
+  if (linear) {
+    if (!r.mode || !r.speed)
+      throw InputError("command line", 0, "--case", "needs --mode NAME and --speed V as well");
+    const std::string name = *r.mode == "least-stable" ? least_stable_mode(*r.case_dir, *r.speed) : *r.mode;
+    const LinearModeInput m = read_case_mode(*r.case_dir, name, *r.speed, p);
+    const double w = std::abs(m.root.imag()), sigma = m.root.real();
+    double natural = 10.0;  // s, for a real root: up to 3 time constants, at most 20 s
+    if (w > 1e-9) natural = (r.periods ? *r.periods : 2.0) * 2.0 * std::numbers::pi / w;
+    else if (sigma != 0.0) natural = std::min(20.0, 3.0 / std::abs(sigma));
+    if (r.periods && w <= 1e-9)
+      throw InputError("command line", 0, "--periods",
+                       fmt::format("mode {} at {} m/s is not oscillatory (lambda = {}): give "
+                                   "--duration or --frames", name, *r.speed, complex_text(m.root)));
+    RenderRequest timing = r;
+    timing.periods.reset();
+    const auto times = frame_times(frames_for(timing, natural), r.movie.fps);
+    // Amplitude: 5 deg by default, reduced so that a growing mode stays under 20 deg.
+    double amplitude = r.amplitude_deg.value_or(5.0);
+    if (!(amplitude > 0.0) || amplitude > 45.0)
+      throw InputError("command line", 0, "--amplitude",
+                       fmt::format("expected 0 < amplitude <= 45 deg, got {}", amplitude));
+    const double growth = r.steady ? 1.0 : std::exp(std::max(0.0, sigma) * times.back());
+    std::vector<std::string> extra;
+    if (!r.amplitude_deg && amplitude * growth > 20.0) {
+      amplitude = 20.0 / growth;
+      extra.push_back(fmt::format("amplitude reduced to {:.3g} deg so that the growing mode stays "
+                                  "under 20 deg", amplitude));
+    }
+    motion = linear_mode_motion(p, m, name, amplitude, r.steady, times);
+    motion.notes.insert(motion.notes.end(), extra.begin(), extra.end());
+    stem = fmt::format("render-{}-V{:g}", name, m.V);
+  } else {
+    const fs::path dir(*r.trajectory);
+    const double T = trajectory_duration(dir);
+    if (r.periods)
+      throw InputError("command line", 0, "--periods",
+                       "a trajectory has no period: give --duration or --frames");
+    motion = trajectory_motion(dir, frame_times(frames_for(r, T), r.movie.fps), p);
+    stem = "render-" + fs::path(*r.trajectory).filename().string();
+  }
+  const fs::path dir = r.out ? fs::path(*r.out) : fs::path("kytoon-results") / stem;
+  check_replaceable(dir);
+  StagedDirectory staged(dir);
+  const std::string what = write_movie(staged.path(), p, motion, nullptr, r.movie, {}, show_progress);
+  staged.commit();
+  out << fmt::format("{}{}{}\n  {}; results in {}/\n", motion.source,
+                     motion.mode.empty() ? "" : " " + motion.mode,
+                     motion.lambda ? fmt::format(" at V = {:g} m/s, lambda = {} 1/s", motion.V,
+                                                 complex_text(*motion.lambda))
+                                   : std::string(),
+                     what, dir.string());
+  for (const auto& n : motion.notes) out << "  " << n << "\n";
+}
+
+}  // namespace kytoon::app

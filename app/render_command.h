@@ -1,0 +1,59 @@
+// `kytoon render`: movies of the motion, off screen (OSMesa): a linear mode of a sweep result
+// (--case DIR --mode NAME --speed V), a nonlinear trajectory of `kytoon simulate`
+// (--trajectory DIR), or, through `kytoon crosscheck --render`, the nonlinear response with
+// the linear prediction as a translucent ghost. Composition only: render/balloon_scene.h
+// builds the scene, render/gl_renderer.h draws it, render/png_writer.h writes the frames on
+// worker threads, ffmpeg (when present) encodes the MP4.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "app/render_motion.h"
+
+namespace kytoon::app {
+
+struct MovieSettings {
+  int width = 1280, height = 720;  // px (> 0; even with --mp4)
+  double fps = 30.0;               // frames per second of the movie
+  std::string camera = "side";     // side, front, plan, chase, orbit
+  int antialias = 2;               // supersampling factor 1..4
+  bool axes = false;               // body axes at the c.m.
+  bool trace = true;               // the c.m.'s track so far
+  bool mp4 = false;                // also movie.mp4 (ffmpeg, libx264, yuv420p)
+  double orbit_period = 0.0;       // s per revolution of the orbit camera; 0: the movie's length
+};
+
+struct RenderRequest {
+  std::optional<std::string> case_dir;    // a `kytoon sweep` case folder ...
+  std::optional<std::string> mode;        // ... its mode name (or least-stable) ...
+  std::optional<double> speed;            // ... at this speed, m/s
+  std::optional<std::string> trajectory;  // or a `kytoon simulate` result folder
+  std::optional<int> frames;              // number of frames, or
+  std::optional<double> duration;         // seconds of motion, or
+  std::optional<double> periods;          // periods of the mode (linear; default 2)
+  std::optional<double> amplitude_deg;    // of theta or psi at t = 0 (linear; default 5)
+  bool steady = false;                    // remove the mode's growth or decay
+  std::optional<std::string> out;         // default kytoon-results/render-<mode or trajectory>
+  MovieSettings movie;
+};
+
+// Writes frame_00000.png ... and manifest.json (frame -> time, camera, source, lambda), and
+// movie.mp4 with `mp4` when ffmpeg is found (else it says so on `out` and writes the frames).
+// Throws InputError (exit 2) for bad options, NumericalError or std::runtime_error (exit 1).
+void run_render_command(const RenderRequest& request, std::ostream& out, bool show_progress);
+
+// The movie of `solid` (and `ghost`, drawn translucent, when given: same frame times) into
+// the folder `dir` (existing, normally a StagedDirectory's path). `hud_extra` adds lines to
+// each frame's heads-up display. Returns a line for the terminal saying what was written.
+std::string write_movie(const std::filesystem::path& dir, const models::BalloonParameters& p,
+                        const Motion& solid, const Motion* ghost, const MovieSettings& settings,
+                        const std::vector<std::string>& hud_extra, bool show_progress);
+
+// InputError (exit 2) for sizes, fps, camera or antialiasing out of range.
+void validate(const MovieSettings& s);
+
+}  // namespace kytoon::app
