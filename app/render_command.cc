@@ -81,6 +81,13 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
   validate(s);
   const render::CameraKind camera = *render::parse_camera(s.camera);
   const auto geometry = render::BalloonGeometry::from(p);
+  // The ghost 2 % larger about the c.m., so that where it coincides with the balloon it shows
+  // as a thin shell instead of interleaving with the surface in the depth test.
+  render::BalloonGeometry ghost_geometry = geometry;
+  for (render::Mesh* m : {&ghost_geometry.hull, &ghost_geometry.fins, &ghost_geometry.load_band})
+    for (auto& v : m->positions) v *= 1.02f;
+  for (auto& l : ghost_geometry.bridle)
+    for (auto& v : l.points) v *= 1.02f;
   const double tether_diameter = p.CDIAM;
 
   // Everything that moves, over the whole movie: the frame of the cameras.
@@ -116,7 +123,8 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
     render::add_balloon(frame, geometry, f.cm_E, f.attitude);
     if (ghost) {
       const PoseFrame& g = ghost->frames[k];
-      render::add_balloon(frame, geometry, g.cm_E, g.attitude, 0.35f, render::Rgb{0.2f, 0.45f, 0.95f});
+      render::add_balloon(frame, ghost_geometry, g.cm_E, g.attitude, 0.35f,
+                          render::Rgb{0.2f, 0.45f, 0.95f});
     }
     if (camera != render::CameraKind::front) render::add_wind_arrow(frame, f.cm_E);
     if (s.axes) render::add_body_axes(frame, f.cm_E, f.attitude);
@@ -126,11 +134,13 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
 
     std::vector<std::string> hud = {
         fmt::format("t = {:7.3f} s    V = {:g} m/s    {} camera", f.t, solid.V, s.camera)};
-    hud.push_back(fmt::format("{}{}{}", solid.source, solid.mode.empty() ? "" : " " + solid.mode,
-                              solid.lambda ? "    lambda = " + complex_text(*solid.lambda) + " 1/s" : ""));
-    if (ghost)
-      hud.push_back(fmt::format("ghost: {} {}{}", ghost->source, ghost->mode,
-                                ghost->lambda ? "    lambda = " + complex_text(*ghost->lambda) + " 1/s" : ""));
+    const auto describe = [](const Motion& m) {
+      return fmt::format("{}{}{}", m.source, m.mode.empty() ? "" : " " + m.mode,
+                         m.lambda ? fmt::format("    {} = {} 1/s", m.lambda_label, complex_text(*m.lambda))
+                                  : std::string());
+    };
+    hud.push_back(describe(solid));
+    if (ghost) hud.push_back("ghost: " + describe(*ghost));
     hud.insert(hud.end(), hud_extra.begin(), hud_extra.end());
     render::Image image = renderer.render(frame);
     render::draw_hud(image, hud);

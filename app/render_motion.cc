@@ -213,6 +213,8 @@ std::pair<Motion, Motion> crosscheck_motions(const sim::CrosscheckMode& m,
   solid.V = ghost.V = m.V;
   if (m.fitted_ok) solid.lambda = m.fit.root;
   ghost.lambda = m.linearized;
+  solid.lambda_label = "fitted lambda";
+  ghost.lambda_label = "linearized lambda";
   for (double t : times) {
     solid.frames.push_back(interpolate_pose(samples, std::min(t, samples.back().t)));
     const Eigen::Matrix<double, 6, 1> q = (m.perturbation * std::exp(m.linearized * t)).real();

@@ -34,6 +34,7 @@ struct Motion {
   std::string mode;                   // e.g. "long-3" (empty for a trajectory)
   double V = 0.0;                     // wind speed, m/s
   std::optional<std::complex<double>> lambda;  // the mode's root, 1/s
+  std::string lambda_label = "lambda";          // how the heads-up display names it
   std::vector<PoseFrame> frames;
   std::vector<std::string> notes;
 };
