@@ -13,7 +13,7 @@ namespace kytoon::sim {
 // Derivatives with respect to the 13 body states (position, quaternion, velocity, rates).
 using AD13 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 13, 1>>;
 // Derivatives along the 18 column groups of a lumped tether's state (3 residues of the node
-// index times 6 components, sim/simulation.cc).
+// index times 6 components, sim/tethered_system.cc).
 using AD18 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 18, 1>>;
 
 inline double value_of(double x) { return x; }
