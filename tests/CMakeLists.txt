@@ -40,6 +40,7 @@ kytoon_test(render_crosscheck_plot_test render/crosscheck_plot_test.cc)
 kytoon_test(render_balloon_scene_test render/balloon_scene_test.cc)
 set(KYTOON_TEST_LIBS kytoon::render_gl kytoon::app)
 kytoon_test(render_gl_renderer_test render/gl_renderer_test.cc)
+kytoon_test(render_balloon_frame_test render/balloon_frame_test.cc)
 set(KYTOON_TEST_LIBS kytoon::app)
 
 set(KYTOON_TEST_LIBS kytoon::sim)
