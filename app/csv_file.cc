@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <sstream>
 
@@ -60,6 +61,7 @@ CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
       continue;
     }
     f.rows.push_back(split_commas(line));
+    f.lines.push_back(n);
     if (f.rows.back().size() != f.header.size())
       throw InputError(path.string(), n, "row",
                        fmt::format("{} cells for the {} columns of the header",
@@ -73,9 +75,9 @@ double csv_number(const CsvFile& f, std::size_t row, std::size_t col) {
   const std::string& s = f.rows[row][col];
   double v = 0.0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
-    throw InputError(f.path.string(), static_cast<int>(row + 2), f.header[col],
-                     fmt::format("\"{}\" is not a number", s));
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v))
+    throw InputError(f.path.string(), f.lines[row], f.header[col],
+                     fmt::format("expected a finite number, got \"{}\"", s));
   return v;
 }
 
@@ -83,7 +85,8 @@ std::size_t require_column(const CsvFile& f, const std::string& name, const std:
   const std::size_t c = f.column(name);
   if (c == f.header.size())
     throw InputError(f.path.string(), 1, name,
-                     fmt::format("the header has no column {}{}", name, hint));
+                     fmt::format("the header ({}) has no column {}{}", fmt::join(f.header, ","),
+                                 name, hint));
   return c;
 }
 

@@ -12,9 +12,11 @@ namespace kytoon::app {
 struct CsvFile {
   std::filesystem::path path;
   std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;  // rows[i] is on line i + 2
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;  // the file's line number of each row (blank lines are skipped)
   // Index of a column, header.size() if there is none.
   std::size_t column(const std::string& name) const;
+  bool has(const std::string& name) const { return column(name) < header.size(); }
 };
 
 // Reads `path`. A missing or unreadable file is InputError(path, 0, key, "cannot read
@@ -26,7 +28,8 @@ CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
 // The number in a cell; InputError(file, line, column) if it is not a finite number.
 double csv_number(const CsvFile& f, std::size_t row, std::size_t col);
 
-// The index of a column; InputError(file, 1, name, "the header has no column NAME<hint>").
+// The index of a column; InputError(file, 1, name, "the header (a,b,...) has no column
+// NAME<hint>").
 std::size_t require_column(const CsvFile& f, const std::string& name, const std::string& hint = "");
 
 }  // namespace kytoon::app

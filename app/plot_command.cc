@@ -1,6 +1,8 @@
 // `kytoon plot DIR`: reading the sweep tables into plain plot data, and writing the plots.
 #include "app/plot_command.h"
 
+#include "app/csv_file.h"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -23,100 +25,25 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kAxes[] = {"longitudinal", "lateral"};
-
-struct CsvRow {
-  int line = 0;
-  std::vector<std::string> cells;
-};
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<CsvRow> rows;
-  int column(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  }
-};
-
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-Csv read_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), 0, "", "cannot be read");
-  Csv csv;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (trim(line).empty()) continue;
-    if (csv.header.empty()) {
-      csv.header = split(line);
-      continue;
-    }
-    auto cells = split(line);
-    if (cells.size() != csv.header.size())
-      throw InputError(file.string(), n, "",
-                       fmt::format("expected {} fields ({}), got {}", csv.header.size(),
-                                   fmt::join(csv.header, ","), cells.size()));
-    csv.rows.push_back({n, std::move(cells)});
-  }
-  if (csv.header.empty()) throw InputError(file.string(), 0, "", "expected a header row, the file is empty");
-  return csv;
-}
-
-int require_column(const Csv& csv, const fs::path& file, const std::string& name) {
-  const int c = csv.column(name);
-  if (c < 0)
-    throw InputError(file.string(), 1, name,
-                     fmt::format("expected a column '{}' in the header ({})", name,
-                                 fmt::join(csv.header, ",")));
-  return c;
-}
-
-double number(const CsvRow& row, int col, const Csv& csv, const fs::path& file) {
-  const std::string& s = row.cells[static_cast<std::size_t>(col)];
-  double v = 0;
-  const auto* end = s.data() + s.size();
-  const auto [p, ec] = std::from_chars(s.data(), end, v);
-  if (ec != std::errc() || p != end || s.empty())
-    throw InputError(file.string(), row.line, csv.header[static_cast<std::size_t>(col)],
-                     fmt::format("expected a number, got '{}'", s));
-  if (!std::isfinite(v))
-    throw InputError(file.string(), row.line, csv.header[static_cast<std::size_t>(col)],
-                     fmt::format("expected a finite number, got '{}'", s));
-  return v;
-}
+constexpr const char* kSweepFolder = "a table of a `kytoon sweep` result";
 
 std::vector<render::RootBranch> read_roots(const fs::path& file, bool& has_mode) {
-  const Csv csv = read_csv(file);
-  const int cv = require_column(csv, file, "V"), cre = require_column(csv, file, "re"),
-            cim = require_column(csv, file, "im"), cmode = csv.column("mode");
-  has_mode = cmode >= 0;
+  const CsvFile csv = read_csv(file, "", kSweepFolder);
+  const std::size_t cv = require_column(csv, "V"), cre = require_column(csv, "re"),
+                    cim = require_column(csv, "im"), cmode = csv.column("mode");
+  has_mode = csv.has("mode");
   if (csv.rows.empty()) throw InputError(file.string(), 0, "", "expected rows of roots, found none");
   std::vector<render::RootBranch> branches;
   std::map<std::string, std::size_t> index;
   double speed = std::nan("");
   std::size_t k = 0;  // root index at the current speed (no mode column)
-  for (const auto& row : csv.rows) {
-    const double v = number(row, cv, csv, file), re = number(row, cre, csv, file),
-                 im = number(row, cim, csv, file);
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const double v = csv_number(csv, i, cv), re = csv_number(csv, i, cre),
+                 im = csv_number(csv, i, cim);
     std::size_t b = 0;
     if (has_mode) {
-      const std::string& mode = row.cells[static_cast<std::size_t>(cmode)];
-      if (mode.empty()) throw InputError(file.string(), row.line, "mode", "expected a mode name, got an empty cell");
+      const std::string& mode = csv.rows[i][cmode];
+      if (mode.empty()) throw InputError(file.string(), csv.lines[i], "mode", "expected a mode name, got an empty cell");
       auto it = index.find(mode);
       if (it == index.end()) {
         it = index.emplace(mode, branches.size()).first;
@@ -137,20 +64,19 @@ std::vector<render::RootBranch> read_roots(const fs::path& file, bool& has_mode)
 }
 
 std::vector<render::CriticalMark> read_critical_csv(const fs::path& file) {
-  const Csv csv = read_csv(file);
-  const int cv = require_column(csv, file, "V"), cre = require_column(csv, file, "re"),
-            cim = require_column(csv, file, "im"), cmode = csv.column("mode"),
-            ckind = csv.column("kind");
+  const CsvFile csv = read_csv(file, "", kSweepFolder);
+  const std::size_t cv = require_column(csv, "V"), cre = require_column(csv, "re"),
+                    cim = require_column(csv, "im");
   std::vector<render::CriticalMark> out;
-  for (const auto& row : csv.rows) {
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
     render::CriticalMark m;
-    m.V = number(row, cv, csv, file);
-    m.re = number(row, cre, csv, file);
-    m.im = number(row, cim, csv, file);
-    if (cmode >= 0) m.mode = row.cells[static_cast<std::size_t>(cmode)];
-    m.kind = ckind >= 0 ? row.cells[static_cast<std::size_t>(ckind)] : "oscillatory";
+    m.V = csv_number(csv, i, cv);
+    m.re = csv_number(csv, i, cre);
+    m.im = csv_number(csv, i, cim);
+    if (csv.has("mode")) m.mode = csv.rows[i][csv.column("mode")];
+    m.kind = csv.has("kind") ? csv.rows[i][csv.column("kind")] : "oscillatory";
     if (m.kind != "oscillatory" && m.kind != "divergence")
-      throw InputError(file.string(), row.line, "kind",
+      throw InputError(file.string(), csv.lines[i], "kind",
                        fmt::format("expected oscillatory or divergence, got '{}'", m.kind));
     out.push_back(std::move(m));
   }
