@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
       "report (Bennett, Bland, Redd: programs STABTY/STBLTY2, VPLOT, RTLOCUS, CALBALM, CALBLM2)\n"
-      "with Neumark's flying-cable tether, a nonlinear time-domain simulator, and the check of\n"
-      "the one against the other (linearize, crosscheck).\n"};
+      "with Neumark's flying-cable tether, a nonlinear time-domain simulator, the check of the\n"
+      "one against the other (linearize, crosscheck), and off-screen movies (render).\n"};
   app.set_version_flag("--version", std::string("kytoon ") + kytoon::app::kVersion);
   app.require_subcommand(1);
   app.footer(

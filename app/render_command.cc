@@ -209,6 +209,8 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
     const std::string name = *r.mode == "least-stable" ? least_stable_mode(*r.case_dir, *r.speed) : *r.mode;
     const LinearModeInput m = read_case_mode(*r.case_dir, name, *r.speed, p);
     const double w = std::abs(m.root.imag()), sigma = m.root.real();
+    if (r.periods && !(*r.periods > 0.0))
+      throw InputError("command line", 0, "--periods", fmt::format("must be positive, got {}", *r.periods));
     double natural = 10.0;  // s, for a real root: up to 3 time constants, at most 20 s
     if (w > 1e-9) natural = (r.periods ? *r.periods : 2.0) * 2.0 * std::numbers::pi / w;
     else if (sigma != 0.0) natural = std::min(20.0, 3.0 / std::abs(sigma));
@@ -216,9 +218,7 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
       throw InputError("command line", 0, "--periods",
                        fmt::format("mode {} at {} m/s is not oscillatory (lambda = {}): give "
                                    "--duration or --frames", name, *r.speed, complex_text(m.root)));
-    RenderRequest timing = r;
-    timing.periods.reset();
-    const auto times = frame_times(frames_for(timing, natural), r.movie.fps);
+    const auto times = frame_times(frames_for(r, natural), r.movie.fps);  // natural has --periods
     // Amplitude: 5 deg by default, reduced so that a growing mode stays under 20 deg.
     double amplitude = r.amplitude_deg.value_or(5.0);
     if (!(amplitude > 0.0) || amplitude > 45.0)

@@ -111,6 +111,9 @@ TEST_F(RenderCommand, BadOptionsAreInputErrorsAndWriteNothing) {
   r.movie.width = 161;  // odd: no yuv420p
   EXPECT_THROW(run_render_command(r, out, false), InputError);
   r = linear("bad");
+  r.periods = 1.0;  // with --frames
+  EXPECT_THROW(run_render_command(r, out, false), InputError);
+  r = linear("bad");
   r.trajectory = "somewhere";  // both sources
   EXPECT_THROW(run_render_command(r, out, false), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "bad"));
