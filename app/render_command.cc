@@ -8,6 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <stdexcept>
 
 #include "app/output_files.h"
 #include "models/errors.h"
@@ -79,6 +80,9 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
                         const Motion& solid, const Motion* ghost, const MovieSettings& s,
                         const std::vector<std::string>& hud_extra, bool show_progress) {
   validate(s);
+  if (solid.frames.empty()) throw std::invalid_argument("write_movie: no frames");
+  if (ghost && ghost->frames.size() != solid.frames.size())
+    throw std::invalid_argument("write_movie: the ghost has another number of frames");
   const render::CameraKind camera = *render::parse_camera(s.camera);
   const auto geometry = render::BalloonGeometry::from(p);
   // The ghost 2 % larger about the c.m., so that where it coincides with the balloon it shows
