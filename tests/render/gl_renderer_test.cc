@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -390,7 +392,8 @@ Frame3d golden_frame() {
   return f;
 }
 
-// (e) The golden frame of tests/data/golden/README.md. KYTOON_UPDATE_GOLDEN=1 rewrites it.
+// (e) The golden frame of tests/data/golden/README.md. KYTOON_UPDATE_GOLDEN=1 rewrites it
+// first (the comparison then runs against the new file).
 TEST(GlRenderer, GoldenFrame) {
   const std::filesystem::path golden =
       std::filesystem::path(KYTOON_TEST_DATA_DIR) / "golden" / "gl_smoke.png";
@@ -398,7 +401,7 @@ TEST(GlRenderer, GoldenFrame) {
   const Image actual = renderer.render(golden_frame());
   if (const char* update = std::getenv("KYTOON_UPDATE_GOLDEN"); update && *update == '1') {
     write_png(golden, actual);
-    GTEST_SKIP() << "rewrote " << golden;
+    std::cout << "rewrote " << golden << "\n";
   }
   ASSERT_TRUE(std::filesystem::exists(golden))
       << golden << " is missing; run with KYTOON_UPDATE_GOLDEN=1 to create it";
