@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "app/csv_file.h"
+#include "app/modeplot_command.h"
 #include "app/sweep_report.h"
 #include "models/errors.h"
 #include "models/neumark_cable.h"
@@ -75,38 +76,15 @@ std::string least_stable_mode(const fs::path& case_dir, double speed) {
 
 LinearModeInput read_case_mode(const fs::path& case_dir, const std::string& name, double speed,
                                models::BalloonParameters& parameters) {
-  const bool lon = name.rfind("long", 0) == 0;
-  if (!lon && name.rfind("lat", 0) != 0)
-    throw InputError("command line", 0, "--mode",
-                     fmt::format("expected a mode name of a sweep (long-1, lat-2, ...), got '{}'", name));
-  const fs::path folder = case_dir / (lon ? "longitudinal" : "lateral");
-  const CsvFile modes = read_csv(folder / "modes.csv", "--case", kCaseFolder);
-  const std::size_t cv = require_column(modes, "V"), cm = require_column(modes, "mode");
-  const std::vector<std::string> cols =
-      lon ? std::vector<std::string>{"re", "im", "x_re", "x_im", "z_re", "z_im"}
-          : std::vector<std::string>{"re", "im", "y_re", "y_im", "phi_re", "phi_im"};
-  std::vector<std::size_t> c;
-  for (const auto& n : cols) c.push_back(require_column(modes, n));
-  std::vector<std::string> names;
-  std::optional<std::size_t> row;
-  for (std::size_t i = 0; i < modes.rows.size(); ++i) {
-    const std::string& n = modes.rows[i][cm];
-    if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    if (n == name && std::abs(csv_number(modes, i, cv) - speed) <= kSpeedTolerance) row = i;
-  }
-  if (!row)
-    throw InputError(modes.path.string(), 0, "--mode",
-                     fmt::format("no mode '{}' at V = {} m/s; the modes of this sweep are {}", name,
-                                 speed, fmt::join(names, ", ")));
-  const auto num = [&](std::size_t k) { return csv_number(modes, *row, c[k]); };
+  // The mode's root, ratios and trim as `kytoon modeplot --case` reads them.
+  const ModeplotCase mc = read_sweep_mode(case_dir, name, speed, std::nullopt);
   LinearModeInput m;
-  m.longitudinal = lon;
-  m.root = {num(0), num(1)};
-  m.ratios = {Complex(num(2), num(3)), Complex(num(4), num(5)), Complex(1.0, 0.0)};
-  m.V = csv_number(modes, *row, cv);
-
-  const CsvFile aero = read_csv(folder / "aero.csv", "--case", kCaseFolder);
-  m.alpha = csv_number(aero, row_at_speed(aero, speed), require_column(aero, "alpha_deg")) * kRad;
+  m.longitudinal = mc.mode.axis == render::ModeAxis::longitudinal;
+  m.root = mc.mode.root;
+  m.ratios = mc.mode.ratios;
+  m.V = speed;
+  m.alpha = mc.options.trim_deg * kRad;
+  const fs::path folder = case_dir / (m.longitudinal ? "longitudinal" : "lateral");
   const CsvFile tether = read_csv(folder / "tether.csv", "--case", kCaseFolder);
   const std::size_t tr = row_at_speed(tether, speed);
   m.x1 = csv_number(tether, tr, require_column(tether, "x1"));
