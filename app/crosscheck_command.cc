@@ -64,6 +64,7 @@ struct SpeedModes {
   std::vector<std::string> names;  // of the roots with Im >= 0, linear::SpeedPoint::modes order
   std::vector<Complex> roots;      // parallel to names
   std::string least_stable;
+  linear::SpeedPoint point;        // the linear module's solution there
 };
 
 // A root given as --mode "RE+IMi" / "RE-IMi" / "RE" (1/s), or nothing if `s` is a name.
@@ -93,6 +94,7 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
                                  [&](double s) { return std::abs(s - V) <= 1e-9 * V; });
     const auto s = static_cast<std::size_t>(it - speeds.begin());
     SpeedModes m;
+    m.point = ax.points[s];
     double largest = -std::numeric_limits<double>::infinity();
     for (int k = 0; k < 6; ++k) {
       const Complex r = ax.points[s].eigen.roots[static_cast<std::size_t>(k)];
@@ -130,8 +132,6 @@ CaseConfig load_case(const CrosscheckRequest& r) {
   validate_case(c);
   return c;
 }
-
-json complex_json(Complex z) { return {{"re", z.real()}, {"im", z.imag()}}; }
 
 std::string verdict(bool applicable, bool pass) {
   return !applicable ? "n/a" : pass ? "pass" : "fail";
@@ -348,11 +348,9 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   };
   std::vector<std::optional<Match>> match(static_cast<std::size_t>(lin.size()));
   for (Axis axis : {Axis::longitudinal, Axis::lateral}) {
-    const auto names = mode_names(c, axis, {V}).front().names;
-    const auto pt = linear::run_sweep(c.params, c.aero, {V}, {axis}, c.options).axes[0].points[0];
-    std::vector<Complex> roots;
-    for (const auto& m : pt.modes) roots.push_back(m.root);
-    const auto mm = sim::match_modes(lin, axis, pt.model.system, roots, length);
+    const SpeedModes modes = mode_names(c, axis, {V}).front();
+    const auto& names = modes.names;
+    const auto mm = sim::match_modes(lin, axis, modes.point.model.system, modes.roots, length);
     for (std::size_t i = 0; i < mm.size(); ++i)
       match[static_cast<std::size_t>(mm[i].index)] =
           Match{names[i], mm[i].report, mm[i].mac, mm[i].linearized_ratio};

@@ -14,6 +14,7 @@
 
 #include "app/csv_file.h"
 #include "app/namelist_deck.h"
+#include "app/sweep_report.h"
 #include "app/version.h"
 #include "models/errors.h"
 #include "render/balloon_outline.h"
@@ -328,8 +329,6 @@ std::string frames_csv(const render::ModeScene& s, const fs::path& file) {
   }
   return out;
 }
-
-nlohmann::json complex_json(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
 
 std::string summary_json(const ModeplotCase& c, const render::ModeScene& s,
                          const std::vector<std::string>& files) {

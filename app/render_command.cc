@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "app/output_files.h"
+#include "app/sweep_report.h"
 #include "models/errors.h"
 #include "render/balloon_scene.h"
 #include "render/gl_renderer.h"
@@ -94,20 +95,19 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
     for (auto& v : l.points) v *= 1.02f;
   const double tether_diameter = p.CDIAM;
 
-  // Everything that moves, over the whole movie: the frame of the cameras.
-  render::Bounds bounds;
-  for (const Motion* m : {&solid, ghost}) {
-    if (!m) continue;
-    for (const PoseFrame& f : m->frames) {
-      render::extend_by_balloon(bounds, geometry, f.cm_E, f.attitude);
-      bounds.extend(f.tether);
-    }
-  }
-  bounds.extend(Vector3d::Zero());  // the winch
-  // The chase camera follows the balloon close up: the bounds of its own motion only.
+  // Everything that moves, over the whole movie: the frame of the cameras; the chase camera
+  // follows the balloon close up, framed on the bounds of its own motion only.
   render::Bounds balloon_bounds;
   for (const PoseFrame& f : solid.frames)
     render::extend_by_balloon(balloon_bounds, geometry, f.cm_E, f.attitude);
+  render::Bounds bounds = balloon_bounds;
+  for (const PoseFrame& f : solid.frames) bounds.extend(f.tether);
+  if (ghost)
+    for (const PoseFrame& f : ghost->frames) {
+      render::extend_by_balloon(bounds, geometry, f.cm_E, f.attitude);
+      bounds.extend(f.tether);
+    }
+  bounds.extend(Vector3d::Zero());  // the winch
   const render::Bounds& framed = camera == render::CameraKind::chase ? balloon_bounds : bounds;
   const std::size_t n = solid.frames.size();
   const double length = n > 1 ? solid.frames.back().t - solid.frames.front().t : 1.0;
@@ -152,7 +152,7 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
     writer.submit(dir / file, std::move(image));
     nlohmann::json row = {{"frame", k}, {"file", file}, {"t", f.t}, {"camera", s.camera},
                           {"source", solid.source}};
-    if (solid.lambda) row["lambda"] = {{"re", solid.lambda->real()}, {"im", solid.lambda->imag()}};
+    if (solid.lambda) row["lambda"] = complex_json(*solid.lambda);
     if (ghost) row["ghost"] = ghost->source;
     frames.push_back(row);
     if (show_progress && (k % 10 == 0 || k + 1 == n))

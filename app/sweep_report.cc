@@ -129,9 +129,9 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
     t->write();
 }
 
-nlohmann::json complex_json(Complex c) { return {{"re", c.real()}, {"im", c.imag()}}; }
-
 }  // namespace
+
+nlohmann::json complex_json(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
 
 nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
   using nlohmann::json;

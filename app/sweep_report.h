@@ -2,6 +2,7 @@
 // and the short summary printed for the user.
 #pragma once
 
+#include <complex>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -37,6 +38,9 @@ nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
 nlohmann::json parameters_json(const CaseConfig& c);
 // Reads such an object back into `p`; false (p partly set) if a variable is missing.
 bool read_parameters_json(const nlohmann::json& params, models::BalloonParameters& p);
+
+// {"re": Re z, "im": Im z}.
+nlohmann::json complex_json(std::complex<double> z);
 
 // The linear module's options as scenario files spell them (summary.json "options").
 nlohmann::json options_json(const linear::LinearOptions& options);

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "linear/sweep.h"
+#include "models/equilibrium.h"
 #include "models/errors.h"
 
 namespace kytoon::sim {
@@ -36,11 +37,6 @@ int normalising_coordinate(const Linearization& lin, int k, linear::Axis axis, d
   int best = 0;
   w.maxCoeff(&best);
   return c[best];
-}
-
-linear::SpeedPoint speed_point(const models::BalloonParameters& p, const models::AeroModel& aero,
-                               linear::Axis axis, double V, const linear::LinearOptions& o) {
-  return linear::run_sweep(p, aero, {V}, {axis}, o).axes.front().points.front();
 }
 
 std::vector<Complex> roots_of(const linear::SpeedPoint& pt) {
@@ -138,9 +134,15 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
                                  const std::vector<std::string>& names,
                                  const std::vector<std::string>& wanted,
                                  const CrosscheckSettings& settings) {
-  const linear::SpeedPoint report = speed_point(p, aero, axis, V, report_options);
-  const linear::SpeedPoint consistent =
-      speed_point(p, aero, axis, V, linear::LinearOptions::consistent(report_options.cm_alphadot));
+  // The linear module with the case's options and with the consistent ones, about one
+  // equilibrium (it does not depend on the options).
+  Diagnostics diagnostics;
+  const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, diagnostics);
+  const linear::SpeedPoint report =
+      linear::solve_speed_point(axis, p, aero, eq, report_options, diagnostics);
+  const linear::SpeedPoint consistent = linear::solve_speed_point(
+      axis, p, aero, eq, linear::LinearOptions::consistent(report_options.cm_alphadot),
+      diagnostics);
   if (names.size() != report.modes.size())
     throw NumericalError(fmt::format("{} mode names for the {} modes at V = {} m/s", names.size(),
                                      report.modes.size(), V));
