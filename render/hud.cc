@@ -11,20 +11,31 @@ void draw_hud(Image& image, const std::vector<std::string>& lines) {
   if (lines.empty() || image.width <= 0 || image.height <= 0) return;
   const double size = std::max(9.0, 16.0 * image.height / 720.0);  // font size, px
   const double pad = 0.6 * size, step = 1.35 * size;
-  // Draw the text on a transparent ARGB surface, then blend it over the image.
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height),
-      &cairo_surface_destroy);
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
-  cairo_select_font_face(cr.get(), "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL,
-                         CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr.get(), size);
+  // Measure the text on a scratch surface, then draw it on a transparent ARGB surface of the
+  // backdrop's size only and blend that corner over the image (the frame's hot path: the
+  // rest of the image is left alone).
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> scratch(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1), &cairo_surface_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> measure(cairo_create(scratch.get()),
+                                                             &cairo_destroy);
+  const auto set_font = [&](cairo_t* c) {
+    cairo_select_font_face(c, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(c, size);
+  };
+  set_font(measure.get());
   double width = 0.0;
   for (const auto& l : lines) {
     cairo_text_extents_t e;
-    cairo_text_extents(cr.get(), l.c_str(), &e);
+    cairo_text_extents(measure.get(), l.c_str(), &e);
     width = std::max(width, e.x_advance);
   }
+  const int w = std::min(image.width, static_cast<int>(std::ceil(width + 3.0 * pad)) + 1);
+  const int h = std::min(image.height,
+                         static_cast<int>(std::ceil(step * static_cast<double>(lines.size()) + 1.5 * pad)) + 1);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h), &cairo_surface_destroy);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
+  set_font(cr.get());
   cairo_set_source_rgba(cr.get(), 1.0, 1.0, 1.0, 0.72);
   cairo_rectangle(cr.get(), 0.5 * pad, 0.5 * pad, width + 2 * pad,
                   step * static_cast<double>(lines.size()) + pad);
@@ -38,9 +49,9 @@ void draw_hud(Image& image, const std::vector<std::string>& lines) {
   // Premultiplied ARGB32 (native-endian 32-bit words) over the RGBA bytes.
   const unsigned char* data = cairo_image_surface_get_data(surface.get());
   const int stride = cairo_image_surface_get_stride(surface.get());
-  for (int y = 0; y < image.height; ++y) {
+  for (int y = 0; y < h; ++y) {
     const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < image.width; ++x) {
+    for (int x = 0; x < w; ++x) {
       const std::uint32_t p = row[x];
       const unsigned a = p >> 24;
       if (a == 0) continue;
