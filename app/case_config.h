@@ -24,6 +24,8 @@ struct SimulationSettings {
   std::optional<bool> hull_contact;
   std::optional<bool> munk_moment;               // DynamicsOptions::munk_moment
   std::optional<bool> rates_at_reference_point;  // DynamicsOptions::rates_at_reference_point
+  // Axes of the nonlinear model's force coefficients (default: the case's options.aero_axes).
+  std::optional<linear::AeroAxes> aero_axes;
   std::optional<double> pitch_deg, yaw_deg, roll_deg, gust;  // deg, deg, deg, m/s
   std::optional<std::vector<double>> offset;                 // m, earth axes (3 values)
   std::map<std::string, int> set_at;                         // key -> line, for messages

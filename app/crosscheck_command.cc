@@ -133,6 +133,14 @@ CaseConfig load_case(const CrosscheckRequest& r) {
   return c;
 }
 
+// The axes of the nonlinear model's force coefficients: --aero-axes, else the scenario's
+// [simulation] aero_axes, else the axes of its data ([options] aero_axes).
+linear::AeroAxes nonlinear_aero_axes(const CrosscheckRequest& r, const CaseConfig& c) {
+  if (!r.aero_axes.empty())
+    return r.aero_axes == "wind" ? linear::AeroAxes::wind : linear::AeroAxes::stability;
+  return c.simulation.aero_axes.value_or(c.options.aero_axes);
+}
+
 std::string verdict(bool applicable, bool pass) {
   return !applicable ? "n/a" : pass ? "pass" : "fail";
 }
@@ -145,6 +153,7 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
   const Axis axis = parse_axis(request.axis);
   const std::vector<double> speeds = requested_speeds(request);
   sim::CrosscheckSettings settings = settings_of(request);
+  settings.aero_axes = nonlinear_aero_axes(request, c);
   if (request.render) {
     if (!settings.fit)
       throw InputError("command line", 0, "--render", "a movie needs the simulation: drop --no-fit");
@@ -259,9 +268,9 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
   render::CrosscheckPlotOptions po;
   po.title = fmt::format("{}, {}", c.title, linear::axis_name(axis));
   po.subtitle = fmt::format("linear module against the nonlinear model: {} tether ({} segments), "
-                            "{} added mass, {} deg perturbation",
+                            "{} added mass, {}-axis aerodynamics, {} deg perturbation",
                             request.tether, settings.segments, request.added_mass,
-                            settings.amplitude_deg);
+                            linear::option_name(settings.aero_axes), settings.amplitude_deg);
   render::write_crosscheck_plot(plot_rows, po, staged.path() / "crosscheck");
   json j = {
       {"kytoon", {{"version", kVersion}}},
@@ -272,6 +281,7 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
        {{"tether", request.tether},
         {"segments", settings.segments},
         {"added_mass", request.added_mass},
+        {"aero_axes", linear::option_name(settings.aero_axes)},
         {"amplitude_deg", settings.amplitude_deg},
         {"max_amplitude_deg", settings.max_amplitude_deg},
         {"decay_floor", settings.decay_floor},
@@ -305,16 +315,18 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       }
   staged.commit();
   out << fmt::format(
-      "{}\n  cross-check, {} axis, {} tether ({} segments), {} added mass, {} deg "
-      "perturbation; results in {}/\n"
+      "{}\n  cross-check, {} axis, {} tether ({} segments), {} added mass, {}-axis "
+      "aerodynamics, {} deg perturbation; results in {}/\n"
       "      V  mode          report (1/s)          linearized (1/s)        fitted (1/s)"
       "         L1   L2\n{}"
-      "  report: the linear module with the case's options ({} lateral drag, {} pitch-rate "
-      "drag);\n  L1: linearized vs the consistent options within {:g} %, L2: fitted vs "
-      "linearized within {:g} % (docs/validation.md)\n{}",
+      "  report: the linear module with the case's options ({}-axis aerodynamics, {} "
+      "pitch-rate drag);\n  L1: linearized vs the linear module in the same axes with the "
+      "pitch rate's drag (consistent) within {:g} %,\n  L2: fitted vs linearized within {:g} % "
+      "(docs/validation.md)\n{}",
       c.title, linear::axis_name(axis), request.tether, settings.segments, request.added_mass,
-      settings.amplitude_deg, dir.string(), table, linear::option_name(c.options.lateral_drag),
-      linear::option_name(c.options.pitch_rate_drag), 100 * sim::kLevel1Tolerance,
+      linear::option_name(settings.aero_axes), settings.amplitude_deg, dir.string(), table,
+      linear::option_name(c.options.aero_axes), linear::option_name(c.options.pitch_rate_drag),
+      100 * sim::kLevel1Tolerance,
       100 * sim::kLevel2Tolerance, movies);
 }
 
@@ -325,6 +337,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
     throw InputError("command line", 0, "--speed", "linearize takes one speed");
   const double V = speeds.front();
   sim::CrosscheckSettings settings = settings_of(request);
+  settings.aero_axes = nonlinear_aero_axes(request, c);
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-linearization");
@@ -335,6 +348,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   sc.segments = settings.segments;
   sc.dynamics.added_mass = settings.added_mass;
   sc.dynamics.cm_alphadot = c.options.cm_alphadot;
+  sc.dynamics.aero_axes = settings.aero_axes;
   sim::TetheredSystem system(c.params, c.aero, sc);
   const sim::Linearization lin = sim::linearize(system);
   const double length = c.params.CBAR / 2.0;
@@ -419,7 +433,8 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
             {"model",
              {{"tether", request.tether},
               {"segments", settings.segments},
-              {"added_mass", request.added_mass}}},
+              {"added_mass", request.added_mass},
+              {"aero_axes", linear::option_name(settings.aero_axes)}}},
             {"equilibrium",
              {{"trim_pitch_deg", eq.pitch * 180.0 / M_PI},
               {"cm", {eq.cm_E.x(), eq.cm_E.y(), eq.cm_E.z()}},
@@ -448,9 +463,10 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
                          m->mode, l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac);
   }
   out << fmt::format(
-      "{}\n  linearized at V = {:g} m/s ({} tether, {} segments, {} added mass): {} states, "
-      "equilibrium residual {:.2g}; results in {}/\n{}{}",
-      c.title, V, request.tether, settings.segments, request.added_mass, lin.size(),
+      "{}\n  linearized at V = {:g} m/s ({} tether, {} segments, {} added mass, {}-axis "
+      "aerodynamics): {} states, equilibrium residual {:.2g}; results in {}/\n{}{}",
+      c.title, V, request.tether, settings.segments, request.added_mass,
+      linear::option_name(settings.aero_axes), lin.size(),
       lin.residual, dir.string(), table,
       shown < lin.size()
           ? fmt::format("  ({} further eigenvalues: the tether's)\n", lin.size() - shown)

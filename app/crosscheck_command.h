@@ -24,6 +24,8 @@ struct CrosscheckRequest {
                                         // (largest Re at each speed) or "all"
   std::string tether = "quasi-static";  // or "dynamic"
   std::string added_mass = "report";    // or "body"
+  std::string aero_axes;                // "stability" | "wind" of the nonlinear model; empty:
+                                        // the scenario's [simulation], else its [options]
   std::optional<std::string> out;       // default kytoon-results/<input stem>-crosscheck
   std::vector<std::string> sets;        // NAME=VALUE overrides of NAMELIST variables
   sim::CrosscheckSettings settings;     // nodes, amplitudes, tolerances, fit on or off

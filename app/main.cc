@@ -156,6 +156,14 @@ int main(int argc, char** argv) {
   sim_cmd->add_flag("--rates-at-reference-point", sc.dynamics.rates_at_reference_point,
                     "take alphadot and betadot at the reference point, not at the c.m. as the\n"
                     "report's equations do");
+  const auto aero_axes_help =
+      "axes of the aerodynamic force coefficients: stability (the report's: drag along the\n"
+      "projection of the relative wind on the plane of symmetry, side force along y_body) or\n"
+      "wind (drag along the whole relative wind, side force normal to it: wind-axis tunnel\n"
+      "data). Default: aero_axes of the scenario's [simulation], else of its [options]";
+  std::string sim_aero_axes;
+  sim_cmd->add_option("--aero-axes", sim_aero_axes, aero_axes_help)
+      ->check(CLI::IsMember({"stability", "wind"}));
   sim_cmd->add_option("--jacobian", simulate.jacobian,
                       "automatic (automatic differentiation, default) or difference-quotient\n"
                       "(grouped by the tether's sparsity): the integrator's Newton matrix")
@@ -174,6 +182,8 @@ int main(int argc, char** argv) {
     c->add_option("--added-mass", check.added_mass,
                   "report (eqs. 4-5, default) or body (body-axis tensor with Kirchhoff coupling)")
         ->check(CLI::IsMember({"report", "body"}));
+    c->add_option("--aero-axes", check.aero_axes, aero_axes_help)
+        ->check(CLI::IsMember({"stability", "wind"}));
     c->add_option("--set", check.sets, "NAME=VALUE: override a NAMELIST variable")
         ->allow_extra_args(false);
   };
@@ -285,6 +295,7 @@ int main(int argc, char** argv) {
     if (*sim_cmd) {
       if (offset.size() == 3) sc.disturbance.offset = {offset[0], offset[1], offset[2]};
       sc.hull_contact = !no_hull_contact;
+      if (sim_aero_axes == "wind") sc.dynamics.aero_axes = kytoon::linear::AeroAxes::wind;
       for (const auto* o : sim_cmd->get_options())
         if (o->count() > 0 && !o->get_lnames().empty()) simulate.given.insert("--" + o->get_lnames()[0]);
       kytoon::app::run_simulate_command(simulate, std::cout, ::isatty(STDERR_FILENO) != 0);

@@ -130,19 +130,28 @@ struct Reader {
   }
 
   void read_options(const toml::table& t, const std::string& where, CaseConfig& c) const {
-    check_keys(t, where, {"cm_alphadot", "lateral_drag", "pitch_rate_drag"});
+    if (const auto* n = t.get("lateral_drag"))
+      fail(*n, where + ".lateral_drag",
+           "there is no such option: the lateral equations follow the axes of the aerodynamic "
+           "data, aero_axes = \"stability\" (the report's, default) or \"wind\"");
+    check_keys(t, where, {"cm_alphadot", "aero_axes", "pitch_rate_drag"});
     read_choice(t, where, "cm_alphadot",
                 {std::pair{"listing", linear::CmAlphadotFactor::listing},
                  std::pair{"equation", linear::CmAlphadotFactor::equation}},
                 c.options.cm_alphadot);
-    read_choice(t, where, "lateral_drag",
-                {std::pair{"listing", linear::LateralDrag::listing},
-                 std::pair{"relative_wind", linear::LateralDrag::relative_wind}},
-                c.options.lateral_drag);
+    read_aero_axes(t, where, c.options.aero_axes);
     read_choice(t, where, "pitch_rate_drag",
                 {std::pair{"listing", linear::PitchRateDrag::listing},
                  std::pair{"reference_point", linear::PitchRateDrag::reference_point}},
                 c.options.pitch_rate_drag);
+  }
+
+  void read_aero_axes(const toml::table& t, const std::string& where,
+                      linear::AeroAxes& out) const {
+    read_choice(t, where, "aero_axes",
+                {std::pair{"stability", linear::AeroAxes::stability},
+                 std::pair{"wind", linear::AeroAxes::wind}},
+                out);
   }
 
   // alpha0 in rad, or alpha0_deg in degrees (same for arrays: alpha / alpha_deg).
@@ -245,7 +254,7 @@ struct Reader {
     check_keys(t, where,
                {"speed", "duration", "output_interval", "tether_interval", "tether", "nodes",
                 "added_mass", "rtol", "atol", "ea", "axial_damping", "hull_contact", "munk_moment",
-                "rates_at_reference_point", "disturbance"});
+                "rates_at_reference_point", "aero_axes", "disturbance"});
     auto& s = c.simulation;
     const auto num = [&](const char* key, std::optional<double>& out) {
       if (const auto* n = t.get(key)) {
@@ -291,6 +300,12 @@ struct Reader {
     flag("hull_contact", s.hull_contact);
     flag("munk_moment", s.munk_moment);
     flag("rates_at_reference_point", s.rates_at_reference_point);
+    if (t.contains("aero_axes")) {
+      linear::AeroAxes axes = linear::AeroAxes::stability;
+      read_aero_axes(t, where, axes);
+      s.aero_axes = axes;
+      s.set_at["aero_axes"] = line_of(*t.get("aero_axes"));
+    }
     if (const auto* n = t.get("disturbance")) {
       const std::string w = where + ".disturbance";
       const toml::table& d = table(*n, w);

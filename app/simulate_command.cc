@@ -57,6 +57,8 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
     config.dynamics.rates_at_reference_point = cli.dynamics.rates_at_reference_point;
   else if (ss.rates_at_reference_point)
     config.dynamics.rates_at_reference_point = *ss.rates_at_reference_point;
+  if (given("--aero-axes")) config.dynamics.aero_axes = cli.dynamics.aero_axes;
+  else config.dynamics.aero_axes = ss.aero_axes.value_or(c.options.aero_axes);
   const std::string tether = given("--tether") ? request.tether : ss.tether.value_or("quasi-static");
   const std::string added_mass =
       given("--added-mass") ? request.added_mass : ss.added_mass.value_or("report");
@@ -137,6 +139,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
         {"hull_contact", config.hull_contact},
         {"munk_moment", config.dynamics.munk_moment},
         {"rates_at_reference_point", config.dynamics.rates_at_reference_point},
+        {"aero_axes", linear::option_name(config.dynamics.aero_axes)},
         {"relative_tolerance", config.relative_tolerance},
         {"absolute_tolerance", config.absolute_tolerance},
         {"disturbance",

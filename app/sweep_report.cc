@@ -35,7 +35,7 @@ bool read_parameters_json(const nlohmann::json& params, models::BalloonParameter
 
 nlohmann::json options_json(const linear::LinearOptions& o) {
   return {{"cm_alphadot", linear::option_name(o.cm_alphadot)},
-          {"lateral_drag", linear::option_name(o.lateral_drag)},
+          {"aero_axes", linear::option_name(o.aero_axes)},
           {"pitch_rate_drag", linear::option_name(o.pitch_rate_drag)}};
 }
 

@@ -44,8 +44,8 @@ const std::vector<std::string_view>& coordinates(Axis axis) {
 std::string_view option_name(CmAlphadotFactor v) {
   return v == CmAlphadotFactor::listing ? "listing" : "equation";
 }
-std::string_view option_name(LateralDrag v) {
-  return v == LateralDrag::listing ? "listing" : "relative_wind";
+std::string_view option_name(AeroAxes v) {
+  return v == AeroAxes::stability ? "stability" : "wind";
 }
 std::string_view option_name(PitchRateDrag v) {
   return v == PitchRateDrag::listing ? "listing" : "reference_point";
@@ -131,10 +131,17 @@ AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const
   // Lateral derivatives about the reference point, transferred to the c.m. by the transfer
   // equations of the text, then the constant increments of LATDATA.
   const double x = t.xoc, z = t.zoc;
-  const double cyb = aero.CYB(a).value, cybd = aero.CYBD(a).value;
+  const double CD = t.CD, CL = t.CL;
+  // Wind-axis data: the side component of the drag, -C_D beta, in the stability-axis
+  // derivatives; at the reference point its share C_D - CDINS - DELCD (eq. 10's transfer
+  // carries it to the moments and rates), at the c.m. the increments (force only).
+  const bool wind = options.aero_axes == AeroAxes::wind;
+  const double cd_ref = wind ? CD - p.CDINS - p.DELCD : 0.0;
+  const double cd_cm = wind ? p.CDINS + p.DELCD : 0.0;
+  const double cyb = aero.CYB(a).value - cd_ref, cybd = aero.CYBD(a).value;
   const double cypr = aero.CYP(a).value, cyrr = aero.CYR(a).value;
-  const double cyp = cypr + 2.0 * z * cyb;
-  const double cyr = cyrr - 2.0 * x * cyb;
+  const double cyp = cypr + 2.0 * z * cyb - 2.0 * z * cd_cm;
+  const double cyr = cyrr - 2.0 * x * cyb + 2.0 * x * cd_cm;
   const double cnb = aero.CNB(a).value - x * cyb;
   const double cnbd = aero.CNBD(a).value - x * cybd;
   const double cnp = aero.CNP(a).value - x * cypr + 2.0 * z * cnb;
@@ -145,9 +152,9 @@ AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const
   const double clr = aero.CLR(a).value + z * cyrr - 2.0 * x * clb;
   const double CLB = clb + p.DELCLB, CLBD = clbd + p.DELCLBD, CLP = clp + p.DELCLP;
   const double CLR = clr + p.DELCLR, CNB = cnb + p.DELCNB, CNBD = cnbd + p.DELCNBD;
-  const double CNP = cnp + p.DELCNP, CNR = cnr + p.DELCNR, CYB = cyb + p.DELCYB;
+  const double CNP = cnp + p.DELCNP, CNR = cnr + p.DELCNR;
+  const double CYB = cyb - cd_cm + p.DELCYB;
   const double CYBD = cybd + p.DELCYBD, CYP = cyp + p.DELCYP, CYR = cyr + p.DELCYR;
-  const double CD = t.CD, CL = t.CL;
 
   // Tether springs about the c.m., eqs. (22).
   const double hk1 = t.hk1, hk2 = t.hk2;
@@ -179,22 +186,6 @@ AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const
   s.C << kyy / my, (kyp - qS * CL) / my, (kys + qS * (CYB + CD)) / my,    //
       kyp / Ix, (kpp + hk2 * T1s1 + ms.ms1) / Ix, (kps + qS * (cbar * CLB - hk2 * CD)) / Ix,  //
       kys / Iz, (kps + ms.ms2 - hk1 * T1s1) / Iz, (kss + qS * (cbar * CNB + hk1 * CD)) / Iz;
-
-  if (options.lateral_drag == LateralDrag::relative_wind) {
-    // The lateral drag -D (v_y,ref / V - psi) in body axes: in the side-force equation
-    // (inertial) only its air-velocity part, -D v_y,ref / V, replacing the listing's -D psi;
-    // in the moment equations the reference point's share of it, through r_ref.
-    const double D = qS * CD, D_ref = qS * (CD - p.CDINS - p.DELCD);
-    const double xr = -x * cbar, zr = -z * cbar;
-    const Eigen::Vector3d force(D / my, 0.0, 0.0);
-    const Eigen::Vector3d moment(0.0, -zr * D_ref / Ix, xr * D_ref / Iz);
-    const Eigen::Vector3d rate = force + moment;  // per unit of v_y,ref / V
-    s.C(0, 2) -= D / my;
-    s.C.col(2) -= moment;  // the body-axis drag of a yaw, at the reference point
-    s.B.col(0) += rate / V;
-    s.B.col(1) += -zr * rate / V;
-    s.B.col(2) += xr * rate / V;
-  }
 
   m.aero = {a * kDeg, CD, CL, CLB, CLBD, CLP, CLR, CNB, CNBD, CNP, CNR, CYB, CYBD, CYP, CYR};
   m.springs = {kyy, kyp, kys, kpp, kps, kss};

@@ -27,17 +27,19 @@ std::string_view axis_name(Axis axis);  // "longitudinal" / "lateral"
 //   equation: -rho S cbar^2 Cm_alphadot / (4 I_y)   (eq. 3 as printed in the text)
 enum class CmAlphadotFactor { listing, equation };
 
-// The drag in the lateral equations (docs/validation.md, "Level 1"):
-//   listing:       as the report's eqs. (19)-(21) and program: the side-force equation has
-//                  q S C_D psi (the drag turning with the body's yaw) and no drag term in the
-//                  rates, and the moment equations none;
-//   relative_wind: the drag follows the air velocity at the reference point, as any
-//                  consistent rigid-body model has it: the side force gets -D v_y,ref / V
-//                  (v_y,ref = y' + x_r psi' - z_r phi') instead of -D psi, and the part of the
-//                  drag acting at the reference point, D_ref = q S (C_D - CDINS - DELCD), turns
-//                  with the sideslip in body axes and has a moment about the c.m. through the
-//                  arm r_ref = -cbar (x_t, 0, z_t).
-enum class LateralDrag { listing, relative_wind };
+// The axes the aerodynamic force coefficients are given in (docs/model.md, "Aerodynamic
+// axes"):
+//   stability: the report's. C_D and C_L act along and normal to x_s, the projection of the
+//              relative wind on the plane of symmetry, C_Y along y_body: under a sideslip the
+//              drag stays in the plane of symmetry and turns with the body's yaw, which gives
+//              the report's side-force equation, q S (C_Ybeta + C_D) psi (eqs. 19-22).
+//   wind:      drag along the whole relative wind and side force normal to it (wind-axis
+//              tunnel data). To first order the stability-axis side-force derivative is then
+//              C_Ybeta - C_D: the reference point's drag, C_D - CDINS - DELCD, enters
+//              C_Ybeta before the transfer to the c.m. (and so the moments and the rate
+//              derivatives), the drag increments CDINS + DELCD that act at the c.m. enter
+//              the side force only (with the rate terms of the reference point's sideslip).
+enum class AeroAxes { stability, wind };
 
 // The drag's share of the pitch-rate terms (the longitudinal equations):
 //   listing:         eq. (10a) transfers C_Lq to the c.m. with C_L,alpha alone and the
@@ -48,20 +50,22 @@ enum class LateralDrag { listing, relative_wind };
 //                    - z_t (2 C_D + C_Du)] (per unit of q cbar / 2V).
 enum class PitchRateDrag { listing, reference_point };
 
-// The option's value as scenario files spell it ("listing", "equation", "relative_wind", ...).
+// The option's value as scenario files spell it ("listing", "equation", "stability", ...).
 std::string_view option_name(CmAlphadotFactor v);
-std::string_view option_name(LateralDrag v);
+std::string_view option_name(AeroAxes v);
 std::string_view option_name(PitchRateDrag v);
 
 struct LinearOptions {
   CmAlphadotFactor cm_alphadot = CmAlphadotFactor::listing;
-  LateralDrag lateral_drag = LateralDrag::listing;
+  AeroAxes aero_axes = AeroAxes::stability;
   PitchRateDrag pitch_rate_drag = PitchRateDrag::listing;
 
-  // Both drag options consistent with a rigid-body model (the Level-1 configuration of the
+  // The linear module as a rigid-body model with these aerodynamic axes has it: the pitch
+  // rate's drag at the reference point included (the Level-1 configuration of the
   // cross-check; docs/validation.md).
-  static LinearOptions consistent(CmAlphadotFactor cm_alphadot = CmAlphadotFactor::listing) {
-    return {cm_alphadot, LateralDrag::relative_wind, PitchRateDrag::reference_point};
+  static LinearOptions consistent(CmAlphadotFactor cm_alphadot = CmAlphadotFactor::listing,
+                                  AeroAxes aero_axes = AeroAxes::stability) {
+    return {cm_alphadot, aero_axes, PitchRateDrag::reference_point};
   }
 };
 

@@ -75,12 +75,12 @@ BodyDerivativesT<S> balloon_derivatives(const models::BalloonParameters& p,
   // Loads and their (linear) dependence on alphadot and betadot.
   LoadsT<S> l0, la, lb;
   if (options.aerodynamics) {
-    l0 = balloon_loads(p, aero, body, m, wind_speed);
+    l0 = balloon_loads(p, aero, body, m, wind_speed, options.aero_axes);
     m.alpha_dot = S(1.0);
-    la = balloon_loads(p, aero, body, m, wind_speed);
+    la = balloon_loads(p, aero, body, m, wind_speed, options.aero_axes);
     m.alpha_dot = S(0.0);
     m.beta_dot = S(1.0);
-    lb = balloon_loads(p, aero, body, m, wind_speed);
+    lb = balloon_loads(p, aero, body, m, wind_speed, options.aero_axes);
     la.force_B -= l0.force_B, la.moment_B -= l0.moment_B;
     lb.force_B -= l0.force_B, lb.moment_B -= l0.moment_B;
 

@@ -37,6 +37,8 @@ enum class AddedMass { report, body };
 struct DynamicsOptions {
   AddedMass added_mass = AddedMass::report;
   linear::CmAlphadotFactor cm_alphadot = linear::CmAlphadotFactor::listing;
+  // Axes of the aerodynamic force coefficients (sim/balloon_loads.h).
+  linear::AeroAxes aero_axes = linear::AeroAxes::stability;
   bool munk_moment = false;   // add u x (M_a u) to the moment (body added mass only)
   // Where alphadot and betadot are taken: false (the report's equations), from the c.m.'s
   // air velocity; true, from the reference point's, which adds the pitch- and yaw-

@@ -33,7 +33,8 @@ AirDataT<S> air_data(const BalloonBody& body, const BalloonMotionT<S>& m, double
 
 template <class S>
 LoadsT<S> balloon_loads(const models::BalloonParameters& p, const models::AeroModel& aero,
-                        const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed) {
+                        const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed,
+                        linear::AeroAxes axes) {
   using std::cos;
   using std::sin;
   using V3 = Eigen::Matrix<S, 3, 1>;
@@ -57,15 +58,20 @@ LoadsT<S> balloon_loads(const models::BalloonParameters& p, const models::AeroMo
   const S Cm = C(aero.CMR) + k * (p.CMQR * q + p.CMADR * m.alpha_dot) + p.CMUR * speed_ratio;
   const S Cn = C(aero.CNB) * b + k * (C(aero.CNP) * ps + C(aero.CNR) * rs + C(aero.CNBD) * m.beta_dot);
 
-  const V3 e_u = air.velocity_B / V;    // direction of the body's motion through the air
-  const V3 e_lift(sa, S(0.0), -ca);      // normal to it in the body x-z plane, "up"
-  const V3 e_side(S(0.0), S(1.0), S(0.0));
-  const V3 f_transfer = qS * (-CD * e_u + CL * e_lift + CY * e_side);
+  // Axes of the force coefficients: x_s and y_body (stability), or the relative wind's
+  // direction and the normal to it in the plane of x_s and y_body (wind).
+  const bool wind_axes = axes == linear::AeroAxes::wind;
+  const V3 e_xs(ca, S(0.0), sa);
+  const V3 e_lift(sa, S(0.0), -ca);  // -z_s: normal to x_s (and to u_B) in the x-z plane, "up"
+  const V3 e_drag = wind_axes ? V3(air.velocity_B / V) : e_xs;
+  const V3 e_side = wind_axes ? V3(-sin(b) * e_xs + cos(b) * V3(S(0.0), S(1.0), S(0.0)))
+                              : V3(S(0.0), S(1.0), S(0.0));
+  const V3 f_transfer = qS * (-CD * e_drag + CL * e_lift + CY * e_side);
   // Stability-axis moments back to body axes.
   const V3 m_ref = (qS * p.CBAR) * V3(Cl * ca - Cn * sa, Cm, Cl * sa + Cn * ca);
 
   LoadsT<S> out;
-  out.force_B = f_transfer + qS * (-(p.CDINS + p.DELCD) * e_u + p.DELCL * e_lift);
+  out.force_B = f_transfer + qS * (-(p.CDINS + p.DELCD) * e_drag + p.DELCL * e_lift);
   out.moment_B = m_ref + body.reference_point.cast<S>().cross(f_transfer);
   // Increments about the c.m., stability axes (DELCM; DELCLB ... DELCYR on the derivatives).
   const S dCl = p.DELCLB * b + k * (p.DELCLP * ps + p.DELCLR * rs + p.DELCLBD * m.beta_dot);
@@ -92,11 +98,14 @@ LoadsT<S> balloon_loads(const models::BalloonParameters& p, const models::AeroMo
 template AirDataT<double> air_data(const BalloonBody&, const BalloonMotionT<double>&, double);
 template AirDataT<AD13> air_data(const BalloonBody&, const BalloonMotionT<AD13>&, double);
 template LoadsT<double> balloon_loads(const models::BalloonParameters&, const models::AeroModel&,
-                                      const BalloonBody&, const BalloonMotionT<double>&, double);
+                                      const BalloonBody&, const BalloonMotionT<double>&, double,
+                                      linear::AeroAxes);
 template LoadsT<AD13> balloon_loads(const models::BalloonParameters&, const models::AeroModel&,
-                                    const BalloonBody&, const BalloonMotionT<AD13>&, double);
+                                    const BalloonBody&, const BalloonMotionT<AD13>&, double,
+                                    linear::AeroAxes);
 template AirDataT<AD18> air_data(const BalloonBody&, const BalloonMotionT<AD18>&, double);
 template LoadsT<AD18> balloon_loads(const models::BalloonParameters&, const models::AeroModel&,
-                                    const BalloonBody&, const BalloonMotionT<AD18>&, double);
+                                    const BalloonBody&, const BalloonMotionT<AD18>&, double,
+                                    linear::AeroAxes);
 
 }  // namespace kytoon::sim

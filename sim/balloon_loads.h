@@ -5,9 +5,15 @@
 // v_ref = v_cm + R (omega x r_ref) and the wind w = (V_w, 0, 0) in earth axes; V = |u_B|,
 // alpha = atan2(u_z, u_x), beta = asin(u_y / V). With q = rho V^2 / 2, stability axes
 // (body axes turned by alpha about y) and rates p_s, q, r_s there (hat: times cbar/(2V)):
-//   drag  D = q S (C_D(alpha) + C_Du (V/V_w - 1))       along -u_B/V
-//   lift  L = q S (C_L(alpha) + C_Lq,R q^ + C_Lalphadot alphadot^)   normal to u in x-z
-//   side  Y = q S (C_Ybeta beta + C_Yp p^ + C_Yr r^ + C_Ybetadot betadot^)   along y
+//   drag  D = q S (C_D(alpha) + C_Du (V/V_w - 1))
+//   lift  L = q S (C_L(alpha) + C_Lq,R q^ + C_Lalphadot alphadot^)
+//   side  Y = q S (C_Ybeta beta + C_Yp p^ + C_Yr r^ + C_Ybetadot betadot^)
+// in the axes of linear::AeroAxes:
+//   stability (the report's, default): D along -x_s, x_s = (cos alpha, 0, sin alpha) the
+//     projection of the relative wind on the plane of symmetry; L along -z_s, normal to x_s
+//     in that plane; Y along y_body. Under a sideslip the drag has no y_body component.
+//   wind: D along -u_B/V (the whole relative wind), L along -z_s (normal to u_B as well),
+//     Y along y_w = -sin(beta) x_s + cos(beta) y_body, normal to u_B.
 //   roll, pitch, yaw about the reference point, stability axes:
 //         l = q S cbar (C_lbeta beta + C_lp p^ + C_lr r^ + C_lbetadot betadot^)
 //         m = q S cbar (C_m,R(alpha) + C_mq,R q^ + C_m,alphadot,R alphadot^ + C_mu,R (V/V_w - 1))
@@ -21,6 +27,7 @@
 // centre.
 #pragma once
 
+#include "linear/axis_model.h"
 #include "models/aero_coefficients.h"
 #include "models/balloon_parameters.h"
 #include "sim/balloon_body.h"
@@ -65,6 +72,7 @@ AirDataT<S> air_data(const BalloonBody& body, const BalloonMotionT<S>& m, double
 // and for the AutoDiffScalar types of sim/autodiff.h.
 template <class S>
 LoadsT<S> balloon_loads(const models::BalloonParameters& p, const models::AeroModel& aero,
-                        const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed);
+                        const BalloonBody& body, const BalloonMotionT<S>& m, double wind_speed,
+                        linear::AeroAxes axes = linear::AeroAxes::stability);
 
 }  // namespace kytoon::sim

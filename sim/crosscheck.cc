@@ -134,14 +134,15 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
                                  const std::vector<std::string>& names,
                                  const std::vector<std::string>& wanted,
                                  const CrosscheckSettings& settings) {
-  // The linear module with the case's options and with the consistent ones, about one
-  // equilibrium (it does not depend on the options).
+  // The linear module with the case's options and with the consistent ones (in the
+  // nonlinear model's aerodynamic axes), about one equilibrium (it does not depend on the
+  // options).
   Diagnostics diagnostics;
   const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, diagnostics);
   const linear::SpeedPoint report =
       linear::solve_speed_point(axis, p, aero, eq, report_options, diagnostics);
   const linear::SpeedPoint consistent = linear::solve_speed_point(
-      axis, p, aero, eq, linear::LinearOptions::consistent(report_options.cm_alphadot),
+      axis, p, aero, eq, linear::LinearOptions::consistent(report_options.cm_alphadot, settings.aero_axes),
       diagnostics);
   if (names.size() != report.modes.size())
     throw NumericalError(fmt::format("{} mode names for the {} modes at V = {} m/s", names.size(),
@@ -158,6 +159,7 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
   sc.segments = settings.segments;
   sc.dynamics.added_mass = settings.added_mass;
   sc.dynamics.cm_alphadot = report_options.cm_alphadot;
+  sc.dynamics.aero_axes = settings.aero_axes;
   TetheredSystem system(p, aero, sc);
 
   CrosscheckPoint out;

@@ -2,8 +2,9 @@
 // cross-check contract"), per mode:
 //   report      the linear module's root, with the case's options (by default the listing's,
 //               which printed the report's tables);
-//   consistent  the linear module's root with the two drag terms of a rigid-body model
-//               (linear::LinearOptions::consistent(); docs/validation.md);
+//   consistent  the linear module's root as a rigid-body model with the nonlinear model's
+//               aerodynamic axes has it (linear::LinearOptions::consistent(): the pitch
+//               rate's drag at the reference point included; docs/validation.md);
 //   linearized  the nonlinear model's eigenvalue (sim/linearization.h) matched to the mode;
 //   fitted      the growth rate and frequency of the nonlinear response to a perturbation
 //               along the linearized eigenvector (sim/response_fit.h).
@@ -33,6 +34,7 @@ struct CrosscheckSettings {
   TetherKind tether = TetherKind::quasi_static;
   int segments = 40;                           // N
   AddedMass added_mass = AddedMass::report;
+  linear::AeroAxes aero_axes = linear::AeroAxes::stability;  // of the nonlinear model's loads
   double amplitude_deg = 0.5;                  // of the normalising coordinate at t = 0, deg
   // The fit window ends where the normalising coordinate first exceeds this (a growing
   // mode), deg; measured in docs/validation.md ("Level 2"): at 2 deg the fitted root of the

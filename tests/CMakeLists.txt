@@ -24,6 +24,7 @@ kytoon_test(app_sweep_command_test app/sweep_command_test.cc)
 target_compile_definitions(app_sweep_command_test PRIVATE KYTOON_EXECUTABLE="$<TARGET_FILE:kytoon>")
 add_dependencies(app_sweep_command_test kytoon)
 kytoon_test(app_namelist_deck_test app/namelist_deck_test.cc)
+kytoon_test(app_scenario_file_test app/scenario_file_test.cc)
 kytoon_test(app_crosscheck_command_test app/crosscheck_command_test.cc)
 kytoon_test(app_render_command_test app/render_command_test.cc)
 

@@ -37,7 +37,8 @@ TEST(CrosscheckCommand, WritesOneRowPerModeAndSpeed) {
     EXPECT_TRUE(m["fitted"].is_null());
     EXPECT_EQ(m["level2"], "n/a");
   }
-  EXPECT_EQ(j["options"]["lateral_drag"], "listing");
+  EXPECT_EQ(j["options"]["aero_axes"], "stability");
+  EXPECT_EQ(j["model"]["aero_axes"], "stability");
   std::ifstream csv(tmp.path() / "cc" / "crosscheck.csv");
   std::string line;
   int rows = -1;
@@ -49,6 +50,39 @@ TEST(CrosscheckCommand, WritesOneRowPerModeAndSpeed) {
   r.speeds = {20.0};
   run_crosscheck_command(r, out, false);
   EXPECT_EQ(read_json(tmp.path() / "cc" / "crosscheck.json")["modes"].size(), 4u);
+}
+
+// The report's lateral equations are its stability-axis model: with the default options
+// the consistent column is the report's own root. With --aero-axes wind the nonlinear model
+// reads the same C_Ybeta as wind-axis data: Level 1 still passes (against the linear module
+// in wind axes) and lat-1 moves 13 % from the report's (-0.68131 to -0.77169 at 10 m/s,
+// tests/linear/axis_model_test.cc).
+TEST(CrosscheckCommand, AerodynamicAxesOfTheNonlinearModel) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.axis = "lateral";
+  r.speeds = {10.0};
+  r.settings.fit = false;
+  r.out = (tmp.path() / "stability").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  for (const auto& m : read_json(tmp.path() / "stability" / "crosscheck.json")["modes"])
+    EXPECT_EQ(m["consistent"], m["report"]) << m.dump();
+  r.aero_axes = "wind";
+  r.out = (tmp.path() / "wind").string();
+  run_crosscheck_command(r, out, false);
+  const auto j = read_json(tmp.path() / "wind" / "crosscheck.json");
+  EXPECT_EQ(j["model"]["aero_axes"], "wind");
+  EXPECT_EQ(j["options"]["aero_axes"], "stability");
+  for (const auto& m : j["modes"]) {
+    EXPECT_EQ(m["level1"], "pass") << m.dump();
+    if (m["mode"] == "lat-1") {
+      EXPECT_NEAR(m["report"]["re"].get<double>(), -0.68131, 5e-6);
+      EXPECT_NEAR(m["consistent"]["re"].get<double>(), -0.77169, 5e-6);
+      EXPECT_GT(m["relative_difference"]["linearized_vs_report"].get<double>(), 0.13);
+    }
+  }
 }
 
 TEST(CrosscheckCommand, LeastStableAndFit) {

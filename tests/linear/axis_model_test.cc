@@ -58,5 +58,48 @@ TEST(AxisModel, RatiokyScalesTheLateralSpring) {
                    2.5 * lateral_model(kParams, kAero, eq, {}).springs[0]);
 }
 
+// Wind-axis data: the drag along the whole relative wind puts -C_D beta into the body side
+// force, so the wind-axis model is the stability-axis model of C_Ybeta - C_D. Without the
+// c.m. increments (CDINS = DELCD = 0) all of the drag acts at the reference point and that
+// is exact: C_Ybeta = -0.82 and C_D = 0.0487 + 186.2 (alpha - 0.023)^6 give the curve
+// -0.8687 - 186.2 (alpha - 0.023)^6. Tolerance: rounding of the transfers (entries ~1-100).
+TEST(AxisModel, WindAxisDataIsTheStabilityAxisModelOfCYbetaMinusCD) {
+  auto p = kParams;
+  p.CDINS = 0.0;
+  p.DELCD = 0.0;
+  auto stability_data = kAero;
+  stability_data.CYB = models::Coefficient::polynomial(0.023, {-0.82 - 0.0487, 0, 0, 0, 0, 0, -186.2});
+  for (double V : {10.0, 30.0}) {
+    Diagnostics d;
+    const auto eq = models::solve_equilibrium(p, kAero, V, d);
+    LinearOptions wind;
+    wind.aero_axes = AeroAxes::wind;
+    const auto w = lateral_model(p, kAero, eq, wind);
+    const auto s = lateral_model(p, stability_data, eq, {});
+    EXPECT_LT((w.system.B - s.system.B).norm(), 1e-12 * s.system.B.norm()) << V;
+    EXPECT_LT((w.system.C - s.system.C).norm(), 1e-12 * s.system.C.norm()) << V;
+    EXPECT_TRUE((w.system.A - s.system.A).isZero(0.0)) << V;
+    // The longitudinal model does not depend on the axes of the side force.
+    const auto lw = longitudinal_model(p, kAero, eq, wind);
+    const auto ls = longitudinal_model(p, kAero, eq, {});
+    EXPECT_TRUE((lw.system.B - ls.system.B).isZero(0.0) && (lw.system.C - ls.system.C).isZero(0.0));
+  }
+  // With the instrument package's CDINS (at the c.m.: force only) the wind-axis lat-1 of the
+  // reference balloon is the nonlinear wind-axis model's (tests/sim/linearization_test.cc):
+  // -0.77169 at 10 m/s against the report's -0.68131 (13 %). Bound: the printed digits.
+  LinearOptions wind;
+  wind.aero_axes = AeroAxes::wind;
+  const auto eq = equilibrium(10.0);
+  const auto roots_w = solve_quadratic_eigen(lateral_model(kParams, kAero, eq, wind).system).roots;
+  const auto roots_s = solve_quadratic_eigen(lateral_model(kParams, kAero, eq, {}).system).roots;
+  const auto has = [](const auto& roots, double re) {
+    for (const auto& r : roots)
+      if (std::abs(r.imag()) < 1e-9 && std::abs(r.real() - re) < 5e-6) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(roots_w, -0.77169));
+  EXPECT_TRUE(has(roots_s, -0.68131));
+}
+
 }  // namespace
 }  // namespace kytoon::linear

@@ -183,3 +183,47 @@ TEST(BalloonDynamics, BuoyantPendulumSwingsAtItsPeriod) {
 
 }  // namespace
 }  // namespace kytoon::sim
+
+namespace kytoon::sim {
+namespace {
+
+// The axes of the force coefficients under a sideslip, with the balloon at rest in a wind
+// turned by beta: in stability axes the drag stays in the plane of symmetry (no y_body
+// component) and the side force is C_Ybeta beta along y_body; in wind axes the drag lies
+// along the relative wind and the side force normal to it. The lift is normal to both.
+// Tolerances: rounding of forces of ~100 N.
+TEST(BalloonLoads, AxesOfTheForceCoefficientsUnderSideslip) {
+  models::BalloonParameters p;
+  p.WTS = 0.0;
+  p.BUOY = 0.0;
+  const auto body = BalloonBody::from(p);
+  const double V = 12.0, alpha = 0.1, beta = 0.2;
+  // Air velocity u_B = V (cos a cos b, sin b, sin a cos b): an attitude R with R u_B along
+  // the motion through the air, -w (weight and buoyancy are zero, the roll about it is free).
+  BalloonMotion m;
+  const Eigen::Vector3d u_B(std::cos(alpha) * std::cos(beta), std::sin(beta),
+                            std::sin(alpha) * std::cos(beta));
+  m.attitude = Eigen::Quaterniond::FromTwoVectors(u_B, Eigen::Vector3d(-1.0, 0.0, 0.0));
+  const AirData air = air_data(body, m, V);
+  ASSERT_NEAR(air.alpha, alpha, 1e-12);
+  ASSERT_NEAR(air.beta, beta, 1e-12);
+  const double qS = 0.5 * p.RHO * V * V * p.S;
+  const double CD = kAero.CD(alpha).value + p.CDINS, CY = kAero.CYB(alpha).value * beta;
+  const Vec3 e_xs(std::cos(alpha), 0.0, std::sin(alpha)), e_y(0.0, 1.0, 0.0);
+  const Vec3 e_u = air.velocity_B / air.speed;
+  const Vec3 e_yw = -std::sin(beta) * e_xs + std::cos(beta) * e_y;
+  const Vec3 e_lift(std::sin(alpha), 0.0, -std::cos(alpha));
+  const Loads s = balloon_loads(p, kAero, body, m, V, linear::AeroAxes::stability);
+  EXPECT_NEAR(s.force_B.dot(e_y), qS * CY, 1e-10 * qS);
+  EXPECT_NEAR(s.force_B.dot(e_xs), -qS * CD, 1e-10 * qS);
+  const Loads w = balloon_loads(p, kAero, body, m, V, linear::AeroAxes::wind);
+  EXPECT_NEAR(w.force_B.dot(e_u), -qS * CD, 1e-10 * qS);
+  EXPECT_NEAR(w.force_B.dot(e_yw), qS * CY, 1e-10 * qS);
+  EXPECT_NEAR(s.force_B.dot(e_lift), w.force_B.dot(e_lift), 1e-10 * qS);
+  // The same coefficients in the two readings differ by the drag's side component.
+  EXPECT_NEAR((w.force_B - s.force_B).dot(e_y),
+              -qS * CD * std::sin(beta) + qS * CY * (std::cos(beta) - 1.0), 1e-10 * qS);
+}
+
+}  // namespace
+}  // namespace kytoon::sim

@@ -17,21 +17,25 @@ namespace {
 const models::BalloonParameters kParams;
 const models::AeroModel kAero = models::AeroModel::lrc_reference();
 
-SystemConfig quasi_static(double V, int segments) {
+SystemConfig quasi_static(double V, int segments,
+                          linear::AeroAxes axes = linear::AeroAxes::stability) {
   SystemConfig c;
   c.wind_speed = V;
   c.segments = segments;
+  c.dynamics.aero_axes = axes;
   return c;
 }
 
-// Largest |lambda_linearized - lambda_linear| / |lambda_linear| over the axis's modes.
+// Largest |lambda_linearized - lambda_linear| / |lambda_linear| over the axis's modes; the
+// nonlinear model's loads in `nonlinear_axes`.
 double worst_difference(linear::Axis axis, double V, int segments,
-                        const linear::LinearOptions& options) {
+                        const linear::LinearOptions& options,
+                        linear::AeroAxes nonlinear_axes = linear::AeroAxes::stability) {
   const auto sweep = linear::run_sweep(kParams, kAero, {V}, {axis}, options);
   const auto& pt = sweep.axes[0].points[0];
   std::vector<Complex> roots;
   for (const auto& m : pt.modes) roots.push_back(m.root);
-  TetheredSystem system(kParams, kAero, quasi_static(V, segments));
+  TetheredSystem system(kParams, kAero, quasi_static(V, segments, nonlinear_axes));
   const Linearization lin = linearize(system);
   double worst = 0.0;
   for (const MatchedMode& m : match_modes(lin, axis, pt.model.system, roots, kParams.CBAR / 2)) {
@@ -42,15 +46,32 @@ double worst_difference(linear::Axis axis, double V, int segments,
   return worst;
 }
 
-// The contract's Level 1: within 0.5 % of |lambda| for N >= 40, every mode, with the two drag
-// terms consistent with a rigid body (docs/validation.md). Measured at N = 40: 2.5e-4
-// longitudinal (V = 10), 1.2e-5 lateral; the remainder is the tether's discretization.
+// The contract's Level 1: within 0.5 % of |lambda| for N >= 40, every mode. The lateral
+// roots are the report's own equations (default options, stability axes); the longitudinal
+// ones need the pitch rate's drag at the reference point, which eq. (10a) leaves out
+// (docs/validation.md). Measured at N = 40: 2.5e-4 longitudinal (V = 10), 1.2e-5 lateral;
+// the remainder is the tether's discretization.
 TEST(Linearization, Level1AgreesWithTheLinearModuleWithinHalfAPercent) {
   const auto consistent = linear::LinearOptions::consistent();
   for (double V : {10.0, 30.0, 45.0})
     EXPECT_LT(worst_difference(linear::Axis::longitudinal, V, 40, consistent), 5e-3) << V;
+  const linear::LinearOptions report;
   for (double V : {10.0, 30.0})
-    EXPECT_LT(worst_difference(linear::Axis::lateral, V, 40, consistent), 5e-3) << V;
+    EXPECT_LT(worst_difference(linear::Axis::lateral, V, 40, report), 5e-3) << V;
+}
+
+// The same with wind-axis data on both sides: drag along the relative wind and side force
+// normal to it in the nonlinear loads, C_Ybeta - C_D in the linear module.
+TEST(Linearization, Level1HoldsForWindAxisData) {
+  const auto wind = linear::LinearOptions::consistent(linear::CmAlphadotFactor::listing,
+                                                      linear::AeroAxes::wind);
+  for (double V : {10.0, 30.0}) {
+    EXPECT_LT(worst_difference(linear::Axis::lateral, V, 40, wind, linear::AeroAxes::wind), 5e-3)
+        << V;
+    EXPECT_LT(worst_difference(linear::Axis::longitudinal, V, 40, wind, linear::AeroAxes::wind),
+              5e-3)
+        << V;
+  }
 }
 
 // The difference converges as the lumped tether's springs converge to Neumark's: second
@@ -67,22 +88,24 @@ TEST(Linearization, DifferenceConvergesWithTheNodeCount) {
   }
 }
 
-// The two terms of the report's equations no consistent model has, measured: the listing's
-// lateral drag (turning with the yaw, not with the air velocity) moves lat-1 by 13 % at
-// V = 10 m/s and 15 % at 30; the listing's pitch-rate transfer without the drag moves the
-// longitudinal roots by 0.43-0.75 %. Bounds: the measured values to two digits.
-TEST(Linearization, TheListingsDragTermsAreTheWholeGap) {
-  const linear::LinearOptions listing;
-  EXPECT_NEAR(worst_difference(linear::Axis::lateral, 10.0, 40, listing), 0.133, 0.005);
-  EXPECT_NEAR(worst_difference(linear::Axis::lateral, 30.0, 40, listing), 0.155, 0.005);
-  EXPECT_NEAR(worst_difference(linear::Axis::longitudinal, 30.0, 40, listing), 0.0068, 0.0005);
-  // Either term alone closes its own axis.
-  linear::LinearOptions lateral_only;
-  lateral_only.lateral_drag = linear::LateralDrag::relative_wind;
-  EXPECT_LT(worst_difference(linear::Axis::lateral, 30.0, 40, lateral_only), 1e-4);
+// What the axes of C_Ybeta are worth: reading stability-axis data as wind-axis data (or the
+// reverse) moves lat-1 by 13 % at V = 10 m/s and 15 % at 30 (measured: 0.133, 0.155); the
+// report's pitch-rate transfer without the drag moves the longitudinal roots by 0.68 % at
+// 30 m/s, and the aerodynamic axes not at all. Bounds: the measured values to two digits.
+TEST(Linearization, SensitivityToTheAxesOfTheSideForce) {
+  const linear::LinearOptions report;
+  EXPECT_NEAR(worst_difference(linear::Axis::lateral, 10.0, 40, report, linear::AeroAxes::wind),
+              0.133, 0.005);
+  EXPECT_NEAR(worst_difference(linear::Axis::lateral, 30.0, 40, report, linear::AeroAxes::wind),
+              0.155, 0.005);
+  EXPECT_NEAR(worst_difference(linear::Axis::longitudinal, 30.0, 40, report), 0.0068, 0.0005);
+  // The pitch-rate drag closes the longitudinal axis; the axes do not touch it (beta = 0).
   linear::LinearOptions pitch_only;
   pitch_only.pitch_rate_drag = linear::PitchRateDrag::reference_point;
   EXPECT_LT(worst_difference(linear::Axis::longitudinal, 30.0, 40, pitch_only), 5e-4);
+  EXPECT_LT(worst_difference(linear::Axis::longitudinal, 30.0, 40, pitch_only,
+                             linear::AeroAxes::wind),
+            5e-4);
 }
 
 // The second-order form of the linearization is the report's A^-1 C and A^-1 B term by term
