@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/input_text.h"
 #include "models/errors.h"
+#include "support/temp_dir.h"
+
+#include <fstream>
 
 namespace kytoon::app {
 namespace {
@@ -39,6 +43,42 @@ TEST(ScenarioFile, AerodynamicAxes) {
   const std::string old = error_of("[options]\nlateral_drag = \"listing\"\n");
   EXPECT_NE(old.find("options.lateral_drag"), std::string::npos) << old;
   EXPECT_NE(old.find("aero_axes"), std::string::npos) << old;
+}
+
+// Text that is not UTF-8 is refused at its line and column; every valid sequence passes.
+TEST(InputText, Utf8) {
+  EXPECT_NO_THROW(require_utf8("LRC balloon \xC3\xA9t\xC3\xA9 \xE2\x80\x94 \xF0\x9F\x8E\x88\n", "f"));
+  const auto where = [](std::string_view text) {
+    try {
+      require_utf8(text, "f.deck");
+      return std::string();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+  };
+  EXPECT_NE(where("ok\nBALLON \xE9T\xE9\n").find("f.deck:2: byte 0xE9 at column 8"),
+            std::string::npos);
+  EXPECT_NE(where("\xC0\x80").find("0xC0"), std::string::npos);         // overlong
+  EXPECT_NE(where("\xED\xA0\x80").find("0xED"), std::string::npos);     // surrogate
+  EXPECT_NE(where("\xF4\x90\x80\x80").find("0xF4"), std::string::npos);  // beyond U+10FFFF
+  EXPECT_NE(where("end\xE2\x80").find("column 4"), std::string::npos);   // truncated
+}
+
+// An input must be a regular file: a folder named like a scenario is refused, by name.
+TEST(InputText, RegularFilesOnly) {
+  testing::TempDir tmp;
+  const auto dir = tmp.path() / "case.toml";
+  std::filesystem::create_directories(dir);
+  try {
+    read_input_file(dir.string(), "INPUT", "a scenario (.toml) or card deck");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), dir.string());
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_input_file((tmp.path() / "none.toml").string(), "INPUT", "x"), InputError);
+  std::ofstream(tmp.path() / "a.deck") << "text";
+  EXPECT_EQ(read_input_file((tmp.path() / "a.deck").string(), "INPUT", "x"), "text");
 }
 
 }  // namespace
