@@ -40,19 +40,14 @@ std::size_t CsvFile::column(const std::string& name) const {
   return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
 }
 
-CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
-                 const std::string& expected) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path.string(), 0, key,
-                     fmt::format("cannot read {}; expected {}", path.filename().string(), expected));
-  std::stringstream ss;
-  ss << in.rdbuf();
+CsvFile parse_csv(std::string_view text, const std::filesystem::path& path) {
   CsvFile f;
   f.path = path;
-  std::string line;
   int n = 0;
-  while (std::getline(ss, line)) {
+  while (!text.empty()) {
+    const std::size_t nl = text.find('\n');
+    std::string line(text.substr(0, nl));
+    text.remove_prefix(nl == std::string_view::npos ? text.size() : nl + 1);
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (trim(line).empty()) continue;
@@ -69,6 +64,17 @@ CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
   }
   if (f.header.empty()) throw InputError(path.string(), 1, "header", "the file is empty");
   return f;
+}
+
+CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
+                 const std::string& expected) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(path.string(), 0, key,
+                     fmt::format("cannot read {}; expected {}", path.filename().string(), expected));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_csv(ss.str(), path);
 }
 
 double csv_number(const CsvFile& f, std::size_t row, std::size_t col) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace kytoon::app {
@@ -24,6 +25,10 @@ struct CsvFile {
 // is InputError naming the line.
 CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
                  const std::string& expected);
+
+// Parses the text of a CSV table; `path` names it in messages (read_csv reads the file, then
+// parses it with this). Same errors as read_csv, except that the file is not opened.
+CsvFile parse_csv(std::string_view text, const std::filesystem::path& path);
 
 // The number in a cell; InputError(file, line, column) if it is not a finite number.
 double csv_number(const CsvFile& f, std::size_t row, std::size_t col);
