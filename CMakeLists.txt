@@ -11,6 +11,20 @@ endif()
 
 option(KYTOON_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(KYTOON_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+option(KYTOON_SANITIZE "Compile and link everything with ASan + UBSan (docs/testing.md)" OFF)
+option(KYTOON_FUZZ "Build the libFuzzer targets in fuzz/ (clang++; implies KYTOON_SANITIZE)" OFF)
+
+if(KYTOON_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "KYTOON_FUZZ needs clang++ (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+endif()
+if(KYTOON_SANITIZE OR KYTOON_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(KYTOON_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer; fuzz/ links its main
+endif()
 
 # Warnings for every kytoon target (not for third-party headers, which come in as SYSTEM).
 add_library(kytoon_warnings INTERFACE)
@@ -38,6 +52,9 @@ add_subdirectory(linear)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(app)
+if(KYTOON_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

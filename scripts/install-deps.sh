@@ -21,6 +21,7 @@ packages=(
   libgtest-dev libgmock-dev googletest   # unit tests
   libbenchmark-dev         # Google Benchmark
   ffmpeg                   # MP4 from frame sequences
+  clang-14 libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh): clang++-14, libclang_rt.fuzzer
 )
 
 missing=()
