@@ -2,7 +2,8 @@
 # Builds the libFuzzer targets of kytoon's readers (clang++-14, ASan + UBSan) in build-fuzz/
 # and runs each for SECONDS (default 60). Seeds: fuzz/corpus/<target>/ (read only); inputs
 # that add coverage go to build-fuzz/corpus/<target>/; findings (crash, uncaught exception,
-# hang over 10 s, over 2 GB) to fuzz/crashes/<target>/. Exits non-zero on any finding.
+# hang over 10 s, over 2 GB) to fuzz/crashes/<target>/. fuzz/<target>.dict, if present, is
+# the target's libFuzzer dictionary. Exits non-zero on any finding.
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]   (docs/testing.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,8 +25,10 @@ failed=()
 for t in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$t" "fuzz/crashes/$t"
   log="build-fuzz/fuzz-$t.log"
+  dict=()
+  if [ -f "fuzz/$t.dict" ]; then dict=(-dict="fuzz/$t.dict"); fi
   echo "fuzz: $t for ${seconds} s (log $log)"
-  if "build-fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if "build-fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 "${dict[@]}" \
        -print_final_stats=1 -artifact_prefix="fuzz/crashes/$t/" \
        "build-fuzz/corpus/$t" "fuzz/corpus/$t" >"$log" 2>&1; then
     grep -E "^stat::(number_of_executed_units|average_exec_per_sec|peak_rss_mb)|^#[0-9]+.*DONE" "$log" |
