@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -44,16 +45,24 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
   std::vector<double> v = r.speeds;
   if (!r.speed_range.empty()) {
     const double a = r.speed_range[0], b = r.speed_range[1], d = r.speed_range[2];
-    if (!(d > 0.0) || !(b >= a))
+    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(d) || !(d > 0.0) ||
+        !(b >= a) || !(a > 0.0) || b > 1000.0)
       throw InputError("command line", 0, "--speed-range",
-                       fmt::format("expected VMIN <= VMAX and DV > 0, got {} {} {}", a, b, d));
+                       fmt::format("expected finite 0 < VMIN <= VMAX <= 1000 m/s and DV > 0, "
+                                   "got {} {} {}",
+                                   a, b, d));
+    if ((b - a) / d + 1 > static_cast<double>(kMaxCrosscheckSpeeds))
+      throw InputError("command line", 0, "--speed-range",
+                       fmt::format("{} {} {} gives {:.3g} speeds, more than {}", a, b, d,
+                                   std::floor((b - a) / d) + 1, kMaxCrosscheckSpeeds));
     for (int k = 0; a + k * d <= b + 1e-9 * d; ++k) v.push_back(a + k * d);
   }
   if (v.empty())
     throw InputError("command line", 0, "--speed", "the wind speed is missing: give --speed V");
   for (double V : v)
-    if (!(V > 0.0) || !std::isfinite(V))
-      throw InputError("command line", 0, "--speed", fmt::format("must be positive, got {}", V));
+    if (!(V > 0.0) || !std::isfinite(V) || V > 1000.0)
+      throw InputError("command line", 0, r.speed_range.empty() ? "--speed" : "--speed-range",
+                       fmt::format("expected a finite speed 0 < V <= 1000 m/s, got {}", V));
   return v;
 }
 
@@ -112,17 +121,34 @@ sim::CrosscheckSettings settings_of(const CrosscheckRequest& r) {
   sim::CrosscheckSettings s = r.settings;
   s.tether = r.tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
   s.added_mass = r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
-  if (s.segments < 1)
+  if (s.segments < 2 || s.segments > kMaxCrosscheckSegments)
     throw InputError("command line", 0, "--nodes",
-                     fmt::format("must be at least 1 segment, got {}", s.segments));
+                     fmt::format("expected 2 to {} tether segments, got {}",
+                                 kMaxCrosscheckSegments, s.segments));
   if (!(s.amplitude_deg > 0.0) || !(s.amplitude_deg < 45.0))
     throw InputError("command line", 0, "--amplitude",
                      fmt::format("expected 0 < amplitude < 45 deg, got {}", s.amplitude_deg));
-  if (!(s.max_amplitude_deg > s.amplitude_deg))
+  if (!(s.max_amplitude_deg > s.amplitude_deg) || !(s.max_amplitude_deg <= 90.0))
     throw InputError("command line", 0, "--max-amplitude",
-                     fmt::format("must exceed the amplitude ({} deg), got {}", s.amplitude_deg,
+                     fmt::format("must exceed the amplitude ({} deg) and be at most 90 deg, "
+                                 "got {}", s.amplitude_deg,
                                  s.max_amplitude_deg));
   return s;
+}
+
+// An InputError of the nonlinear model (no file): the command-line option that set the value,
+// else the scenario's file, line and key.
+InputError model_input_error(const InputError& e, const CaseConfig& c) {
+  if (!e.file().empty()) return e;
+  static const std::map<std::string, std::string> options = {
+      {"segments", "--nodes"},           {"amplitude", "--amplitude"},
+      {"amplitude_deg", "--amplitude"},  {"max_amplitude", "--max-amplitude"},
+      {"max_amplitude_deg", "--max-amplitude"}, {"wind_speed", "--speed"},
+      {"speed", "--speed"}};
+  if (const auto it = options.find(e.key()); it != options.end())
+    return InputError("command line", 0, it->second, e.detail());
+  const auto it = c.set_at.find(e.key());
+  return InputError(c.source, it == c.set_at.end() ? c.line : it->second, e.key(), e.detail());
 }
 
 CaseConfig load_case(const CrosscheckRequest& r) {
@@ -163,7 +189,7 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-crosscheck");
-  check_replaceable(dir);
+  check_output_folder(dir, ResultKind::crosscheck, request.force);
   const auto modes = mode_names(c, axis, speeds);
 
   std::vector<sim::CrosscheckPoint> points;
@@ -189,12 +215,12 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       points.push_back(sim::crosscheck_point(c.params, c.aero, axis, speeds[i], c.options,
                                              modes[i].names, wanted, settings));
     } catch (const InputError& e) {
-      throw InputError("command line", 0, "--" + e.key(), e.detail());
+      throw model_input_error(e, c);
     }
   }
   if (show_progress) std::cerr << "\n";
 
-  StagedDirectory staged(dir);
+  StagedDirectory staged(dir, ResultKind::crosscheck, request.force);
   CsvTable csv(staged.path() / "crosscheck.csv",
                {"V", "mode", "report_re", "report_im", "consistent_re", "consistent_im",
                 "linearized_re", "linearized_im", "fitted_re", "fitted_im", "fitted_re_spread",
@@ -341,7 +367,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-linearization");
-  check_replaceable(dir);
+  StagedDirectory staged(dir, ResultKind::linearize, request.force);
   sim::SystemConfig sc;
   sc.wind_speed = V;
   sc.tether = settings.tether;
@@ -349,8 +375,15 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   sc.dynamics.added_mass = settings.added_mass;
   sc.dynamics.cm_alphadot = c.options.cm_alphadot;
   sc.dynamics.aero_axes = settings.aero_axes;
-  sim::TetheredSystem system(c.params, c.aero, sc);
-  const sim::Linearization lin = sim::linearize(system);
+  std::optional<sim::TetheredSystem> system_holder;
+  std::optional<sim::Linearization> lin_holder;
+  try {
+    system_holder.emplace(c.params, c.aero, sc);
+    lin_holder.emplace(sim::linearize(*system_holder));
+  } catch (const InputError& e) {
+    throw model_input_error(e, c);
+  }
+  const sim::Linearization& lin = *lin_holder;
   const double length = c.params.CBAR / 2.0;
 
   // The linear module's modes of both axes, matched.
@@ -370,7 +403,6 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
           Match{names[i], mm[i].report, mm[i].mac, mm[i].linearized_ratio};
   }
 
-  StagedDirectory staged(dir);
   const std::vector<std::string> q = {"x", "y", "z", "phi", "theta", "psi"};
   std::vector<std::string> state_names = q;
   for (const auto& n : q) state_names.push_back(n + "_dot");

@@ -31,7 +31,12 @@ struct CrosscheckRequest {
   sim::CrosscheckSettings settings;     // nodes, amplitudes, tolerances, fit on or off
   bool render = false;                  // a movie per mode: response solid, prediction ghost
   MovieSettings movie;                  // its frames (render_command.h)
+  bool force = false;                   // may replace a kytoon result of another kind in `out`
 };
+
+// Bounds of the command line (docs/outputs.md): the speeds of one run, the tether's segments.
+inline constexpr std::size_t kMaxCrosscheckSpeeds = 1000;
+inline constexpr int kMaxCrosscheckSegments = 200;
 
 // Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
 // into the out folder, with `render` a movie per mode in movie-<mode>-V<speed>/, (staged: nothing is left

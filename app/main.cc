@@ -1,10 +1,18 @@
-// The kytoon command line. Exit codes: 0 success, 2 bad input, 1 numerical failure.
+// The kytoon command line. Exit codes: 0 success, 2 bad input, 1 numerical failure. No
+// exception's own text reaches a user unexplained: bad input and numerical failures carry
+// kytoon's messages; a file-system error names its path; anything else is reported as an
+// internal error of the command that was running.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <unistd.h>
 
 #include "app/crosscheck_command.h"
 #include "app/modeplot_command.h"
+#include "app/output_files.h"
 #include "app/plot_command.h"
 #include "app/render_command.h"
 #include "app/simulate_command.h"
@@ -12,7 +20,23 @@
 #include "app/version.h"
 #include "models/errors.h"
 
+// The size of the last allocation that failed, for the out-of-memory message (std::bad_alloc
+// carries none): the global operator new, replaced here, records it.
+namespace {
+std::atomic<std::size_t> g_failed_allocation{0};
+}  // namespace
+
+// Not inlined: GCC would otherwise pair the inlined free() with the operator new it sees.
+[[gnu::noinline]] void* operator new(std::size_t n) {
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  g_failed_allocation = n;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 int main(int argc, char** argv) {
+  kytoon::app::install_staging_cleanup_handlers();
   CLI::App app{
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
       "report (Bennett, Bland, Redd: programs STABTY/STBLTY2, VPLOT, RTLOCUS, CALBALM, CALBLM2)\n"
@@ -22,7 +46,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 success, 2 bad input (the message names file, line and key), 1 numerical\n"
-      "failure (the message says what failed and at which speed). Documentation: docs/.");
+      "failure (the message says what failed and at which speed). A command writes only into a\n"
+      "new or empty folder or one holding its own earlier result of the same kind (marked by\n"
+      ".kytoon-result); --force replaces kytoon's results of another kind, never other files.\n"
+      "Documentation: docs/ (result folders: docs/outputs.md).");
+  const char* force_help =
+      "replace a kytoon result of another kind in the output folder (never files kytoon did\n"
+      "not write)";
 
   kytoon::app::SweepRequest sweep;
   std::string axis;
@@ -40,7 +70,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"longitudinal", "lateral", "both"}));
   cmd->add_option("--out", sweep.out,
                   "result folder (default kytoon-results/<input name>); replaced only if it\n"
-                  "is empty or an earlier kytoon result");
+                  "is new, empty or an earlier kytoon sweep result");
+  cmd->add_flag("--force", sweep.force, force_help);
   cmd->add_option("--set", sweep.sets,
                   "NAME=VALUE: override a NAMELIST variable of the report for every case,\n"
                   "e.g. --set CLC=100. --set SHR=.36 (repeatable)")
@@ -76,6 +107,11 @@ int main(int argc, char** argv) {
                        "LO HI: frequency axis, rad/s (default: the bulk of the data; the\n"
                        "points beyond are counted off scale on the plot)")
       ->expected(2)->allow_extra_args(false);
+  plot_cmd->add_option("--out", plot.out,
+                       "plot folder (default <sweep folder>-plots, beside the sweep: its next\n"
+                       "run replaces the sweep folder whole); the sweep's layout is kept\n"
+                       "(longitudinal/, case-N/lateral/, ...) and earlier plots there are kept");
+  plot_cmd->add_flag("--force", plot.force, force_help);
 
   kytoon::app::ModeplotRequest modeplot;
   auto* modeplot_cmd = app.add_subcommand(
@@ -96,8 +132,11 @@ int main(int argc, char** argv) {
                            "deck's file name calbalm / calblm2)")
       ->check(CLI::IsMember({"longitudinal", "lateral"}));
   modeplot_cmd->add_option("--out", modeplot.out,
-                           "output folder (existing or ending in /) or file stem (default:\n"
-                           "kytoon-results/<input name>/)");
+                           "output folder (existing or ending in /) or file stem in its folder\n"
+                           "(default: kytoon-results/<deck name>/, or <sweep folder>-modeplots/\n"
+                           "beside the sweep with --case); the folder must be new, empty or hold\n"
+                           "earlier mode plots, which are kept");
+  modeplot_cmd->add_flag("--force", modeplot.force, force_help);
   modeplot_cmd->add_option("--amplitude", modeplot.amplitude_deg,
                            "initial amplitude of theta or psi, deg (overrides AMPL)");
   modeplot_cmd->add_option("--time-scale", modeplot.time_scale,
@@ -127,13 +166,15 @@ int main(int argc, char** argv) {
                       "quasi-static (massless nodes in equilibrium at every instant, default) or\n"
                       "dynamic (node masses, EA, axial damping, drag on the moving cable)")
       ->check(CLI::IsMember({"quasi-static", "dynamic"}));
-  sim_cmd->add_option("--nodes", sc.segments, "number of tether segments N (default 20)");
+  sim_cmd->add_option("--nodes", sc.segments, "number of tether segments N, 2 .. 200 (default 20)");
   sim_cmd->add_option("--added-mass", simulate.added_mass,
                       "report (stability-axis apparent masses of eqs. 4-5, default) or body (the\n"
                       "body-axis added-mass tensor with its Kirchhoff coupling)")
       ->check(CLI::IsMember({"report", "body"}));
   sim_cmd->add_option("--out", simulate.out,
-                      "result folder (default kytoon-results/<input name>-simulation)");
+                      "result folder (default kytoon-results/<input name>-simulation); replaced\n"
+                      "only if it is new, empty or an earlier kytoon simulate result");
+  sim_cmd->add_flag("--force", simulate.force, force_help);
   sim_cmd->add_option("--pitch", sc.disturbance.pitch_deg, "initial pitch offset, deg");
   sim_cmd->add_option("--yaw", sc.disturbance.yaw_deg, "initial yaw offset, deg");
   sim_cmd->add_option("--roll", sc.disturbance.roll_deg, "initial roll offset, deg");
@@ -178,7 +219,9 @@ int main(int argc, char** argv) {
     c->add_option("--tether", check.tether,
                   "quasi-static (the report-consistent tether, default) or dynamic")
         ->check(CLI::IsMember({"quasi-static", "dynamic"}));
-    c->add_option("--nodes", check.settings.segments, "number of tether segments N (default 40)");
+    c->add_option("--nodes", check.settings.segments,
+                  "number of tether segments N, 2 .. 200 (default 40)");
+    c->add_flag("--force", check.force, force_help);
     c->add_option("--added-mass", check.added_mass,
                   "report (eqs. 4-5, default) or body (body-axis tensor with Kirchhoff coupling)")
         ->check(CLI::IsMember({"report", "body"}));
@@ -245,7 +288,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--width", render.movie.width, "frame width, px (default 1280)");
   render_cmd->add_option("--height", render.movie.height, "frame height, px (default 720)");
   render_cmd->add_option("--fps", render.movie.fps, "frames per second (default 30)");
-  render_cmd->add_option("--frames", render.frames, "number of frames");
+  render_cmd->add_option("--frames", render.frames, "number of frames, 1 .. 100000");
   render_cmd->add_option("--duration", render.duration, "seconds of motion (instead of --frames)");
   render_cmd->add_option("--periods", render.periods,
                          "periods of an oscillatory mode (default 2; instead of --frames)");
@@ -262,7 +305,9 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--mp4", render.movie.mp4, "also encode movie.mp4 with ffmpeg (libx264)");
   render_cmd->add_option("--out", render.out,
                          "result folder (default kytoon-results/render-<mode>-V<speed> or\n"
-                         "render-<trajectory folder>)");
+                         "render-<trajectory folder>); replaced only if it is new, empty or an\n"
+                         "earlier kytoon render result");
+  render_cmd->add_flag("--force", render.force, force_help);
 
   try {
     app.parse(argc, argv);
@@ -281,6 +326,9 @@ int main(int argc, char** argv) {
   plot.v_range = as_range(v_range);
   plot.re_range = as_range(re_range);
   plot.im_range = as_range(im_range);
+  // What was being done, for messages that do not come from kytoon's own checks.
+  std::string doing = "running kytoon";
+  for (const auto* sub : app.get_subcommands()) doing = "running kytoon " + sub->get_name();
   try {
     if (*modeplot_cmd) {
       if (modeplot.cards.has_value() == modeplot.case_dir.has_value())
@@ -312,13 +360,33 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const kytoon::InputError& e) {
-    std::cerr << "kytoon: error: " << e.what() << "\n";
+    if (e.file().empty())  // a check without a file: name the command instead
+      std::cerr << "kytoon: error: " << doing.substr(8) << ": "
+                << (e.key().empty() ? "" : e.key() + ": ") << e.detail() << "\n";
+    else
+      std::cerr << "kytoon: error: " << e.what() << "\n";
     return 2;
   } catch (const kytoon::NumericalError& e) {
     std::cerr << "kytoon: numerical failure: " << e.what() << "\n";
     return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder or file of the user's that cannot be read or written (permissions, a full
+    // disk, a name that is taken): bad input, named by its path.
+    std::cerr << "kytoon: error: " << e.path1().string()
+              << (e.path2().empty() ? "" : " (and " + e.path2().string() + ")") << ": "
+              << e.code().message() << " (while " << doing << ")\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    const std::size_t n = g_failed_allocation;
+    std::cerr << "kytoon: out of memory while " << doing;
+    if (n > 0) std::cerr << ": " << n << " bytes (" << (n >> 20) << " MB) could not be allocated";
+    std::cerr << "\n";
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "kytoon: failure: " << e.what() << "\n";
+    std::cerr << "kytoon: internal error while " << doing << ": " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "kytoon: internal error while " << doing << "\n";
     return 1;
   }
 }

@@ -13,7 +13,9 @@
 #include <sstream>
 
 #include "app/csv_file.h"
+#include "app/input_text.h"
 #include "app/namelist_deck.h"
+#include "app/output_files.h"
 #include "app/sweep_report.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -267,14 +269,13 @@ std::string speed_list(const std::vector<double>& speeds) {
 }
 
 std::string case_title(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
-  if (in) {
-    try {
-      const auto j = nlohmann::json::parse(in);
-      if (j.contains("case") && j["case"].contains("title") && j["case"]["title"].is_string())
-        return j["case"]["title"].get<std::string>();
-    } catch (const nlohmann::json::exception&) {
-    }
+  std::error_code ec;
+  if (fs::exists(dir / "summary.json", ec)) {
+    const auto j = read_result_json(dir / "summary.json", "--case",
+                                    "the summary.json of a `kytoon sweep` result");
+    if (j.is_object() && j.contains("case") && j["case"].is_object() &&
+        j["case"].contains("title") && j["case"]["title"].is_string())
+      return j["case"]["title"].get<std::string>();
   }
   return fs::absolute(dir).lexically_normal().filename().string();
 }
@@ -291,22 +292,6 @@ std::string safe_stem(std::string s) {
   for (auto& c : s)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
   return s;
-}
-
-void write_atomic(const fs::path& file, const std::string& content) {
-  fs::path tmp = file;
-  tmp += fmt::format(".partial-{}", ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::runtime_error(fmt::format("cannot write {}", file.string()));
-    }
-  }
-  fs::rename(tmp, file);
 }
 
 std::string finite(double x, const std::string& where) {
@@ -366,6 +351,8 @@ Target output_target(const ModeplotRequest& r, const fs::path& default_folder,
   std::error_code ec;
   if (out.empty()) throw InputError("--out", 0, "--out", "expected a folder or a file stem");
   if (out.back() == '/' || fs::is_directory(out, ec)) return {fs::path(out), default_stem};
+  if (fs::exists(out, ec) && !fs::is_regular_file(out, ec))
+    throw InputError(out, 0, "--out", "exists and is neither a folder nor a file");
   fs::path p(out);
   const std::string ext = lower(p.extension().string());
   if (ext == ".png" || ext == ".svg") p.replace_extension();
@@ -374,20 +361,22 @@ Target output_target(const ModeplotRequest& r, const fs::path& default_folder,
 
 void apply_overrides(const ModeplotRequest& r, ModeplotCase& c) {
   if (r.amplitude_deg) {
-    if (!std::isfinite(*r.amplitude_deg))
-      throw InputError("--amplitude", 0, "--amplitude", "expected a finite angle in deg");
+    if (!std::isfinite(*r.amplitude_deg) || !(*r.amplitude_deg > 0.0) || *r.amplitude_deg > 90.0)
+      throw InputError("command line", 0, "--amplitude",
+                       fmt::format("expected an angle 0 < amplitude <= 90 deg, got {}",
+                                   *r.amplitude_deg));
     c.options.amplitude_deg = *r.amplitude_deg;
   }
   if (r.time_scale) {
-    if (!(*r.time_scale > 0.0) || !std::isfinite(*r.time_scale))
-      throw InputError("--time-scale", 0, "--time-scale",
-                       fmt::format("{}; expected a positive factor (dt = 0.0625*TIME s)",
+    if (!(*r.time_scale > 0.0) || !(*r.time_scale <= 1e6))
+      throw InputError("command line", 0, "--time-scale",
+                       fmt::format("{}; expected a factor 0 < TIME <= 1e6 (dt = 0.0625*TIME s)",
                                    *r.time_scale));
     c.options.time_scale = *r.time_scale;
   }
   if (r.frames) {
     if (*r.frames < 1 || *r.frames > kMaxFrames)
-      throw InputError("--frames", 0, "--frames",
+      throw InputError("command line", 0, "--frames",
                        fmt::format("{}; expected 1 to {} frames", *r.frames, kMaxFrames));
     c.options.frames = *r.frames;
   }
@@ -402,11 +391,10 @@ ModeAxis parse_axis(const std::string& s) {
 }
 
 std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "--cards", "cannot read the card deck");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text = read_input_file(file.string(), "CARDS",
+                                     "a card deck in the CALBALM / CALBLM2 input format");
+  require_utf8(text, file.string(), "CARDS");
+  return text;
 }
 
 }  // namespace
@@ -593,6 +581,9 @@ void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
     if (r.card_phi_unit)
       throw InputError("--card-phi", 0, "--card-phi",
                        "applies to card decks only (modes.csv gives phi/psi in deg/deg)");
+    if (!std::isfinite(*r.speed) || !(*r.speed > 0.0))
+      throw InputError("command line", 0, "--speed",
+                       fmt::format("expected a finite wind speed > 0 m/s, got {}", *r.speed));
     cases.push_back(read_sweep_mode(*r.case_dir, *r.mode, *r.speed, axis));
     // The defaults that depend on the frame count (span, outline frames) follow --frames.
     if (r.frames) {
@@ -600,17 +591,25 @@ void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
       c.options = default_frame_options(c.mode, c.options.trim_deg, r.frames);
     }
     const std::string speed_text = fmt::format("{}", *r.speed);
-    default_stem = safe_stem(fmt::format("modeplot-{}-V{}", lower(*r.mode), speed_text));
-    default_folder = fs::path(*r.case_dir) / std::string(axis_word(cases.back().mode.axis));
+    // Beside the sweep, not inside it: <sweep>-modeplots/, the case folder in the name.
+    fs::path case_dir = fs::path(*r.case_dir).lexically_normal();
+    if (case_dir.filename().empty()) case_dir = case_dir.parent_path();
+    std::string case_part;
+    std::error_code ec;
+    const fs::path parent = fs::absolute(case_dir, ec).lexically_normal().parent_path();
+    fs::path sweep = case_dir;
+    if (result_kind(parent) == ResultKind::sweep) {
+      case_part = case_dir.filename().string() + "-";
+      sweep = case_dir.has_parent_path() ? case_dir.parent_path() : parent;
+    }
+    default_stem =
+        safe_stem(fmt::format("modeplot-{}{}-V{}", case_part, lower(*r.mode), speed_text));
+    default_folder = fs::path(sweep.string() + "-modeplots");
   }
   for (auto& c : cases) apply_overrides(r, c);
 
   const Target target = output_target(r, default_folder, default_stem);
-  std::error_code ec;
-  fs::create_directories(target.folder, ec);
-  if (ec)
-    throw InputError(target.folder.string(), 0, "--out",
-                     fmt::format("cannot create the folder: {}", ec.message()));
+  check_output_folder(target.folder, ResultKind::modeplot, r.force);
 
   // Build every scene before writing anything: bad input writes nothing.
   std::vector<render::ModeScene> scenes;
@@ -621,42 +620,46 @@ void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
       throw InputError(c.source, c.line, "mode", e.what());
     }
   }
+  StagedDirectory staged(target.folder, ResultKind::modeplot, r.force, WriteMode::merge);
+  std::ostringstream lines;  // printed once the plots are in place
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const ModeplotCase& c = cases[i];
     const std::string stem =
         cases.size() == 1 ? target.stem : fmt::format("{}-case-{}", target.stem, i + 1);
-    const fs::path base = target.folder / stem;
+    const fs::path base = target.folder / stem, staged_base = staged.path() / stem;
+    const auto file = [](const fs::path& b, const char* suffix) {
+      fs::path f = b;
+      f += suffix;
+      return f;
+    };
     render::ModePlotText text{c.title, c.notes};
     std::vector<std::string> files;
     for (const char* ext : {".png", ".svg"}) {
-      fs::path f = base;
-      f += ext;
-      render::write_mode_plot(scenes[i], text, f);
-      files.push_back(f.string());
+      render::write_mode_plot(scenes[i], text, file(staged_base, ext));
+      files.push_back(file(base, ext).string());
     }
-    fs::path csv = base;
-    csv += "-frames.csv";
-    write_atomic(csv, frames_csv(scenes[i], csv));
-    files.push_back(csv.string());
-    fs::path json = base;
-    json += ".json";
-    files.push_back(json.string());
-    write_atomic(json, summary_json(c, scenes[i], files));
+    write_text_file(file(staged_base, "-frames.csv"),
+                    frames_csv(scenes[i], file(base, "-frames.csv")));
+    files.push_back(file(base, "-frames.csv").string());
+    files.push_back(file(base, ".json").string());
+    write_text_file(file(staged_base, ".json"), summary_json(c, scenes[i], files));
 
     const auto& o = c.options;
-    out << fmt::format("{} mode plot{}: {}\n", c.mode.axis == ModeAxis::longitudinal
+    lines << fmt::format("{} mode plot{}: {}\n", c.mode.axis == ModeAxis::longitudinal
                                                     ? "longitudinal (CALBALM)"
                                                     : "lateral (CALBLM2)",
                        cases.size() > 1 ? fmt::format(" {} of {}", i + 1, cases.size()) : "",
                        c.title);
-    out << fmt::format("  root {:.6g} {} {:.6g}i 1/s, amplitude {:.6g} deg, trim {:.6g} deg, "
+    lines << fmt::format("  root {:.6g} {} {:.6g}i 1/s, amplitude {:.6g} deg, trim {:.6g} deg, "
                        "{} frames dt = {:.6g} s{}\n",
                        c.mode.root.real(), c.mode.root.imag() < 0 ? '-' : '+',
                        std::abs(c.mode.root.imag()), o.amplitude_deg, o.trim_deg, o.frames,
                        scenes[i].dt, o.shift ? fmt::format(", shifted {:.4g} m", o.shift_m) : "");
-    for (const auto& n : c.notes) out << "  note: " << n << "\n";
-    for (const auto& f : files) out << "  wrote " << f << "\n";
+    for (const auto& n : c.notes) lines << "  note: " << n << "\n";
+    for (const auto& f : files) lines << "  wrote " << f << "\n";
   }
+  staged.commit();
+  out << lines.str();
 }
 
 }  // namespace kytoon::app

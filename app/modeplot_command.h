@@ -49,6 +49,7 @@ struct ModeplotRequest {
   // Unit of phi/psi on card 2 of a lateral deck: "deg/deg" (default: as CALBLM2 reads it)
   // or "rad/deg" (the number tape 8 prints).
   std::optional<std::string> card_phi_unit;
+  bool force = false;  // may replace a kytoon result of another kind in the output folder
 };
 
 // One plot to draw.
@@ -83,8 +84,13 @@ ModeplotCase read_sweep_mode(const std::filesystem::path& case_dir, const std::s
 render::ModeFrameOptions default_frame_options(const render::ModeVector& mode, double trim_deg,
                                                std::optional<int> frames = std::nullopt);
 
-// Runs the request: one PNG, SVG, frame table (-frames.csv) and summary (.json) per case;
-// prints what it wrote to `out`. Throws InputError (exit 2) or NumericalError (exit 1).
+// Runs the request: one PNG, SVG, frame table (-frames.csv) and summary (.json) per case,
+// staged and moved into the output folder only when every plot was drawn; prints what it
+// wrote to `out`. The output folder is `--out` (a folder, or a file stem in its folder),
+// by default kytoon-results/<deck name>/ for a deck and <sweep folder>-modeplots/ beside a
+// sweep for --case (never inside the sweep, whose next run replaces it whole); it must be
+// new, empty or hold earlier mode plots (docs/outputs.md), which are kept unless a plot of
+// the same name replaces them. Throws InputError (exit 2) or NumericalError (exit 1).
 void run_modeplot_command(const ModeplotRequest& r, std::ostream& out);
 
 }  // namespace kytoon::app

@@ -1,23 +1,77 @@
 // Writing result files safely: every table goes to a staging folder that is renamed to its
-// final name only when the whole run succeeded, so an interrupted or failed run never leaves
-// a folder that looks complete; and no non-finite number is ever written to a table.
+// final name only when the whole command succeeded, so an interrupted or failed run never
+// leaves a folder that looks complete; no non-finite number is ever written to a table; and a
+// command writes only into a folder it creates or one that holds kytoon's own earlier output
+// of the same kind (docs/outputs.md, "Result folders").
+//
+// Every result folder holds a marker file `.kytoon-result` (JSON): the kind of result, the
+// kytoon version and the list of the files kytoon wrote there. A folder is replaced only if
+// it is absent or empty, or holds kytoon's own result whose marker lists every file in it
+// (a file the user added is never deleted); of the same kind, or of another kind with
+// --force. Results of versions without the marker are recognised by their JSON summary.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace kytoon::app {
 
-// A folder being written under a temporary name next to `final_path`. commit() replaces
-// `final_path` (which may hold an earlier kytoon result: one with a summary.json, or be
-// empty); the destructor removes the staging folder if commit() was not reached.
+// The kinds of result folder, one per writing command.
+enum class ResultKind { sweep, plot, modeplot, simulate, crosscheck, linearize, render };
+
+// "sweep", "plot", ... (the `kind` of the marker file).
+std::string_view kind_name(ResultKind kind);
+
+// The marker file of a result folder.
+inline constexpr const char* kResultMarker = ".kytoon-result";
+
+// What a folder holds.
+struct FolderContent {
+  enum class State { absent, empty, kytoon, foreign, not_a_folder } state = State::absent;
+  std::optional<ResultKind> kind;  // with State::kytoon
+  std::string description;         // e.g. "a `kytoon sweep` result", "files kytoon did not
+                                   // write (notes.txt, ...)"
+  std::vector<std::string> files;  // with State::kytoon: the files kytoon wrote (relative)
+};
+
+// Inspects `dir`: absent, empty, kytoon's own result (with its marker or, for older
+// versions, its JSON summary) or something else.
+FolderContent inspect_folder(const std::filesystem::path& dir);
+
+// The kind of kytoon result `dir` holds, from its marker (or, for older versions, its JSON
+// summary), without looking at the rest of its content; nothing if it is not one.
+std::optional<ResultKind> result_kind(const std::filesystem::path& dir);
+
+// How a command writes into its folder.
+enum class WriteMode {
+  replace,  // the folder is replaced whole (sweep, simulate, crosscheck, linearize, render)
+  merge,    // the new files are added to those of an earlier result of the same kind, and
+            // replace the files of the same name (plot, modeplot: one folder, several plots)
+};
+
+// Throws InputError(dir, 0, option, ...) unless `dir` may receive a result of `kind`: it is
+// absent or empty, or holds kytoon's own result of the same kind (or of another kind, with
+// `force`) and nothing else; and it does not lie inside another kytoon result (which that
+// command's next run would replace). The message names the folder and what it holds.
+void check_output_folder(const std::filesystem::path& dir, ResultKind kind, bool force,
+                         const std::string& option = "--out");
+
+// A folder being written under a temporary name `.NAME.partial-PID` next to `final_path`.
+// commit() checks the final folder again (check_output_folder), writes the marker and
+// renames the staging folder into place (or, in merge mode, moves its files into the
+// earlier result); the destructor removes the staging folder if commit() was not reached.
+// While it exists the staging folder is registered for removal when the process receives
+// SIGINT, SIGTERM or SIGHUP (install_staging_cleanup_handlers).
 class StagedDirectory {
  public:
-  explicit StagedDirectory(std::filesystem::path final_path);
+  StagedDirectory(std::filesystem::path final_path, ResultKind kind, bool force,
+                  WriteMode mode = WriteMode::replace);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;
@@ -28,12 +82,16 @@ class StagedDirectory {
 
  private:
   std::filesystem::path final_, staging_;
+  ResultKind kind_;
+  bool force_;
+  WriteMode mode_;
+  int slot_ = -1;  // in the signal handler's list
   bool committed_ = false;
 };
 
-// Throws InputError if `dir` exists and is neither empty nor an earlier kytoon result
-// (kytoon never replaces a folder it did not write).
-void check_replaceable(const std::filesystem::path& dir);
+// Installs the handlers of SIGINT, SIGTERM and SIGHUP that remove the registered staging
+// folders and then end the process by the same signal. Called once by main().
+void install_staging_cleanup_handlers();
 
 // A CSV table: a header row, then rows of numbers (shortest round-trip form) or text.
 // Refuses a non-finite number with a NumericalError naming the file, the row's first cell
@@ -44,7 +102,7 @@ class CsvTable {
   CsvTable& number(double x);
   CsvTable& text(std::string_view s);
   void end_row();
-  void write() const;  // throws std::runtime_error if the file cannot be written
+  void write() const;  // throws InputError naming the file if it cannot be written
 
  private:
   std::filesystem::path file_;
@@ -54,7 +112,14 @@ class CsvTable {
   std::string row_key_;
 };
 
-// Writes `content` to `file`, throwing std::runtime_error on failure.
+// Writes `content` to `file`, throwing InputError naming the file (and the system's reason)
+// on failure.
 void write_text_file(const std::filesystem::path& file, std::string_view content);
+
+// Reads a JSON file of an earlier result (summary.json, manifest.json, ...): a regular file
+// of bounded size, UTF-8, valid JSON. InputError(file, 0, key, ...) otherwise, saying what
+// the file was expected to be.
+nlohmann::json read_result_json(const std::filesystem::path& file, const std::string& key,
+                                const std::string& expected);
 
 }  // namespace kytoon::app

@@ -2,6 +2,7 @@
 #include "app/plot_command.h"
 
 #include "app/csv_file.h"
+#include "app/output_files.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -84,13 +85,9 @@ std::vector<render::CriticalMark> read_critical_csv(const fs::path& file) {
 }
 
 std::optional<nlohmann::json> read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(file.string(), 0, "", fmt::format("expected JSON: {}", e.what()));
-  }
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  return read_result_json(file, "", "the summary.json of a `kytoon sweep` result");
 }
 
 // Critical speeds of one axis from a summary.json (used when critical.csv is absent).
@@ -120,9 +117,11 @@ std::vector<render::CriticalMark> critical_from_summary(const nlohmann::json& j,
 bool is_axis_folder(const fs::path& p) { return fs::is_regular_file(p / "roots.csv"); }
 
 void check_range(const std::optional<std::pair<double, double>>& r, const char* option) {
-  if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second))
+  if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second &&
+              std::abs(r->first) <= kMaxPlotRange && std::abs(r->second) <= kMaxPlotRange))
     throw InputError("command line", 0, option,
-                     fmt::format("expected LO < HI, got {} {}", r->first, r->second));
+                     fmt::format("expected finite LO < HI within +-{:g}, got {} {}",
+                                 kMaxPlotRange, r->first, r->second));
 }
 
 std::string off_text(int n, const char* one, const char* many) {
@@ -168,6 +167,11 @@ render::RootPlotData read_axis_plot_data(const fs::path& axis_dir, std::ostream*
 }
 
 void write_axis_plots(const fs::path& axis_dir, const PlotRequest& request, std::ostream& out) {
+  write_axis_plots(axis_dir, axis_dir, axis_dir, request, out);
+}
+
+void write_axis_plots(const fs::path& axis_dir, const fs::path& plot_dir, const fs::path& shown_dir,
+                      const PlotRequest& request, std::ostream& out) {
   check_range(request.v_range, "--v-range");
   check_range(request.re_range, "--re-range");
   check_range(request.im_range, "--im-range");
@@ -179,12 +183,12 @@ void write_axis_plots(const fs::path& axis_dir, const PlotRequest& request, std:
   o.im_range = request.im_range;
   render::PlotReport speed, locus;
   try {
-    speed = render::write_speed_plot(data, o, axis_dir / "speed_plot");
-    locus = render::write_root_locus(data, o, axis_dir / "root_locus");
+    speed = render::write_speed_plot(data, o, plot_dir / "speed_plot");
+    locus = render::write_root_locus(data, o, plot_dir / "root_locus");
   } catch (const std::invalid_argument& e) {
     throw InputError((axis_dir / "roots.csv").string(), 0, "", e.what());
   }
-  const fs::path dir = axis_dir.lexically_normal();
+  const fs::path dir = shown_dir.lexically_normal();
   out << fmt::format("  wrote {}.{{png,svg}}: {} branches; {}, {}\n",
                      (dir / "speed_plot").string(), data.branches.size(),
                      off_text(speed.off_scale_im, "frequency", "frequencies"),
@@ -193,9 +197,34 @@ void write_axis_plots(const fs::path& axis_dir, const PlotRequest& request, std:
                      off_text(locus.off_scale, "root", "roots"));
 }
 
+namespace {
+
+// The folder of the whole sweep result that `dir` (an axis folder, a case folder or the
+// result itself) belongs to: the highest of it and its two parents that is a sweep result.
+fs::path sweep_root(const fs::path& dir) {
+  fs::path shown = dir.lexically_normal();
+  if (shown.filename().empty()) shown = shown.parent_path();
+  std::error_code ec;
+  fs::path abs = fs::absolute(shown, ec).lexically_normal();
+  fs::path root = shown;
+  for (int level = 1; level <= 2; ++level) {
+    abs = abs.parent_path();
+    shown = shown.has_parent_path() && shown.filename() != ".." ? shown.parent_path() : abs;
+    if (result_kind(abs) == ResultKind::sweep) root = shown;
+  }
+  return root;
+}
+
+}  // namespace
+
 void run_plot_command(const PlotRequest& request, std::ostream& out) {
+  check_range(request.v_range, "--v-range");
+  check_range(request.re_range, "--re-range");
+  check_range(request.im_range, "--im-range");
   const fs::path dir(request.dir);
-  if (!fs::is_directory(dir)) throw InputError(request.dir, 0, "DIR", "expected a folder written by kytoon sweep");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(request.dir, 0, "DIR", "expected a folder written by kytoon sweep");
   std::vector<fs::path> axis_dirs;
   auto add_axes = [&](const fs::path& d) {
     for (const char* a : kAxes)
@@ -210,7 +239,9 @@ void run_plot_command(const PlotRequest& request, std::ostream& out) {
       const std::string name = e.path().filename().string();
       if (!e.is_directory() || name.rfind("case-", 0) != 0) continue;
       const std::string digits = name.substr(5);
-      if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
+      if (digits.empty() || digits.size() > 9 ||
+          !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
+        continue;
       cases.emplace_back(std::stol(digits), e.path());
     }
     std::sort(cases.begin(), cases.end());
@@ -220,7 +251,19 @@ void run_plot_command(const PlotRequest& request, std::ostream& out) {
     throw InputError(request.dir, 0, "DIR",
                      "holds no sweep result: expected roots.csv in longitudinal/ or lateral/ "
                      "(or case-N/<axis>/); run kytoon sweep first");
-  for (const auto& a : axis_dirs) write_axis_plots(a, request, out);
+  const fs::path root = sweep_root(dir);
+  const fs::path plots = request.out ? fs::path(*request.out) : fs::path(root.string() + "-plots");
+  StagedDirectory staged(plots, ResultKind::plot, request.force, WriteMode::merge);
+  std::ostringstream lines;  // printed once the plots are in place
+  const fs::path root_abs = fs::absolute(root).lexically_normal();
+  for (const auto& a : axis_dirs) {
+    fs::path rel = fs::absolute(a).lexically_normal().lexically_relative(root_abs);
+    if (rel == ".") rel.clear();
+    fs::create_directories(staged.path() / rel);
+    write_axis_plots(a, staged.path() / rel, plots / rel, request, lines);
+  }
+  staged.commit();
+  out << lines.str();
 }
 
 }  // namespace kytoon::app

@@ -11,7 +11,9 @@
 //   critical.csv  mode,V,re,im,kind (kind oscillatory or divergence; may have no rows). If the
 //                 file is absent, the critical speeds of summary.json are used.
 //   summary.json  case.title: the case identification written in the plot titles.
-// Outputs, in the same folder: speed_plot.png, speed_plot.svg, root_locus.png, root_locus.svg.
+// Outputs: speed_plot.png, speed_plot.svg, root_locus.png, root_locus.svg per axis folder,
+// beside the sweep, not inside it (its next run replaces it whole): in `--out` (default
+// `<sweep folder>-plots`), with the sweep's layout (longitudinal/, case-N/lateral/, ...).
 #pragma once
 
 #include <filesystem>
@@ -30,17 +32,31 @@ struct PlotRequest {
   std::optional<std::pair<double, double>> v_range;   // m/s; default: from the data
   std::optional<std::pair<double, double>> re_range;  // 1/s; default: bulk of the data
   std::optional<std::pair<double, double>> im_range;  // rad/s; default: bulk of the data
+  std::optional<std::string> out;                     // default <sweep folder>-plots
+  bool force = false;  // may replace a kytoon result of another kind in `out`
 };
 
-// Writes speed_plot.{png,svg} and root_locus.{png,svg} into every axis folder (longitudinal/,
-// lateral/) found in DIR, also DIR/case-N/<axis>/, or into DIR itself if it is an axis
-// folder; prints what it wrote to `out`. Throws kytoon::InputError if DIR holds no sweep
-// result, a table is malformed or a range has lo >= hi; std::runtime_error if a file cannot
-// be written.
+// The largest magnitude of a --v-range, --re-range or --im-range bound (m/s, 1/s, rad/s).
+inline constexpr double kMaxPlotRange = 1e6;
+
+// Draws speed_plot.{png,svg} and root_locus.{png,svg} of every axis folder (longitudinal/,
+// lateral/) found in DIR, also DIR/case-N/<axis>/, or of DIR itself if it is an axis folder,
+// into the plot folder (above); every plot is staged and the folder written only when all
+// succeeded. Prints what it wrote to `out`. Throws kytoon::InputError if DIR holds no sweep
+// result, a table is malformed, a range is not finite with lo < hi within kMaxPlotRange, or
+// the plot folder holds something else than earlier plots.
 void run_plot_command(const PlotRequest& request, std::ostream& out);
 
-// The same for one axis folder (used by `kytoon sweep --plots` on its staging folder).
+// The plots of one axis folder into that folder (used by `kytoon sweep --plots` on its
+// staging folder).
 void write_axis_plots(const std::filesystem::path& axis_dir, const PlotRequest& options,
+                      std::ostream& out);
+
+// The plots of the axis folder `axis_dir` into `plot_dir`; the lines printed to `out` name
+// `shown_dir` (the folder the plots will have once committed).
+void write_axis_plots(const std::filesystem::path& axis_dir,
+                      const std::filesystem::path& plot_dir,
+                      const std::filesystem::path& shown_dir, const PlotRequest& options,
                       std::ostream& out);
 
 // Reads an axis folder's tables into plot data (throws InputError as above). `out_notes`,

@@ -40,19 +40,24 @@ int frames_for(const RenderRequest& r, double natural_duration) {
   const int given = (r.frames ? 1 : 0) + (r.duration ? 1 : 0) + (r.periods ? 1 : 0);
   if (given > 1)
     throw InputError("command line", 0, "--frames", "give one of --frames, --duration, --periods");
-  if (r.frames && *r.frames < 1)
-    throw InputError("command line", 0, "--frames", fmt::format("must be at least 1, got {}", *r.frames));
-  if (r.duration && !(*r.duration > 0.0))
-    throw InputError("command line", 0, "--duration", fmt::format("must be positive, got {}", *r.duration));
-  if (r.periods && !(*r.periods > 0.0))
-    throw InputError("command line", 0, "--periods", fmt::format("must be positive, got {}", *r.periods));
+  if (r.frames && (*r.frames < 1 || *r.frames > kMaxMovieFrames))
+    throw InputError("command line", 0, "--frames",
+                     fmt::format("expected 1 to {} frames, got {}", kMaxMovieFrames, *r.frames));
+  if (r.duration && (!(*r.duration > 0.0) || !std::isfinite(*r.duration)))
+    throw InputError("command line", 0, "--duration",
+                     fmt::format("expected a finite duration > 0 s, got {}", *r.duration));
+  if (r.periods && (!(*r.periods > 0.0) || !(*r.periods <= kMaxMoviePeriods)))
+    throw InputError("command line", 0, "--periods",
+                     fmt::format("expected 0 < periods <= {}, got {}", kMaxMoviePeriods,
+                                 *r.periods));
   if (r.frames) return *r.frames;
   const double T = r.duration ? *r.duration : natural_duration;
-  const int n = static_cast<int>(std::floor(T * r.movie.fps + 1e-9)) + 1;
-  if (n > 100000)
-    throw InputError("command line", 0, "--duration",
-                     fmt::format("{} frames is too many (at most 100000)", n));
-  return n;
+  const double n = std::floor(T * r.movie.fps + 1e-9) + 1;
+  if (!(n <= kMaxMovieFrames))
+    throw InputError("command line", 0, r.duration ? "--duration" : r.periods ? "--periods" : "--fps",
+                     fmt::format("{:.3g} s at {} frames/s is {:.3g} frames, more than {}", T,
+                                 r.movie.fps, n, kMaxMovieFrames));
+  return static_cast<int>(n);
 }
 
 bool ffmpeg_available() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
@@ -69,12 +74,19 @@ void validate(const MovieSettings& s) {
   if (s.mp4 && (s.width % 2 || s.height % 2))
     bad("--width", fmt::format("an MP4 (yuv420p) needs an even frame size, got {} x {}", s.width,
                                s.height));
-  if (!(s.fps > 0.0) || s.fps > 1000.0) bad("--fps", fmt::format("expected 0 < fps <= 1000, got {}", s.fps));
+  if (!(s.fps > 0.0) || !(s.fps <= 1000.0)) bad("--fps", fmt::format("expected 0 < fps <= 1000, got {}", s.fps));
   if (!render::parse_camera(s.camera))
     bad("--camera", fmt::format("unknown camera '{}'; the cameras are {}", s.camera,
                                 fmt::join(render::camera_names(), ", ")));
   if (s.antialias < 1 || s.antialias > 4)
     bad("--antialias", fmt::format("expected 1 .. 4, got {}", s.antialias));
+  // The supersampled frame is width x height x antialias^2 pixels of 4 bytes.
+  if (static_cast<double>(s.width) * s.height * s.antialias * s.antialias > 64.0 * 1024 * 1024)
+    bad("--antialias",
+        fmt::format("{} x {} px with antialias {} is {:.0f} M supersampled pixels, more than "
+                    "64 M: lower --antialias or the frame size",
+                    s.width, s.height, s.antialias,
+                    static_cast<double>(s.width) * s.height * s.antialias * s.antialias / 1048576));
 }
 
 std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
@@ -210,6 +222,9 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
   if (linear) {
     if (!r.mode || !r.speed)
       throw InputError("command line", 0, "--case", "needs --mode NAME and --speed V as well");
+    if (!std::isfinite(*r.speed) || !(*r.speed > 0.0))
+      throw InputError("command line", 0, "--speed",
+                       fmt::format("expected a finite wind speed > 0 m/s, got {}", *r.speed));
     const std::string name = *r.mode == "least-stable" ? least_stable_mode(*r.case_dir, *r.speed) : *r.mode;
     const LinearModeInput m = read_case_mode(*r.case_dir, name, *r.speed, p);
     const double w = std::abs(m.root.imag()), sigma = m.root.real();
@@ -225,7 +240,7 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
     const auto times = frame_times(frames_for(r, natural), r.movie.fps);  // natural has --periods
     // Amplitude: 5 deg by default, reduced so that a growing mode stays under 20 deg.
     double amplitude = r.amplitude_deg.value_or(5.0);
-    if (!(amplitude > 0.0) || amplitude > 45.0)
+    if (!(amplitude > 0.0) || !(amplitude <= 45.0))
       throw InputError("command line", 0, "--amplitude",
                        fmt::format("expected 0 < amplitude <= 45 deg, got {}", amplitude));
     const double growth = r.steady ? 1.0 : std::exp(std::max(0.0, sigma) * times.back());
@@ -248,8 +263,7 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
     stem = "render-" + fs::path(*r.trajectory).filename().string();
   }
   const fs::path dir = r.out ? fs::path(*r.out) : fs::path("kytoon-results") / stem;
-  check_replaceable(dir);
-  StagedDirectory staged(dir);
+  StagedDirectory staged(dir, ResultKind::render, r.force);
   const std::string what = write_movie(staged.path(), p, motion, nullptr, r.movie, {}, show_progress);
   staged.commit();
   out << fmt::format("{}{}{}\n  {}; results in {}/\n", motion.source,

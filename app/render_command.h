@@ -39,7 +39,12 @@ struct RenderRequest {
   bool steady = false;                    // remove the mode's growth or decay
   std::optional<std::string> out;         // default kytoon-results/render-<mode or trajectory>
   MovieSettings movie;
+  bool force = false;                     // may replace a kytoon result of another kind in `out`
 };
+
+// Bounds of a movie: frames, periods.
+inline constexpr int kMaxMovieFrames = 100000;
+inline constexpr double kMaxMoviePeriods = 1000.0;
 
 // Writes frame_00000.png ... and manifest.json (frame -> time, camera, source, lambda), and
 // movie.mp4 with `mp4` when ffmpeg is found (else it says so on `out` and writes the frames).

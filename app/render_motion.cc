@@ -13,6 +13,7 @@
 
 #include "app/csv_file.h"
 #include "app/modeplot_command.h"
+#include "app/output_files.h"
 #include "app/sweep_report.h"
 #include "models/errors.h"
 #include "models/neumark_cable.h"
@@ -34,15 +35,7 @@ constexpr const char* kCaseFolder = "the folder of one case of a `kytoon sweep` 
 constexpr const char* kTrajectoryFolder = "the result folder of `kytoon simulate`";
 
 nlohmann::json read_json(const fs::path& f, const std::string& key, const std::string& expected) {
-  std::ifstream in(f);
-  if (!in)
-    throw InputError(f.string(), 0, key,
-                     fmt::format("cannot read {}; expected {}", f.filename().string(), expected));
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(f.string(), 0, key, fmt::format("not valid JSON: {}", e.what()));
-  }
+  return read_result_json(f, key, fmt::format("the {} of {}", f.filename().string(), expected));
 }
 
 // The row of `file` whose V matches `speed`.

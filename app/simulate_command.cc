@@ -1,5 +1,6 @@
 #include "app/simulate_command.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -22,33 +23,73 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   CaseConfig c = cases.front();
   for (const auto& s : request.sets) apply_parameter_override(s, c);
   validate_case(c);
-  // Defaults, then the scenario's [simulation] table, then the command line.
+  // Defaults, then the scenario's [simulation] table, then the command line. Each value is
+  // checked where it is read and named by its source.
   sim::SimulationConfig config;
   const SimulationSettings& ss = c.simulation;
   const sim::SimulationConfig& cli = request.config;
-  const auto given = [&](const char* option) { return request.given.count(option) > 0; };
-  const auto pick = [&](const char* option, const std::optional<double>& scenario,
-                        double cli_value, double& target) {
+  const auto given = [&](const std::string& option) { return request.given.count(option) > 0; };
+  // A bad value: the option if the command line gave it, else the scenario's line and key.
+  const auto bad = [&](const std::string& option, const char* key, const std::string& what) {
+    if (given(option)) throw InputError("command line", 0, option, what);
+    const auto it = ss.set_at.find(key);
+    throw InputError(c.source, it == ss.set_at.end() ? 0 : it->second,
+                     std::string("simulation.") + key, what);
+  };
+  struct Range {
+    double lo, hi;
+    bool lo_open;  // lo < x (else lo <= x)
+    const char* unit;
+  };
+  const auto pick = [&](const char* option, const char* key, const std::optional<double>& scenario,
+                        double cli_value, double& target, Range r) {
     if (given(option)) target = cli_value;
     else if (scenario) target = *scenario;
+    else return;
+    const double x = target;
+    if (!std::isfinite(x) || (r.lo_open ? !(x > r.lo) : !(x >= r.lo)) || !(x <= r.hi))
+      bad(option, key, fmt::format("expected a finite value {} {} and <= {}{}, got {}",
+                                   r.lo_open ? ">" : ">=", r.lo, r.hi, r.unit, x));
   };
-  pick("--speed", ss.speed, cli.wind_speed, config.wind_speed);
-  pick("--duration", ss.duration, cli.duration, config.duration);
-  pick("--output-interval", ss.output_interval, cli.output_interval, config.output_interval);
-  pick("--rtol", ss.rtol, cli.relative_tolerance, config.relative_tolerance);
-  pick("--atol", ss.atol, cli.absolute_tolerance, config.absolute_tolerance);
-  pick("--ea", ss.ea, cli.axial_stiffness, config.axial_stiffness);
-  pick("--axial-damping", ss.axial_damping, cli.axial_damping, config.axial_damping);
-  pick("--pitch", ss.pitch_deg, cli.disturbance.pitch_deg, config.disturbance.pitch_deg);
-  pick("--yaw", ss.yaw_deg, cli.disturbance.yaw_deg, config.disturbance.yaw_deg);
-  pick("--roll", ss.roll_deg, cli.disturbance.roll_deg, config.disturbance.roll_deg);
-  pick("--gust", ss.gust, cli.disturbance.gust, config.disturbance.gust);
+  pick("--speed", "speed", ss.speed, cli.wind_speed, config.wind_speed, {0, 1000, true, " m/s"});
+  pick("--duration", "duration", ss.duration, cli.duration, config.duration,
+       {0, 1e7, true, " s"});
+  pick("--output-interval", "output_interval", ss.output_interval, cli.output_interval,
+       config.output_interval, {0, 1e7, true, " s"});
+  pick("--rtol", "rtol", ss.rtol, cli.relative_tolerance, config.relative_tolerance,
+       {0, 0.1, true, ""});
+  pick("--atol", "atol", ss.atol, cli.absolute_tolerance, config.absolute_tolerance,
+       {0, 1, true, ""});
+  pick("--ea", "ea", ss.ea, cli.axial_stiffness, config.axial_stiffness, {0, 1e12, true, " N"});
+  pick("--axial-damping", "axial_damping", ss.axial_damping, cli.axial_damping,
+       config.axial_damping, {0, 1e12, false, " N s"});
+  pick("--pitch", "disturbance", ss.pitch_deg, cli.disturbance.pitch_deg,
+       config.disturbance.pitch_deg, {-90, 90, false, " deg"});
+  pick("--yaw", "disturbance", ss.yaw_deg, cli.disturbance.yaw_deg, config.disturbance.yaw_deg,
+       {-180, 180, false, " deg"});
+  pick("--roll", "disturbance", ss.roll_deg, cli.disturbance.roll_deg,
+       config.disturbance.roll_deg, {-90, 90, false, " deg"});
+  pick("--gust", "disturbance", ss.gust, cli.disturbance.gust, config.disturbance.gust,
+       {-1000, 1000, false, " m/s"});
   double tether_interval = 1.0;
-  pick("--tether-interval", ss.tether_interval, request.tether_output_interval, tether_interval);
+  pick("--tether-interval", "tether_interval", ss.tether_interval,
+       request.tether_output_interval, tether_interval, {0, 1e7, true, " s"});
   if (given("--nodes")) config.segments = cli.segments;
   else if (ss.nodes) config.segments = *ss.nodes;
+  if ((given("--nodes") || ss.nodes) &&
+      (config.segments < 2 || config.segments > kMaxTetherSegments))
+    bad("--nodes", "nodes",
+        fmt::format("expected 2 to {} tether segments, got {}", kMaxTetherSegments,
+                    config.segments));
   if (given("--offset")) config.disturbance.offset = cli.disturbance.offset;
   else if (ss.offset) config.disturbance.offset = {(*ss.offset)[0], (*ss.offset)[1], (*ss.offset)[2]};
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(config.disturbance.offset[k]) ||
+        std::abs(config.disturbance.offset[k]) > 1e4)
+      bad("--offset", "disturbance",
+          fmt::format("expected finite displacements of at most 1e4 m, got {} {} {}",
+                      config.disturbance.offset.x(), config.disturbance.offset.y(),
+                      config.disturbance.offset.z()));
   if (given("--no-hull-contact")) config.hull_contact = cli.hull_contact;
   else if (ss.hull_contact) config.hull_contact = *ss.hull_contact;
   if (given("--munk-moment")) config.dynamics.munk_moment = cli.dynamics.munk_moment;
@@ -68,18 +109,33 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   if (!given("--duration") && !ss.duration)
     throw InputError(c.source, 0, "duration",
                      "the duration is missing: give --duration T or duration in [simulation]");
+  if (config.duration / config.output_interval > kMaxSimulationSamples)
+    bad(given("--output-interval") || !ss.output_interval ? "--output-interval" : "--duration",
+        ss.output_interval ? "output_interval" : "duration",
+        fmt::format("{} s every {} s is {:.3g} samples, more than {:g}: choose a longer "
+                    "output interval",
+                    config.duration, config.output_interval,
+                    config.duration / config.output_interval, kMaxSimulationSamples));
+  if (config.duration / tether_interval * (config.segments + 1) > kMaxTetherRows)
+    bad("--tether-interval", "tether_interval",
+        fmt::format("{} s every {} s with {} nodes is {:.3g} rows of tether.csv, more than "
+                    "{:g}: choose a longer tether interval",
+                    config.duration, tether_interval, config.segments + 1,
+                    config.duration / tether_interval * (config.segments + 1), kMaxTetherRows));
+  if (!(config.wind_speed + config.disturbance.gust > 0.0))
+    bad("--gust", "disturbance",
+        fmt::format("the wind after the gust, {} + {} m/s, must be positive", config.wind_speed,
+                    config.disturbance.gust));
   config.tether = tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
   config.dynamics.added_mass = added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
   config.dynamics.cm_alphadot = c.options.cm_alphadot;
   config.jacobian = request.jacobian == "difference-quotient" ? sim::JacobianKind::difference_quotient
                                                              : sim::JacobianKind::automatic;
-  if (!(tether_interval > 0.0))
-    throw InputError("--tether-interval", 0, "--tether-interval", "must be positive");
 
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
                                          (fs::path(request.input).stem().string() + "-simulation");
-  check_replaceable(dir);
+  StagedDirectory staged(dir, ResultKind::simulate, request.force);
 
   sim::SimulationResult r;
   try {
@@ -88,15 +144,17 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
     });
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
-    // A simulation setting out of range: name the scenario's line if it came from there.
-    const auto it = ss.set_at.find(e.key());
-    if (it != ss.set_at.end() && !given(("--" + e.key()).c_str()))
-      throw InputError(c.source, it->second, "simulation." + e.key(), e.detail());
-    throw InputError("command line", 0, e.key(), e.detail());
+    // A setting the model refuses: the option if the command line gave it, else the
+    // scenario's line and key.
+    std::string option = "--" + e.key();
+    std::replace(option.begin(), option.end(), '_', '-');
+    if (e.key() == "segments") option = "--nodes";
+    const std::string key = e.key() == "segments" ? "nodes" : e.key();
+    if (given(option) || ss.set_at.count(key)) bad(option, key.c_str(), e.detail());
+    const auto it = c.set_at.find(e.key());
+    throw InputError(c.source, it == c.set_at.end() ? c.line : it->second, e.key(), e.detail());
   }
   if (show_progress) std::cerr << "\n";
-
-  StagedDirectory staged(dir);
   CsvTable traj(staged.path() / "trajectory.csv",
                 {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "p", "q", "r",
                  "airspeed", "alpha_deg", "beta_deg", "tension_top", "tension_winch",

@@ -25,10 +25,20 @@ struct SimulateRequest {
   // The command-line options given ("--speed", "--pitch", ...): they override the
   // scenario's [simulation] table, which overrides the defaults.
   std::set<std::string> given;
+  bool force = false;  // may replace a kytoon result of another kind in `out`
 };
 
+// Upper bounds of the settings (docs/simulation.md): the output samples a run may produce
+// (duration / output_interval), the tether rows (duration / tether_interval * nodes) and the
+// tether's segments.
+inline constexpr double kMaxSimulationSamples = 1e6;
+inline constexpr double kMaxTetherRows = 2e7;
+inline constexpr int kMaxTetherSegments = 200;
+
+// Every setting is checked finite and in range where it is read; a bad value is an InputError
+// naming the command-line option, or the scenario file, line and key it came from.
 // Throws InputError (exit 2) or NumericalError (exit 1); writes nothing unless the run
-// completed. Progress goes to `progress` when it is a terminal.
+// completed (the result folder is staged from the start). Progress goes to `progress` when it is a terminal.
 void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress);
 
 }  // namespace kytoon::app

@@ -86,12 +86,11 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   }
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") / fs::path(request.input).stem();
-  check_replaceable(dir);  // before any work: a bad --out is bad input
+  // Before any work: a bad --out is bad input.
+  StagedDirectory staged(dir, ResultKind::sweep, request.force);
 
   std::vector<CaseRun> runs;
   for (auto& c : cases) runs.push_back(run_case(std::move(c)));
-
-  StagedDirectory staged(dir);
   nlohmann::json index = nlohmann::json::array();
   std::vector<fs::path> case_dirs;
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -18,6 +18,7 @@ struct SweepRequest {
   std::vector<std::string> sets;    // NAME=VALUE overrides of NAMELIST variables
   bool classic = false;             // also write the tape-style listings
   bool plots = false;               // also write the root plots (speed plot, root locus)
+  bool force = false;               // may replace a kytoon result of another kind in `out`
 };
 
 // Applies one --set NAME=VALUE to a case (InputError naming the key if NAME is unknown or
@@ -25,7 +26,8 @@ struct SweepRequest {
 void apply_parameter_override(const std::string& assignment, CaseConfig& c);
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
-// or NumericalError (exit 1); writes nothing unless every case succeeded.
+// or NumericalError (exit 1); writes nothing unless every case succeeded. The result folder
+// is staged from the start, so that an interrupted sweep leaves nothing behind.
 void run_sweep_command(const SweepRequest& request, std::ostream& out);
 
 }  // namespace kytoon::app
