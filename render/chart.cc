@@ -2,6 +2,7 @@
 // places), computed once with a measuring context, then the same drawing code run on an
 // image surface (PNG) and an SVG surface, so the two files show the same picture.
 #include "render/chart.h"
+#include "render/drawing_error.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -70,11 +71,15 @@ std::string marker_name(Marker m) {
   return "";
 }
 
+// Ticks of one axis are at most this many, whatever the range.
+constexpr int kMaxTicks = 64;
+
 double nice_step(double span, int target) {
   if (!(span > 0) || !std::isfinite(span)) return 1;
-  target = std::max(target, 1);
+  target = std::clamp(target, 1, kMaxTicks - 1);
   const double raw = span / target;
   double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  if (!(decade > 0) || !std::isfinite(decade)) return span;
   // Rounding in log10/pow can leave the decade a hair off; walk the 1-2-5 ladder from one
   // decade below so the smallest admissible step is found exactly.
   decade /= 10;
@@ -85,15 +90,20 @@ double nice_step(double span, int target) {
     }
     decade *= 10;
   }
-  return decade;
+  return span;
 }
 
+// At most kMaxTicks ticks; none for a range that is not finite with lo < hi (its span too).
 std::vector<double> nice_ticks(Range r, int target) {
   std::vector<double> ticks;
-  if (!(r.hi > r.lo) || !std::isfinite(r.lo) || !std::isfinite(r.hi)) return ticks;
+  if (!(r.hi > r.lo) || !std::isfinite(r.lo) || !std::isfinite(r.hi) ||
+      !std::isfinite(r.hi - r.lo))
+    return ticks;
   const double step = nice_step(r.hi - r.lo, target);
   const double first = std::ceil(r.lo / step - 1e-9);
   const double last = std::floor(r.hi / step + 1e-9);
+  // k * step must be exact integers apart: refuse steps below the resolution of the bounds.
+  if (!(last - first < kMaxTicks) || !(first + 1 > first) || !(last - 1 < last)) return ticks;
   for (double k = first; k <= last; k += 1) {
     double v = k * step;
     if (std::abs(v) < 1e-9 * step) v = 0;  // no -0 and no 1e-17 from k * step
@@ -103,7 +113,7 @@ std::vector<double> nice_ticks(Range r, int target) {
 }
 
 Range nice_range(Range r, int target) {
-  if (!std::isfinite(r.lo) || !std::isfinite(r.hi)) return {0, 1};
+  if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || !std::isfinite(r.hi - r.lo)) return {0, 1};
   if (r.lo > r.hi) std::swap(r.lo, r.hi);
   if (r.hi - r.lo <= 1e-12 * std::max(std::abs(r.lo), std::abs(r.hi))) {
     const double w = r.lo == 0 ? 1 : 0.1 * std::abs(r.lo);
@@ -231,10 +241,8 @@ struct CairoDeleter {
 using CairoPtr = std::unique_ptr<cairo_t, CairoDeleter>;
 using SurfacePtr = std::unique_ptr<cairo_surface_t, CairoDeleter>;
 
-void check(cairo_status_t status, const char* function, const fs::path& file) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(fmt::format("{}: {}: {}", file.string(), function,
-                                         cairo_status_to_string(status)));
+void check(cairo_status_t status, const char* /*function*/, const fs::path& file) {
+  check_drawing(status, "the figure", file);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -292,7 +300,13 @@ struct DataExtent {
 };
 
 Range resolve(const Axis& axis, DataExtent e) {
-  if (axis.range) return *axis.range;
+  if (axis.range) {
+    const Range& r = *axis.range;
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo < r.hi && std::isfinite(r.hi - r.lo)))
+      throw std::invalid_argument(fmt::format("chart: the axis range [{}, {}] is not finite with "
+                                              "lo < hi", r.lo, r.hi));
+    return r;
+  }
   if (axis.include_zero) e.add(0);
   if (e.empty()) return {0, 1};
   return padded_nice_range({e.lo, e.hi}, axis.target_ticks);
@@ -1018,7 +1032,7 @@ void commit_file(const fs::path& tmp, const fs::path& final_path) {
   fs::rename(tmp, final_path, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: cannot write: {}", final_path.string(), ec.message()));
+    throw InputError(final_path.string(), 0, "", fmt::format("cannot write: {}", ec.message()));
   }
 }
 
@@ -1085,7 +1099,7 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
       if (!f) {
         std::error_code ec;
         fs::remove(tmp, ec);
-        throw std::runtime_error(fmt::format("{}: cannot write", svg.string()));
+        throw InputError(svg.string(), 0, "", "cannot write the figure");
       }
     }
     commit_file(tmp, svg);

@@ -1,4 +1,5 @@
 #include "render/mode_shape.h"
+#include "render/drawing_error.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -204,10 +205,8 @@ struct ContextDeleter {
 using Surface = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
 using Context = std::unique_ptr<cairo_t, ContextDeleter>;
 
-void check(cairo_status_t status, const char* function, const std::filesystem::path& file) {
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(fmt::format("{}: {} failed: {}", file.string(), function,
-                                         cairo_status_to_string(status)));
+void check(cairo_status_t status, const char* /*function*/, const std::filesystem::path& file) {
+  check_drawing(status, "the mode plot", file);
 }
 
 struct Rgb {
@@ -601,7 +600,8 @@ void finish(const std::filesystem::path& tmp, const std::filesystem::path& file)
   std::filesystem::rename(tmp, file, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("{}: cannot rename the finished plot", file.string()));
+    throw InputError(file.string(), 0, "",
+                     fmt::format("cannot write the finished plot: {}", ec.message()));
   }
 }
 

@@ -31,7 +31,8 @@ void check_input(const RootPlotData& data, const RootPlotOptions& o) {
                                               "and {} imaginary parts", b.mode, b.V.size(),
                                               b.re.size(), b.im.size()));
   auto range_ok = [](const std::optional<std::pair<double, double>>& r, const char* what) {
-    if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second))
+    if (r && !(std::isfinite(r->first) && std::isfinite(r->second) && r->first < r->second &&
+               std::isfinite(r->second - r->first)))
       throw std::invalid_argument(fmt::format("root plot: {} range [{}, {}] needs lo < hi",
                                               what, r->first, r->second));
   };
