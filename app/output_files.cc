@@ -288,7 +288,8 @@ void check_output_folder(const fs::path& dir, ResultKind kind, bool force,
   using State = FolderContent::State;
   // Inside another result: its next run would replace this folder with it.
   std::error_code ec;
-  const fs::path abs = fs::absolute(dir, ec).lexically_normal();
+  fs::path abs = fs::absolute(dir, ec).lexically_normal();
+  if (abs.filename().empty()) abs = abs.parent_path();  // "DIR/"
   for (fs::path p = abs.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
     if (!fs::is_directory(p, ec)) continue;
     std::optional<ResultKind> outer;
