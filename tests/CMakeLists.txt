@@ -27,6 +27,7 @@ kytoon_test(app_namelist_deck_test app/namelist_deck_test.cc)
 kytoon_test(app_scenario_file_test app/scenario_file_test.cc)
 kytoon_test(app_crosscheck_command_test app/crosscheck_command_test.cc)
 kytoon_test(app_render_command_test app/render_command_test.cc)
+kytoon_test(app_output_safety_test app/output_safety_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::models)
 kytoon_test(models_neumark_cable_test models/neumark_cable_test.cc)

@@ -298,9 +298,11 @@ TEST_F(SweepCommand, CommandLineExitCodes) {
                    (dir_ / "ok").string()),
             0);
   // The plots of that result, and the mode plot of one of its modes and of the report's cards.
+  // The plots go beside the sweep, not into it.
   EXPECT_EQ(status("plot " + (dir_ / "ok").string()), 0);
-  EXPECT_TRUE(fs::exists(dir_ / "ok/longitudinal/speed_plot.png"));
-  EXPECT_TRUE(fs::exists(dir_ / "ok/lateral/root_locus.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "ok-plots/longitudinal/speed_plot.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "ok-plots/lateral/root_locus.svg"));
+  EXPECT_FALSE(fs::exists(dir_ / "ok/longitudinal/speed_plot.png"));
   EXPECT_EQ(status("plot " + (dir_ / "nothing").string()), 2);
   EXPECT_EQ(status("plot " + (dir_ / "ok").string() + " --im-range 3 1"), 2);
   EXPECT_EQ(status("modeplot --case " + (dir_ / "ok").string() + " --mode long-1 --speed 2 --out " +

@@ -470,14 +470,17 @@ TEST(ModeplotCommand, DeckWithoutProgramNameNeedsAxis) {
   std::ofstream(deck_file) << deck(kCard2, kCard3, kCard4);
   app::ModeplotRequest r;
   r.cards = deck_file.string();
-  r.out = (dir.path() / "plot").string();
+  r.out = (dir.path() / "plot").string();  // a stem in the deck's own folder
   std::ostringstream out;
   EXPECT_THROW(app::run_modeplot_command(r, out), InputError);
   r.axis = "longitudinal";
   r.frames = 3;  // override of NFRM
+  // The deck's folder holds the user's deck: kytoon does not write into it.
+  EXPECT_THROW(app::run_modeplot_command(r, out), InputError);
+  r.out = (dir.path() / "plots" / "plot").string();
   app::run_modeplot_command(r, out);
-  expect_png_and_svg(dir.path() / "plot");
-  const auto summary = nlohmann::json::parse(read_file(dir.path() / "plot.json"));
+  expect_png_and_svg(dir.path() / "plots" / "plot");
+  const auto summary = nlohmann::json::parse(read_file(dir.path() / "plots" / "plot.json"));
   EXPECT_EQ(summary["options"]["frames"], 3);
 }
 
@@ -526,9 +529,11 @@ TEST(ModeplotCommand, ModeOfASweep) {
   q.case_dir = dir.path().string();
   q.mode = "lat-3";
   q.speed = 20.0;
+  q.out = (dir.path() / "mp" / "").string();
   std::ostringstream out;
   app::run_modeplot_command(q, out);
-  expect_png_and_svg(dir.path() / "lateral" / "modeplot-lat-3-V20");
+  expect_png_and_svg(dir.path() / "mp" / "modeplot-lat-3-V20");
+  EXPECT_FALSE(fs::exists(dir.path() / "lateral" / "modeplot-lat-3-V20.png"));
 }
 
 TEST(ModeplotCommand, SweepErrorsNameWhatIsAvailable) {

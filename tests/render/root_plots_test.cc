@@ -502,12 +502,15 @@ TEST(PlotCommand, WritesBothPlotsInEveryAxisFolder) {
   d.axis = "lateral";
   write_axis_folder(tmp.path() / "lateral", d, false);
   std::ostringstream out;
-  app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out);
+  const fs::path plots = tmp.path() / "plots";
+  app::run_plot_command({tmp.path().string(), false, {}, {}, {}, plots.string()}, out);
   for (const char* axis : {"longitudinal", "lateral"})
-    for (const char* f : {"speed_plot.png", "speed_plot.svg", "root_locus.png", "root_locus.svg"})
-      EXPECT_TRUE(fs::is_regular_file(tmp.path() / axis / f)) << axis << "/" << f;
+    for (const char* f : {"speed_plot.png", "speed_plot.svg", "root_locus.png", "root_locus.svg"}) {
+      EXPECT_TRUE(fs::is_regular_file(plots / axis / f)) << axis << "/" << f;
+      EXPECT_FALSE(fs::exists(tmp.path() / axis / f)) << "written into the sweep: " << f;
+    }
   EXPECT_NE(out.str().find("3 frequencies off scale"), std::string::npos) << out.str();
-  EXPECT_NE(out.str().find((tmp.path() / "lateral" / "root_locus").string()), std::string::npos);
+  EXPECT_NE(out.str().find((plots / "lateral" / "root_locus").string()), std::string::npos);
 }
 
 TEST(PlotCommand, ReadsModesCriticalSpeedsAndTitle) {
@@ -551,25 +554,28 @@ TEST(PlotCommand, FindsCaseFoldersAndAnAxisFolderGivenDirectly) {
   write_axis_folder(tmp.path() / "case-1" / "longitudinal", d, true);
   write_axis_folder(tmp.path() / "case-2" / "longitudinal", d, true);
   std::ostringstream out;
-  app::run_plot_command({tmp.path().string(), true, {}, {}, {}}, out);
-  EXPECT_TRUE(fs::is_regular_file(tmp.path() / "case-1" / "longitudinal" / "speed_plot.png"));
-  EXPECT_TRUE(fs::is_regular_file(tmp.path() / "case-2" / "longitudinal" / "root_locus.svg"));
-  fs::remove(tmp.path() / "case-1" / "longitudinal" / "speed_plot.png");
-  app::run_plot_command({(tmp.path() / "case-1" / "longitudinal").string(), false, {}, {}, {}}, out);
-  EXPECT_TRUE(fs::is_regular_file(tmp.path() / "case-1" / "longitudinal" / "speed_plot.png"));
+  const fs::path plots = tmp.path() / "plots";
+  app::run_plot_command({tmp.path().string(), true, {}, {}, {}, plots.string()}, out);
+  EXPECT_TRUE(fs::is_regular_file(plots / "case-1" / "longitudinal" / "speed_plot.png"));
+  EXPECT_TRUE(fs::is_regular_file(plots / "case-2" / "longitudinal" / "root_locus.svg"));
+  // An axis folder given directly: its plots at the top of the plot folder.
+  const fs::path one = tmp.path() / "one";
+  app::run_plot_command(
+      {(tmp.path() / "case-1" / "longitudinal").string(), false, {}, {}, {}, one.string()}, out);
+  EXPECT_TRUE(fs::is_regular_file(one / "speed_plot.png"));
 }
 
 TEST(PlotCommand, BadInputNamesFileLineAndColumn) {
   TempDir tmp;
   std::ostringstream out;
   // No sweep result.
-  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out), InputError);
-  EXPECT_THROW(app::run_plot_command({(tmp.path() / "missing").string(), false, {}, {}, {}}, out),
+  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out), InputError);
+  EXPECT_THROW(app::run_plot_command({(tmp.path() / "missing").string(), false, {}, {}, {}, {}}, out),
                InputError);
   // A malformed number.
   write_file(tmp.path() / "longitudinal" / "roots.csv", "V,re,im,mode\n1,-1,2,long-1\n2,x,2,long-1\n");
   try {
-    app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out);
+    app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3);
@@ -579,24 +585,24 @@ TEST(PlotCommand, BadInputNamesFileLineAndColumn) {
   // A row with a missing field.
   write_file(tmp.path() / "longitudinal" / "roots.csv", "V,re,im,mode\n1,-1,2,long-1\n2,-1,long-1\n");
   try {
-    app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out);
+    app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 3);
   }
   // A missing column.
   write_file(tmp.path() / "longitudinal" / "roots.csv", "V,re,mode\n1,-1,long-1\n");
-  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out), InputError);
+  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out), InputError);
   // A bad kind in critical.csv, and a bad range.
   write_file(tmp.path() / "longitudinal" / "roots.csv", "V,re,im,mode\n1,-1,2,long-1\n2,-1,2,long-1\n");
   write_file(tmp.path() / "longitudinal" / "critical.csv", "mode,V,re,im,kind\nlong-1,1.5,0,2,flutter\n");
-  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out), InputError);
+  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out), InputError);
   fs::remove(tmp.path() / "longitudinal" / "critical.csv");
-  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, std::make_pair(5.0, 1.0), {}, {}}, out),
+  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, std::make_pair(5.0, 1.0), {}, {}, {}}, out),
                InputError);
   // Malformed summary.json.
   write_file(tmp.path() / "longitudinal" / "summary.json", "{\"case\": ");
-  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}}, out), InputError);
+  EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out), InputError);
 }
 
 }  // namespace
