@@ -107,9 +107,10 @@ std::vector<render::CriticalMark> critical_from_summary(const nlohmann::json& j,
       m.mode = c.value("mode", std::string());
       out.push_back(std::move(m));
     }
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const nlohmann::json::exception&) {
     throw InputError(file.string(), 0, "critical_speeds",
-                     fmt::format("expected entries with V, root.re, root.im: {}", e.what()));
+                     "expected entries with numbers V, root.re and root.im and texts kind and "
+                     "mode");
   }
   return out;
 }
