@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <queue>
 #include <tuple>
 
 #include "models/errors.h"
@@ -15,36 +16,83 @@
 namespace kytoon::models {
 namespace {
 
-// Relative accuracy asked of every cable quadrature (error estimate over the integral's L1
-// norm): far below the report's 6 printed digits and well above the rounding floor of a
-// 15-point Gauss-Kronrod rule, so that the adaptive bisection stops after a few levels.
+// Relative accuracy asked of every cable quadrature (sum of the pieces' error estimates over
+// the integral's L1 norm): far below the report's 6 printed digits and well above the
+// rounding floor of a 15-point Gauss-Kronrod rule. The integrands peak sharply at one end
+// in a strong wind (near gamma = 0, width sqrt(2p)) or a weak one (near pi/2, width 1/(2p)),
+// so the bisection is global, always of the piece with the largest error; at most
+// kMaxPieces pieces bound the work of one quadrature, and an estimate still above
+// kQuadratureGiveUp there is a NumericalError.
 constexpr double kQuadratureTolerance = 1e-12;
-constexpr unsigned kMaxDepth = 15;
+constexpr std::size_t kMaxPieces = 2000;
+constexpr double kQuadratureGiveUp = 1e-8;
 
 struct CableShape {
   double p, q, exponent;  // p, q of eqs. (12b, 12c) and p/q
   explicit CableShape(double p_) : p(p_), q(std::sqrt(1.0 + p_ * p_)), exponent(p_ / q) {}
-  double tau(double g) const {
-    const double c = std::cos(g);
-    return std::pow((q + p - c) / (q - p + c), exponent);
+  // (q + p - cos g) / (q - p + cos g), the base of tau, without cancellation where the cable
+  // is nearly horizontal and p small (a strong wind): q - cos g = p^2 / (q + 1) + 2 sin^2(g/2)
+  // and q - p = 1 / (q + p).
+  double base(double g) const {
+    const double h = std::sin(0.5 * g);
+    return (p + p * p / (q + 1.0) + 2.0 * h * h) / (1.0 / (q + p) + std::cos(g));
   }
-  // tau / (sin^2 g + 2p cos g): the integrand of eqs. (12d) and (13).
+  double tau(double g) const { return std::pow(base(g), exponent); }
+  // tau / (sin^2 g + 2p cos g): the integrand of eqs. (12d) and (13), with sin^2 g from sin g
+  // (1 - cos^2 g would lose every digit at small g, where this integrand peaks).
   double lambda_integrand(double g) const {
-    const double c = std::cos(g);
-    return std::pow((q + p - c) / (q - p + c), exponent) / (1.0 - c * c + 2.0 * p * c);
+    const double s = std::sin(g);
+    return tau(g) / (s * s + 2.0 * p * std::cos(g));
   }
 };
+
+struct Piece {
+  double a, b, value, error, l1;
+  bool operator<(const Piece& o) const { return error < o.error; }
+};
+
+template <class F>
+Piece gauss_kronrod_piece(F& f, double a, double b) {
+  // One 15-point rule on [a, b] (no bisection); Boost's error of a single rule is that of
+  // the rule on [-1, 1], so scale it by the half-width.
+  double error = 0.0, l1 = 0.0;
+  const double v =
+      boost::math::quadrature::gauss_kronrod<double, 15>::integrate(f, a, b, 0, 0.0, &error, &l1);
+  return {a, b, v, error * 0.5 * std::abs(b - a), l1};
+}
 
 template <class F>
 double integrate(F f, double a, double b, const char* what) {
   if (a == b) return 0.0;
-  double error = 0.0;
-  const double v = boost::math::quadrature::gauss_kronrod<double, 15>::integrate(
-      f, a, b, kMaxDepth, kQuadratureTolerance, &error);
-  if (!std::isfinite(v))
+  std::priority_queue<Piece> pieces;
+  pieces.push(gauss_kronrod_piece(f, a, b));
+  double value = pieces.top().value, error = pieces.top().error, l1 = pieces.top().l1;
+  while (error > kQuadratureTolerance * l1 && pieces.size() < kMaxPieces) {
+    const Piece worst = pieces.top();
+    pieces.pop();
+    const double mid = 0.5 * (worst.a + worst.b);
+    if (!(mid > std::min(worst.a, worst.b) && mid < std::max(worst.a, worst.b))) break;
+    const Piece left = gauss_kronrod_piece(f, worst.a, mid), right = gauss_kronrod_piece(f, mid, worst.b);
+    value += left.value + right.value - worst.value;
+    error += left.error + right.error - worst.error;
+    l1 += left.l1 + right.l1 - worst.l1;
+    pieces.push(left);
+    pieces.push(right);
+  }
+  if (!std::isfinite(value))
     throw NumericalError(fmt::format("cable quadrature of {} over [{}, {}] rad is not finite",
                                      what, a, b));
-  return v;
+  if (error > kQuadratureGiveUp * l1) {
+    // The running sums may have drifted: add the pieces up afresh before giving up.
+    double e = 0.0, n = 0.0;
+    for (; !pieces.empty(); pieces.pop()) e += pieces.top().error, n += pieces.top().l1;
+    if (e > kQuadratureGiveUp * n)
+      throw NumericalError(fmt::format(
+          "cable quadrature of {} over [{}, {}] rad gave up after {} pieces: error estimate "
+          "{:.3g} of the integral {:.6g}, above {:.0e}",
+          what, a, b, kMaxPieces, e / n, value, kQuadratureGiveUp));
+  }
+  return value;
 }
 
 }  // namespace
@@ -99,6 +147,9 @@ std::vector<CablePoint> flying_cable_shape(const CableProperties& cable, const C
   const double w = cable.weight_per_length, n = cable.drag_per_length;
   const CableShape shape(w / (2.0 * n));
   const double scale = eq.T1 / (n * eq.tau1);
+  if (points > kMaxShapePoints)
+    throw InputError("", 0, "points",
+                     fmt::format("{} points of the cable shape; at most {}", points, kMaxShapePoints));
   std::vector<CablePoint> out;
   const int m = std::max(points, 2);
   for (int k = 0; k < m; ++k) {
@@ -130,11 +181,11 @@ CableSprings longitudinal_springs(const CableProperties& cable, const CableEquil
 
 double lateral_spring(const CableProperties& cable, const CableEquilibrium& eq) {
   const CableShape shape(eq.p);
-  const double c1 = std::cos(eq.gamma1);
+  const double c1 = std::cos(eq.gamma1), s1 = std::sin(eq.gamma1);
   const double integral = integrate(
       [&](double g) { return std::sqrt(shape.lambda_integrand(g)); }, eq.gamma0, eq.gamma1,
       "sqrt(tau/(sin^2+2p cos))");
-  return cable.drag_per_length * std::sqrt(eq.tau1 * (1.0 - c1 * c1 + 2.0 * eq.p * c1)) /
+  return cable.drag_per_length * std::sqrt(eq.tau1 * (s1 * s1 + 2.0 * eq.p * c1)) /
          integral;
 }
 

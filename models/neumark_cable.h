@@ -48,6 +48,8 @@ CableEquilibrium solve_flying_cable(const CableProperties& cable, double T1, dou
 struct CablePoint {
   double x = 0.0, height = 0.0;  // m
 };
+// Most points flying_cable_shape() computes (each is a quadrature); InputError beyond.
+inline constexpr int kMaxShapePoints = 100000;
 std::vector<CablePoint> flying_cable_shape(const CableProperties& cable, const CableEquilibrium& eq,
                                            int points);
 

@@ -454,5 +454,18 @@ TEST(FlyingCableShape, RunsFromTheWinchToTheAttachment) {
   EXPECT_GT(length, 0.999 * cable.length);
 }
 
+// A strong wind (p = w / 2n of 1e-8) and a nearly horizontal cable: the integrands peak
+// within 1e-4 rad of the ground angle, yet the quadratures converge within their bisection
+// cap, and the cable's end stays within its length (chord <= length, to 1e-9).
+TEST(NeumarkCable, StrongWindAndFlatCableConvergeWithinTheWorkCap) {
+  for (const double gamma1 : {1e-3, 0.05, 1.2}) {
+    const CableProperties cable{61.0, 0.343, 1.7e7};
+    const CableEquilibrium eq = solve_flying_cable(cable, 1e9, gamma1);
+    EXPECT_TRUE(std::isfinite(eq.x1) && std::isfinite(eq.z1)) << gamma1;
+    EXPECT_LE(std::hypot(eq.x1, eq.z1), cable.length * (1.0 + 1e-9)) << gamma1;
+    EXPECT_TRUE(std::isfinite(lateral_spring(cable, eq))) << gamma1;
+  }
+}
+
 }  // namespace
 }  // namespace kytoon::models
