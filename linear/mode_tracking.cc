@@ -9,6 +9,8 @@
 #include <limits>
 #include <optional>
 
+#include "models/errors.h"
+
 namespace kytoon::linear {
 namespace {
 
@@ -115,14 +117,22 @@ struct Tracker {
     return solved_from(V, s, solve_quadratic_eigen(s).roots, problem.weights);
   }
 
-  // Pairing from a to b, halving the step where ambiguous (down to 1/1024 of it).
-  std::vector<int> link(const Solved& a, const Solved& b, double min_step) {
+  // Pairing from a to b, halving the step where ambiguous (down to min_step), with at most
+  // `budget` re-solved speeds; `unresolved` is set when an ambiguity is left.
+  std::vector<int> link(const Solved& a, const Solved& b, double min_step, int& budget,
+                        bool& unresolved) {
     bool ambiguous = false;
     std::vector<int> to = pair_roots(a, b, ambiguous);
-    if (!ambiguous || std::abs(b.V - a.V) <= min_step) return to;
+    if (!ambiguous) return to;
+    if (std::abs(b.V - a.V) <= min_step || budget <= 0) {
+      unresolved = true;
+      return to;
+    }
+    --budget;
     ++refinements;
     const Solved mid = solve(0.5 * (a.V + b.V));
-    const std::vector<int> first = link(a, mid, min_step), second = link(mid, b, min_step);
+    const std::vector<int> first = link(a, mid, min_step, budget, unresolved),
+                           second = link(mid, b, min_step, budget, unresolved);
     for (int i = 0; i < 6; ++i) to[i] = second[first[i]];
     return to;
   }
@@ -248,7 +258,16 @@ ModeTracking track_modes(const AxisSweep& sweep, const TrackingProblem& problem)
   for (std::size_t s = 1; s < sweep.points.size(); ++s) {
     const Solved next = solved_from(sweep.points[s], problem.weights);
     const double step = std::abs(next.V - prev.V);
-    const std::vector<int> to = tracker.link(prev, next, step / 1024.0);
+    int budget = kMaxRefinementsPerStep;
+    bool unresolved = false;
+    const std::vector<int> to = tracker.link(prev, next, step / 1024.0, budget, unresolved);
+    if (unresolved)
+      t.diagnostics.push_back(
+          {"tracking-ambiguous", std::string(axis_name(sweep.axis)), next.V,
+           fmt::format("{} modes between V = {} and {} m/s: the pairing of the roots stayed "
+                       "ambiguous after {} re-solved speeds; the branches may swap names there",
+                       axis_name(sweep.axis), prev.V, next.V,
+                       kMaxRefinementsPerStep - budget)});
     std::array<int, 6> b;
     for (int i = 0; i < 6; ++i) b[to[i]] = t.branch_of.back()[i];
     t.branch_of.push_back(b);
@@ -285,13 +304,20 @@ std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const Mode
       };
       double V = pts[s + 1].V;
       if (r1.real() != 0.0) {
-        std::uintmax_t iterations = 100;
+        std::uintmax_t iterations = kMaxCrossingIterations;
         const double lo = std::min(pts[s].V, pts[s + 1].V), hi = std::max(pts[s].V, pts[s + 1].V);
         const bool ascending = pts[s].V < pts[s + 1].V;
         const auto bracket = boost::math::tools::toms748_solve(
             [&](double v) { return root_at(v).real(); }, lo, hi,
             ascending ? r0.real() : r1.real(), ascending ? r1.real() : r0.real(),
             [](double a, double b) { return std::abs(b - a) <= kCrossingTolerance; }, iterations);
+        if (!(std::abs(bracket.second - bracket.first) <= kCrossingTolerance))
+          throw NumericalError(fmt::format(
+              "critical speed of mode {} ({}) gave up after {} solves: Re(lambda) changes sign "
+              "between V = {} and {} m/s but the bracket [{}, {}] m/s did not shrink to {} m/s "
+              "(the branch's root is not continuous there)",
+              t.names[branch], axis_name(sweep.axis), iterations, pts[s].V, pts[s + 1].V,
+              bracket.first, bracket.second, kCrossingTolerance));
         V = 0.5 * (bracket.first + bracket.second);
       }
       ModeCrossing c;

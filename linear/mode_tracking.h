@@ -6,7 +6,9 @@
 // 2n roots belongs to a branch: roots at neighbouring speeds are paired by a minimum-cost
 // assignment (Hungarian method) whose cost weighs the relative eigenvalue distance and the
 // modal assurance criterion (MAC) of the mode vectors; where the pairing is ambiguous the
-// speed step is halved locally and the model re-solved. A complex pair that meets the real
+// speed step is halved locally and the model re-solved, at most kMaxRefinementsPerStep
+// times between two speeds of the sweep and down to 1/1024 of their step; a pairing still
+// ambiguous then is kept and named in ModeTracking::diagnostics. A complex pair that meets the real
 // axis and splits continues as two real roots (the upper root of the pair takes the larger
 // real root), and two real roots that merge continue as a pair (the larger takes Im > 0).
 //
@@ -23,11 +25,19 @@
 
 namespace kytoon::linear {
 
+// Work caps of the tracking and of the critical speeds: re-solved speeds between two speeds
+// of the sweep, and TOMS 748 iterations (each a solve) for one crossing.
+inline constexpr int kMaxRefinementsPerStep = 64;
+inline constexpr int kMaxCrossingIterations = 100;
+
 struct ModeTracking {
   std::vector<std::string> names;         // branch name by branch index
   // branch index of each root eigen.roots[k] of each speed point: branch_of[speed][k]
   std::vector<std::array<int, 6>> branch_of;
   int refinements = 0;                    // intermediate speeds solved to resolve ambiguity
+  // "tracking-ambiguous": steps whose pairing stayed ambiguous within the work cap (the
+  // roots are right; which branch continues which is uncertain there).
+  Diagnostics diagnostics;
 };
 
 // Vector of the mode of root lambda: the null vector v of A l^2 + B l + C (M v = 0), unit
@@ -69,7 +79,9 @@ inline constexpr double kCrossingTolerance = 1e-6;  // m/s
 
 // Every speed where a branch's Re(lambda) changes sign between two speeds of the sweep,
 // refined by re-solving at intermediate speeds (TOMS 748) to kCrossingTolerance. A complex
-// crossing is reported once, for the branch with Im > 0.
+// crossing is reported once, for the branch with Im > 0. Throws NumericalError naming the
+// mode, the axis and the bracket if a refinement needs more than kMaxCrossingIterations
+// solves.
 std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const ModeTracking& t,
                                               const TrackingProblem& problem);
 
