@@ -1,5 +1,6 @@
 #include "app/case_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -10,7 +11,7 @@ namespace kytoon::app {
 std::vector<double> case_speeds(const CaseConfig& c) {
   if (c.speed_list) return *c.speed_list;
   std::vector<double> v;
-  v.reserve(static_cast<std::size_t>(std::max(c.params.NVEL, 0)));
+  v.reserve(static_cast<std::size_t>(std::clamp(c.params.NVEL, 0, models::kMaxSpeeds)));
   for (int i = 0; i < c.params.NVEL; ++i) v.push_back(c.params.VMIN + i * c.params.DELV);
   return v;
 }
@@ -24,37 +25,30 @@ void validate_case(const CaseConfig& c) {
     throw InputError(c.source, line_of(key), key, what);
   };
   const auto& p = c.params;
-  const auto positive = [&](const char* key, double v, const char* why) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      fail(key, fmt::format("must be positive ({}), got {}", why, v));
-  };
+  // Every variable in its range (docs/parameters.md, "Limits"); the sweep's three only when
+  // they make the speeds.
+  for (const auto& info : models::parameter_table()) {
+    const std::string key(info.name);
+    if (c.speed_list && (key == "VMIN" || key == "DELV" || key == "NVEL")) continue;
+    const std::string what = models::check_parameter_value(info, models::get_parameter(p, info));
+    if (!what.empty()) fail(key, what);
+  }
   if (!c.speed_list) {
-    if (p.NVEL <= 0) fail("NVEL", fmt::format("must be a positive number of speeds, got {}", p.NVEL));
-    positive("VMIN", p.VMIN, "wind speeds must be positive");
-    if (!std::isfinite(p.DELV)) fail("DELV", "must be a finite speed increment");
     const double last = p.VMIN + (p.NVEL - 1) * p.DELV;
-    if (!(last > 0.0))
+    if (!(last <= models::kMaxWindSpeed))
       fail("DELV", fmt::format("the sweep VMIN={} DELV={} NVEL={} reaches V = {} m/s; wind speeds "
-                               "must be positive",
-                               p.VMIN, p.DELV, p.NVEL, last));
+                               "must be at most {:g} m/s",
+                               p.VMIN, p.DELV, p.NVEL, last, models::kMaxWindSpeed));
   } else {
     if (c.speed_list->empty()) fail("speeds.list", "must hold at least one wind speed");
+    if (c.speed_list->size() > static_cast<std::size_t>(models::kMaxSpeeds))
+      fail("speeds.list", fmt::format("holds {} wind speeds; at most {} are allowed",
+                                      c.speed_list->size(), models::kMaxSpeeds));
     for (const double v : *c.speed_list)
-      if (!(v > 0.0) || !std::isfinite(v))
-        fail("speeds.list", fmt::format("wind speeds must be positive, got {}", v));
+      if (!(v > 0.0) || !(v <= models::kMaxWindSpeed))
+        fail("speeds.list", fmt::format("expected wind speeds in (0, {:g}] m/s, got {}",
+                                        models::kMaxWindSpeed, v));
   }
-  positive("WC", p.WC, "cable weight per length; report limitation 5");
-  positive("CDC", p.CDC, "cable drag coefficient; report limitation 5");
-  positive("CDIAM", p.CDIAM, "cable diameter; report limitation 5");
-  positive("CLC", p.CLC, "cable length");
-  positive("S", p.S, "reference area");
-  positive("CBAR", p.CBAR, "reference length");
-  positive("RHO", p.RHO, "air density");
-  positive("TMASS", p.TMASS, "balloon mass");
-  positive("YYOI", p.YYOI, "pitch inertia");
-  positive("XXOI", p.XXOI, "roll inertia");
-  positive("ZZOI", p.ZZOI, "yaw inertia");
-  if (!(p.RATIOKY >= 0.0)) fail("RATIOKY", fmt::format("must be >= 0, got {}", p.RATIOKY));
   if (c.axes.empty()) fail("axes", "no axis to analyse");
 }
 

@@ -51,8 +51,10 @@ struct CaseConfig {
 std::vector<double> case_speeds(const CaseConfig& c);
 
 // Checks what the models cannot run with (throws InputError naming file, line and key):
-// NVEL <= 0, speeds <= 0, cable weight, drag coefficient or diameter <= 0 (report
-// limitation 5), non-positive length, area, density, masses or inertias.
+// every NAMELIST variable finite and in its range (models::check_parameter_value: NVEL an
+// integer in 1 .. kMaxSpeeds, positive speeds, DELV, lengths, area, density, masses and
+// inertias, cable weight, drag coefficient and diameter > 0 as report limitation 5), the
+// last speed at most kMaxWindSpeed, an explicit list of 1 .. kMaxSpeeds speeds.
 void validate_case(const CaseConfig& c);
 
 }  // namespace kytoon::app

@@ -16,7 +16,7 @@ std::string read_input_file(const std::string& path, const std::string& key,
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st))
-    throw InputError(path, 0, key, fmt::format("no such file; expected {}", expected));
+    throw InputError(path, 0, key, fmt::format("cannot open it: no such file; expected {}", expected));
   if (fs::is_directory(st))
     throw InputError(path, 0, key, fmt::format("is a folder; expected {}", expected));
   if (!fs::is_regular_file(st))

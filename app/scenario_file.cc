@@ -8,13 +8,17 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "app/input_text.h"
 #include "app/namelist_deck.h"
 #include "models/errors.h"
+#include "sim/lumped_tether.h"
+#include "sim/simulation.h"
 
 namespace kytoon::app {
 namespace {
 
 constexpr double kRad = std::numbers::pi / 180.0;
+constexpr std::size_t kMaxCases = 1000;  // [[case]] tables of one scenario
 
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
@@ -47,15 +51,33 @@ struct Reader {
     }
   }
 
+  // A finite number (TOML also allows inf and nan, which no input of kytoon means).
   double number(const toml::node& n, const std::string& key) const {
-    if (auto v = n.value_exact<double>()) return *v;
-    if (auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
-    fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
+    double x = 0.0;
+    if (auto v = n.value_exact<double>()) x = *v;
+    else if (auto i = n.value_exact<int64_t>()) x = static_cast<double>(*i);
+    else fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
+    if (!std::isfinite(x)) fail(n, key, fmt::format("expected a finite number, got {}", x));
+    return x;
   }
 
-  std::vector<double> numbers(const toml::node& n, const std::string& key) const {
+  // A finite number in [lo, hi] (or (lo, hi] when lo_open), with its unit in messages.
+  double number_in(const toml::node& n, const std::string& key, double lo, double hi,
+                   bool lo_open, std::string_view what) const {
+    const double x = number(n, key);
+    if (x < lo || (lo_open && x == lo) || x > hi)
+      fail(n, key, fmt::format("expected {} in {}{:g}, {:g}], got {:g}", what, lo_open ? "(" : "[",
+                               lo, hi, x));
+    return x;
+  }
+
+  // An array of at most `max_size` finite numbers.
+  std::vector<double> numbers(const toml::node& n, const std::string& key,
+                              std::size_t max_size) const {
     const auto* a = n.as_array();
     if (!a) fail(n, key, fmt::format("expected an array of numbers, got {}", type_name(n)));
+    if (a->size() > max_size)
+      fail(n, key, fmt::format("expected at most {} numbers, got {}", max_size, a->size()));
     std::vector<double> v;
     for (std::size_t i = 0; i < a->size(); ++i)
       v.push_back(number(*a->get(i), fmt::format("{}[{}]", key, i)));
@@ -80,10 +102,9 @@ struct Reader {
         throw InputError(file, static_cast<int>(k.source().begin.line), where + "." + name,
                          fmt::format("unknown NAMELIST variable; did you mean '{}'?",
                                      models::nearest_parameter_name(name)));
-      const double x = number(v, where + "." + name);
-      if (std::holds_alternative<int models::BalloonParameters::*>(info->member) &&
-          x != std::floor(x))
-        fail(v, where + "." + name, fmt::format("expected an integer, got {}", x));
+      const double x = number(v, std::string(info->name));
+      if (const std::string what = models::check_parameter_value(*info, x); !what.empty())
+        fail(v, std::string(info->name), what);  // the NAMELIST name, as decks and --set
       models::set_parameter(c.params, *info, x);
       c.set_at[std::string(info->name)] = line_of(v);
     }
@@ -95,7 +116,11 @@ struct Reader {
     if (const auto* l = t.get("list")) {
       if (has_range)
         fail(*l, where + ".list", "give either list or vmin/delv/nvel, not both");
-      c.speed_list = numbers(*l, where + ".list");
+      c.speed_list = numbers(*l, where + ".list", static_cast<std::size_t>(models::kMaxSpeeds));
+      const auto* a = l->as_array();
+      for (std::size_t i = 0; i < a->size(); ++i)
+        number_in(*a->get(i), fmt::format("{}.list[{}]", where, i), 0.0, models::kMaxWindSpeed,
+                  true, "a wind speed in m/s");
       c.set_at["speeds.list"] = line_of(*l);
       return;
     }
@@ -103,10 +128,11 @@ struct Reader {
     for (auto [key, name] : {std::pair{"vmin", "VMIN"}, std::pair{"delv", "DELV"},
                              std::pair{"nvel", "NVEL"}})
       if (const auto* n = t.get(key)) {
-        const double x = number(*n, where + "." + key);
-        if (std::string_view(name) == "NVEL" && x != std::floor(x))
-          fail(*n, where + ".nvel", fmt::format("expected an integer number of speeds, got {}", x));
-        models::set_parameter(c.params, *models::find_parameter(name), x);
+        const double x = number(*n, name);
+        const auto& info = *models::find_parameter(name);
+        if (const std::string what = models::check_parameter_value(info, x); !what.empty())
+          fail(*n, name, what);  // the NAMELIST name, as validate_case() names it
+        models::set_parameter(c.params, info, x);
         c.set_at[name] = line_of(*n);
       }
   }
@@ -182,8 +208,13 @@ struct Reader {
         check_keys(ct, key, {"kind", "alpha0", "alpha0_deg", "coefficients"});
         const auto* cs = ct.get("coefficients");
         if (!cs) fail(ct, key + ".coefficients", "missing: expected an array of numbers (per rad^k)");
-        *coef = models::Coefficient::polynomial(angle(ct, key, "alpha0"),
-                                                numbers(*cs, key + ".coefficients"));
+        try {
+          *coef = models::Coefficient::polynomial(
+              angle(ct, key, "alpha0"),
+              numbers(*cs, key + ".coefficients", models::kMaxPolynomialTerms));
+        } catch (const std::invalid_argument& e) {
+          fail(v, key, e.what());
+        }
       } else if (kind == "sine") {
         check_keys(ct, key, {"kind", "offset", "amplitude", "multiple"});
         const auto get = [&](const char* n, double dflt) {
@@ -191,7 +222,7 @@ struct Reader {
           return x ? number(*x, key + "." + n) : dflt;
         };
         *coef = models::Coefficient::sine(get("offset", 0.0), get("amplitude", 0.0),
-                                          get("multiple", 1.0));
+                                          get("multiple", 1.0));  // finite: number()
       } else if (kind == "table") {
         check_keys(ct, key, {"kind", "alpha", "alpha_deg", "values", "interpolant"});
         const auto* a = ct.get("alpha");
@@ -200,7 +231,8 @@ struct Reader {
         if (!(a || ad)) fail(ct, key + ".alpha_deg", "missing: expected the table's angles");
         if (a && ad) fail(*ad, key + ".alpha_deg", "give alpha or alpha_deg, not both");
         if (!vals) fail(ct, key + ".values", "missing: expected the table's values");
-        std::vector<double> alpha = a ? numbers(*a, key + ".alpha") : numbers(*ad, key + ".alpha_deg");
+        std::vector<double> alpha = a ? numbers(*a, key + ".alpha", models::kMaxTablePoints)
+                                      : numbers(*ad, key + ".alpha_deg", models::kMaxTablePoints);
         if (ad)
           for (double& x : alpha) x *= kRad;
         auto interpolant = models::Interpolant::makima;
@@ -213,8 +245,9 @@ struct Reader {
                  fmt::format("expected \"makima\" or \"pchip\", got \"{}\"", s));
         }
         try {
-          *coef = models::Coefficient::table(std::move(alpha), numbers(*vals, key + ".values"),
-                                             interpolant);
+          *coef = models::Coefficient::table(
+              std::move(alpha), numbers(*vals, key + ".values", models::kMaxTablePoints),
+              interpolant);
         } catch (const std::invalid_argument& e) {
           fail(v, key, e.what());
         }
@@ -256,23 +289,42 @@ struct Reader {
                 "added_mass", "rtol", "atol", "ea", "axial_damping", "hull_contact", "munk_moment",
                 "rates_at_reference_point", "aero_axes", "disturbance"});
     auto& s = c.simulation;
-    const auto num = [&](const char* key, std::optional<double>& out) {
+    // Ranges: docs/scenario.md, "Limits".
+    const auto num = [&](const char* key, std::optional<double>& out, double lo, double hi,
+                         bool lo_open, std::string_view what) {
       if (const auto* n = t.get(key)) {
-        out = number(*n, where + "." + key);
+        out = number_in(*n, where + "." + key, lo, hi, lo_open, what);
         s.set_at[key] = line_of(*n);
       }
     };
-    num("speed", s.speed);
-    num("duration", s.duration);
-    num("output_interval", s.output_interval);
-    num("tether_interval", s.tether_interval);
-    num("rtol", s.rtol);
-    num("atol", s.atol);
-    num("ea", s.ea);
-    num("axial_damping", s.axial_damping);
+    num("speed", s.speed, 0.0, models::kMaxWindSpeed, true, "a wind speed in m/s");
+    num("duration", s.duration, 0.0, sim::kMaxDuration, true, "a duration in s");
+    num("output_interval", s.output_interval, 0.0, sim::kMaxDuration, true, "an interval in s");
+    num("tether_interval", s.tether_interval, 0.0, sim::kMaxDuration, true, "an interval in s");
+    num("rtol", s.rtol, 0.0, 1.0, true, "a relative tolerance");
+    num("atol", s.atol, 0.0, 1.0, true, "an absolute tolerance");
+    num("ea", s.ea, 0.0, 1e12, true, "an axial stiffness EA in N");
+    num("axial_damping", s.axial_damping, 0.0, 1e9, false, "an axial damping in N s");
+    for (const char* key : {"rtol", "atol"})
+      if (const auto* n = t.get(key); n && !(number(*n, where + "." + key) < 1.0))
+        fail(*n, where + "." + key, "expected a tolerance in (0, 1), got 1");
+    const sim::SimulationConfig defaults;
+    const double duration = s.duration.value_or(defaults.duration);
+    for (const auto& [key, interval] :
+         {std::pair{"output_interval", s.output_interval.value_or(defaults.output_interval)},
+          std::pair{"tether_interval", s.tether_interval.value_or(duration)}})
+      if (!(duration / interval <= static_cast<double>(sim::kMaxSamples)))
+        fail(t.contains(key) ? *t.get(key) : *t.get("duration"),
+             where + "." + (t.contains(key) ? key : "duration"),
+             fmt::format("a duration of {:g} s in steps of {:g} s is {:.3g} samples; at most {} "
+                         "are allowed",
+                         duration, interval, duration / interval, sim::kMaxSamples));
     if (const auto* n = t.get("nodes")) {
-      const double x = number(*n, where + ".nodes");
-      if (x != std::floor(x)) fail(*n, where + ".nodes", fmt::format("expected an integer, got {}", x));
+      const double x = number_in(*n, where + ".nodes", 2.0, sim::kMaxSegments, false,
+                                 "an integer number of tether segments");
+      if (x != std::floor(x))
+        fail(*n, where + ".nodes",
+             fmt::format("expected an integer number of tether segments, got {:g}", x));
       s.nodes = static_cast<int>(x);
       s.set_at["nodes"] = line_of(*n);
     }
@@ -310,16 +362,20 @@ struct Reader {
       const std::string w = where + ".disturbance";
       const toml::table& d = table(*n, w);
       check_keys(d, w, {"pitch_deg", "yaw_deg", "roll_deg", "gust", "offset"});
-      const auto dnum = [&](const char* key, std::optional<double>& out) {
-        if (const auto* x = d.get(key)) out = number(*x, w + "." + key);
+      const auto dnum = [&](const char* key, std::optional<double>& out, double limit,
+                            std::string_view what) {
+        if (const auto* x = d.get(key)) out = number_in(*x, w + "." + key, -limit, limit, false, what);
       };
-      dnum("pitch_deg", s.pitch_deg);
-      dnum("yaw_deg", s.yaw_deg);
-      dnum("roll_deg", s.roll_deg);
-      dnum("gust", s.gust);
+      dnum("pitch_deg", s.pitch_deg, 90.0, "an angle in deg");
+      dnum("yaw_deg", s.yaw_deg, 180.0, "an angle in deg");
+      dnum("roll_deg", s.roll_deg, 180.0, "an angle in deg");
+      dnum("gust", s.gust, models::kMaxWindSpeed, "a change of the wind speed in m/s");
       if (const auto* x = d.get("offset")) {
-        auto v = numbers(*x, w + ".offset");
+        auto v = numbers(*x, w + ".offset", 3);
         if (v.size() != 3) fail(*x, w + ".offset", "expected 3 numbers [dx, dy, dz] in m");
+        for (std::size_t i = 0; i < 3; ++i)
+          number_in(*x->as_array()->get(i), fmt::format("{}.offset[{}]", w, i), -1e4, 1e4, false,
+                    "a displacement in m");
         s.offset = v;
       }
     }
@@ -364,6 +420,9 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   const auto* arr = cases->as_array();
   if (!arr || !arr->is_array_of_tables())
     r.fail(*cases, "case", "expected an array of tables: write each case as [[case]]");
+  if (arr->size() > kMaxCases)
+    r.fail(*cases, "case", fmt::format("{} cases; a scenario may hold at most {}", arr->size(),
+                                       kMaxCases));
   std::vector<CaseConfig> out;
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto& t = *arr->get(i)->as_table();
@@ -380,11 +439,9 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
 }
 
 std::vector<CaseConfig> load_input(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the input file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text =
+      read_input_file(path, "", "a scenario file (.toml) or a card deck of the report");
+  require_utf8(text, path);
   const bool toml = path.size() >= 5 && path.compare(path.size() - 5, 5, ".toml") == 0;
   return toml ? read_scenario(text, path) : read_card_deck(text, path);
 }

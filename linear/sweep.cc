@@ -38,6 +38,10 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
                       const LinearOptions& options) {
+  if (speeds.size() > static_cast<std::size_t>(models::kMaxSpeeds))
+    throw InputError("", 0, "speeds",
+                     fmt::format("{} wind speeds; a sweep may have at most {}", speeds.size(),
+                                 models::kMaxSpeeds));
   SweepResult out;
   out.equilibria.reserve(speeds.size());
   for (const Axis axis : axes) {

@@ -46,8 +46,8 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
                              const models::AeroModel& aero, const models::Equilibrium& eq,
                              const LinearOptions& options, Diagnostics& diagnostics);
 
-// The full sweep. Throws InputError / NumericalError as the solvers do, with the speed in
-// the message.
+// The full sweep of at most models::kMaxSpeeds speeds (InputError beyond). Throws
+// InputError / NumericalError as the solvers do, with the speed in the message.
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
                       const LinearOptions& options);

@@ -9,6 +9,7 @@ using std::isnan;
 #include <boost/math/interpolators/pchip.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <numbers>
 #include <stdexcept>
 
 namespace kytoon::models {
@@ -42,6 +43,15 @@ struct Coefficient::Table {
 };
 
 Coefficient Coefficient::polynomial(double alpha0, std::vector<double> c) {
+  if (c.size() > kMaxPolynomialTerms)
+    throw std::invalid_argument(fmt::format("polynomial has {} coefficients; at most {} are allowed",
+                                            c.size(), kMaxPolynomialTerms));
+  if (!std::isfinite(alpha0) || std::abs(alpha0) > std::numbers::pi)
+    throw std::invalid_argument(
+        fmt::format("alpha0 must be a finite angle within -pi .. pi rad, got {}", alpha0));
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (!std::isfinite(c[k]))
+      throw std::invalid_argument(fmt::format("coefficient {} is {}; expected a finite number", k, c[k]));
   if (c.empty()) c.push_back(0.0);
   Coefficient k;
   k.impl_ = Polynomial{alpha0, std::move(c)};
@@ -49,6 +59,9 @@ Coefficient Coefficient::polynomial(double alpha0, std::vector<double> c) {
 }
 
 Coefficient Coefficient::sine(double offset, double amplitude, double multiple) {
+  if (!std::isfinite(offset) || !std::isfinite(amplitude) || !std::isfinite(multiple))
+    throw std::invalid_argument(fmt::format(
+        "offset, amplitude and multiple must be finite, got {}, {}, {}", offset, amplitude, multiple));
   Coefficient k;
   k.impl_ = Sine{offset, amplitude, multiple};
   return k;
@@ -62,6 +75,18 @@ Coefficient Coefficient::table(std::vector<double> alpha, std::vector<double> va
   if (alpha.size() < 4)
     throw std::invalid_argument(
         fmt::format("table needs at least 4 points for its interpolant, got {}", alpha.size()));
+  if (alpha.size() > kMaxTablePoints)
+    throw std::invalid_argument(fmt::format("table has {} points; at most {} are allowed",
+                                            alpha.size(), kMaxTablePoints));
+  for (std::size_t i = 0; i < alpha.size(); ++i) {
+    if (!std::isfinite(alpha[i]) || std::abs(alpha[i]) > std::numbers::pi)
+      throw std::invalid_argument(fmt::format(
+          "angle of point {} is {} rad; expected a finite angle within -pi .. pi rad", i + 1,
+          alpha[i]));
+    if (!std::isfinite(values[i]))
+      throw std::invalid_argument(
+          fmt::format("value of point {} is {}; expected a finite number", i + 1, values[i]));
+  }
   for (std::size_t i = 1; i < alpha.size(); ++i)
     if (!(alpha[i] > alpha[i - 1]))
       throw std::invalid_argument(fmt::format(

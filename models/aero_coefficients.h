@@ -8,6 +8,7 @@
 // table with a makima or pchip interpolant whose derivative is that of the interpolant.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <variant>
@@ -22,13 +23,21 @@ struct CoefficientValue {
 
 enum class Interpolant { makima, pchip };
 
+// Limits of a user's coefficient (docs/scenario.md, "Limits"): every number finite; a table
+// of 4 .. kMaxTablePoints points at angles within +-pi rad; a polynomial of at most
+// kMaxPolynomialTerms coefficients. The constructors throw std::invalid_argument beyond them.
+inline constexpr std::size_t kMaxTablePoints = 10000;
+inline constexpr std::size_t kMaxPolynomialTerms = 32;
+
 class Coefficient {
  public:
-  // sum_k c[k] * (alpha - alpha0)^k, alpha and alpha0 in rad.
+  // sum_k c[k] * (alpha - alpha0)^k, alpha and alpha0 in rad; at most kMaxPolynomialTerms
+  // finite coefficients, |alpha0| <= pi.
   static Coefficient polynomial(double alpha0, std::vector<double> c);
-  // offset + amplitude * sin(multiple * alpha), alpha in rad.
+  // offset + amplitude * sin(multiple * alpha), alpha in rad; all three finite.
   static Coefficient sine(double offset, double amplitude, double multiple);
-  // Interpolated table, alpha strictly increasing (rad), at least 4 points. Outside the
+  // Interpolated table, alpha strictly increasing within -pi .. pi (rad), 4 ..
+  // kMaxTablePoints points, finite values. Outside the
   // table the interpolant is continued along its end tangent (value and slope continuous);
   // `in_range` tells a caller whether an angle needed that.
   static Coefficient table(std::vector<double> alpha, std::vector<double> values,

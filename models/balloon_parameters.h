@@ -88,13 +88,36 @@ struct BalloonParameters {
 // Which NAMELIST group a variable belongs to.
 enum NamelistGroup : unsigned { kLongdta = 1u, kLatdata = 2u, kBoth = 3u };
 
+// The values a variable may take (docs/parameters.md, "Limits"): finite, in [min, max], or
+// (min, max] when min_open (a length, area, mass ... that must be positive). The bounds are
+// wide: they only refuse values that would make the models meaningless or their work
+// unbounded (a hull of 1 km^2, a coefficient increment of 1e6).
+struct ParameterRange {
+  double min = 0.0, max = 0.0;
+  bool min_open = false;  // true: min itself is refused
+  std::string_view what;  // "a reference area", for messages
+};
+
 struct ParameterInfo {
   std::string_view name;     // NAMELIST spelling, upper case
   std::variant<double BalloonParameters::*, int BalloonParameters::*> member;
   std::string_view unit;     // SI unit, "-" for dimensionless
   std::string_view meaning;  // one line, as in the report's tables
   unsigned groups;           // NamelistGroup bits
+  ParameterRange range;      // the values it may take
 };
+
+// Largest number of wind speeds of a sweep (NVEL, or an explicit list): a sweep's work and
+// output grow in proportion to it; a 1000-speed sweep is well inside it.
+inline constexpr int kMaxSpeeds = 10000;
+
+// Largest wind speed any input may give, m/s (ten times a hurricane's; the models of a
+// tethered balloon mean nothing far below it).
+inline constexpr double kMaxWindSpeed = 1000.0;
+
+// Empty if `value` is a valid value of `info`, else what was expected, e.g. "expected a
+// reference area in (0, 10000] m^2, got 1e+06" (an integer variable must be integral).
+std::string check_parameter_value(const ParameterInfo& info, double value);
 
 // Every variable of both NAMELISTs, in LONGDTA order then the LATDATA-only ones.
 std::span<const ParameterInfo> parameter_table();

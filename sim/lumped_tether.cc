@@ -307,7 +307,8 @@ void TetherParameters::validate() const {
   auto check = [](bool ok, const char* key, double v, const char* expected) {
     if (!ok) throw InputError("", 0, key, fmt::format("got {}, expected {}", v, expected));
   };
-  check(segments >= 1, "tether.segments", segments, "at least 1 segment");
+  check(segments >= 1 && segments <= kMaxSegments, "tether.segments", segments,
+        "1 .. 500 segments (kMaxSegments)");
   check(length > 0.0 && std::isfinite(length), "tether.length", length, "a positive length in m");
   check(weight_per_length > 0.0 && std::isfinite(weight_per_length), "tether.weight_per_length",
         weight_per_length, "a positive weight per length in N/m");

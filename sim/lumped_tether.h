@@ -60,9 +60,14 @@ struct TetherGroundOptions {
   double slip_speed = 0.01;    // friction regularisation speed v_s, m/s (ground_contact.h)
 };
 
+// Most segments a tether may have: its Newton matrix (quasi-static, 4N - 3 unknowns) and the
+// integrator's dense Jacobian (dynamic, 6 (N - 1) + 13 states) are dense, their work grows as
+// N^3; 500 segments is three times the finest of docs/tether-convergence.md.
+inline constexpr int kMaxSegments = 500;
+
 // The tether's properties (defaults: the LRC reference tether of the report, table I).
 struct TetherParameters {
-  int segments = 20;                // N, number of segments, - (>= 1)
+  int segments = 20;                // N, number of segments, - (1 .. kMaxSegments)
   double length = 61.0;             // l_c, unstretched cable length, m
   double weight_per_length = 0.343; // w_c, N/m
   double diameter = 0.0141;         // d_c, m

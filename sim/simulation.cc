@@ -24,11 +24,25 @@ void bad(const char* key, const std::string& what) { throw InputError("", 0, key
 
 // The integration settings (the model's are checked by TetheredSystem).
 void validate_run(const SimulationConfig& c) {
-  if (!(c.duration > 0.0)) bad("duration", fmt::format("must be positive, got {}", c.duration));
-  if (!(c.output_interval > 0.0))
+  if (!(c.duration > 0.0) || !(c.duration <= kMaxDuration))
+    bad("duration", fmt::format("expected a duration in (0, {:g}] s, got {}", kMaxDuration,
+                                c.duration));
+  if (!(c.output_interval > 0.0) || !std::isfinite(c.output_interval))
     bad("output_interval", fmt::format("must be positive, got {}", c.output_interval));
-  if (!(c.relative_tolerance > 0.0) || !(c.absolute_tolerance > 0.0))
-    bad("tolerances", "relative and absolute tolerances must be positive");
+  if (!(c.duration / c.output_interval <= static_cast<double>(kMaxSamples)))
+    bad("output_interval",
+        fmt::format("a duration of {} s in steps of {} s is {:.3g} samples; at most {} are "
+                    "allowed (a longer interval or a shorter duration)",
+                    c.duration, c.output_interval, c.duration / c.output_interval, kMaxSamples));
+  if (!(c.relative_tolerance > 0.0 && c.relative_tolerance < 1.0) ||
+      !(c.absolute_tolerance > 0.0 && c.absolute_tolerance < 1.0))
+    bad("tolerances", fmt::format("relative and absolute tolerances must be in (0, 1), got {} "
+                                  "and {}",
+                                  c.relative_tolerance, c.absolute_tolerance));
+  const Disturbance& d = c.disturbance;
+  for (const double x : {d.pitch_deg, d.yaw_deg, d.roll_deg, d.gust, d.offset.x(), d.offset.y(),
+                         d.offset.z()})
+    if (!std::isfinite(x)) bad("disturbance", "every value of the disturbance must be finite");
 }
 
 constexpr double kDeg = M_PI / 180.0;

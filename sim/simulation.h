@@ -30,6 +30,11 @@ struct Disturbance {
   double gust = 0.0;           // step of the wind speed at t = 0, m/s
 };
 
+// Limits of a run: its duration, s, and its number of output samples (duration /
+// output_interval), which are kept in memory and written as tables.
+inline constexpr double kMaxDuration = 1e6;
+inline constexpr long kMaxSamples = 1000000;
+
 struct SimulationConfig {
   double wind_speed = 20.0;        // V before the gust, m/s (> 0)
   double duration = 60.0;          // s

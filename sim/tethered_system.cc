@@ -18,8 +18,17 @@ void validate(const SystemConfig& c) {
   const auto bad = [](const char* key, const std::string& what) {
     throw InputError("", 0, key, what);
   };
-  if (!(c.wind_speed > 0.0)) bad("speed", fmt::format("must be positive, got {}", c.wind_speed));
-  if (c.segments < 1) bad("nodes", fmt::format("must be at least 1 segment, got {}", c.segments));
+  if (!(c.wind_speed > 0.0) || !(c.wind_speed <= models::kMaxWindSpeed))
+    bad("speed", fmt::format("expected a wind speed in (0, {:g}] m/s, got {}",
+                             models::kMaxWindSpeed, c.wind_speed));
+  if (c.segments < 1 || c.segments > kMaxSegments)
+    bad("nodes", fmt::format("expected 1 .. {} segments, got {}", kMaxSegments, c.segments));
+  if (!(c.axial_stiffness > 0.0) || !std::isfinite(c.axial_stiffness))
+    bad("ea", fmt::format("expected a positive finite axial stiffness in N, got {}",
+                          c.axial_stiffness));
+  if (!(c.axial_damping >= 0.0) || !std::isfinite(c.axial_damping))
+    bad("axial_damping", fmt::format("expected a non-negative finite damping in N s, got {}",
+                                     c.axial_damping));
 }
 
 TetherParameters tether_parameters(const models::BalloonParameters& p, const SystemConfig& c) {
