@@ -35,7 +35,7 @@ void validate_case(const CaseConfig& c) {
   }
   if (!c.speed_list) {
     const double last = p.VMIN + (p.NVEL - 1) * p.DELV;
-    if (!(last <= models::kMaxWindSpeed))
+    if (!(last <= models::kMaxWindSpeed * (1.0 + 1e-12)))  // 0.1 + 9999 * 0.1 is 1000 + 1 ulp
       fail("DELV", fmt::format("the sweep VMIN={} DELV={} NVEL={} reaches V = {} m/s; wind speeds "
                                "must be at most {:g} m/s",
                                p.VMIN, p.DELV, p.NVEL, last, models::kMaxWindSpeed));
