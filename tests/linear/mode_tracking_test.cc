@@ -4,6 +4,8 @@
 // crossing and coalescence speeds are known exactly.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -263,6 +265,57 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
   EXPECT_NEAR(crossings[1].V, 5.0, 1e-6);
   EXPECT_FALSE(crossings[1].oscillatory);
   EXPECT_TRUE(crossings[1].onset);
+}
+
+// A model whose roots jump about with the speed (each speed its own pseudo-random damped
+// oscillators) keeps every pairing ambiguous: the tracker stops after its work cap of
+// re-solved speeds per step and names each such step in a diagnostic, instead of halving
+// down to 1/1024 of every step.
+TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
+  int solves = 0;
+  const auto system_at = [&solves](double V) {
+    ++solves;
+    const auto random = [V](int k) {  // in [0, 1), a different number for each V and k
+      const double u = std::sin(V * 12.9898 * (k + 1) + 78.233) * 43758.5453;
+      return u - std::floor(u);
+    };
+    // Oscillators of random damping and stiffness along randomly turned axes.
+    const Eigen::Matrix3d Q =
+        Eigen::AngleAxisd(6.0 * random(3), Eigen::Vector3d(random(4), random(5), 1.0).normalized())
+            .toRotationMatrix();
+    Eigen::Vector3d b, c;
+    for (int k = 0; k < 3; ++k) b(k) = 0.1 + random(k), c(k) = 1.0 + 3.0 * random(k + 6);
+    SecondOrderSystem s;
+    s.B = Q * b.asDiagonal() * Q.transpose();
+    s.C = Q * c.asDiagonal() * Q.transpose();
+    return s;
+  };
+  AxisSweep sweep;
+  for (int i = 0; i < 6; ++i) {
+    SpeedPoint pt;
+    pt.V = 1.0 + i;
+    pt.model.system = system_at(pt.V);
+    pt.eigen = solve_quadratic_eigen(pt.model.system);
+    sweep.points.push_back(pt);
+  }
+  solves = 0;
+  TrackingProblem problem;
+  problem.prefix = "t";
+  problem.system_at = system_at;
+  const ModeTracking t = track_modes(sweep, problem);
+  EXPECT_LE(solves, 5 * kMaxRefinementsPerStep);
+  EXPECT_EQ(t.refinements, solves);
+  EXPECT_FALSE(t.diagnostics.empty());
+  for (const auto& d : t.diagnostics) {
+    EXPECT_EQ(d.code, "tracking-ambiguous");
+    EXPECT_NE(d.message.find("ambiguous"), std::string::npos) << d.message;
+  }
+  // Every root still belongs to exactly one branch at every speed.
+  for (const auto& b : t.branch_of) {
+    std::array<int, 6> sorted = b;
+    std::sort(sorted.begin(), sorted.end());
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(sorted[k], k);
+  }
 }
 
 }  // namespace
