@@ -3,7 +3,6 @@
 // kytoon's messages; a file-system error names its path; anything else is reported as an
 // internal error of the command that was running.
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -19,21 +18,6 @@
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
-
-// The size of the last allocation that failed, for the out-of-memory message (std::bad_alloc
-// carries none): the global operator new, replaced here, records it.
-namespace {
-std::atomic<std::size_t> g_failed_allocation{0};
-}  // namespace
-
-// Not inlined: GCC would otherwise pair the inlined free() with the operator new it sees.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  g_failed_allocation = n;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 int main(int argc, char** argv) {
   kytoon::app::install_staging_cleanup_handlers();
@@ -377,10 +361,11 @@ int main(int argc, char** argv) {
               << e.code().message() << " (while " << doing << ")\n";
     return 2;
   } catch (const std::bad_alloc&) {
-    const std::size_t n = g_failed_allocation;
-    std::cerr << "kytoon: out of memory while " << doing;
-    if (n > 0) std::cerr << ": " << n << " bytes (" << (n >> 20) << " MB) could not be allocated";
-    std::cerr << "\n";
+    // Sizes taken from the input are checked against stated limits before anything is
+    // allocated; what remains is a machine with less memory than the run needs.
+    std::cerr << "kytoon: out of memory while " << doing
+              << ": this machine cannot hold the run's data; reduce the number of speeds, "
+                 "nodes, samples or frames\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "kytoon: internal error while " << doing << ": " << e.what() << "\n";

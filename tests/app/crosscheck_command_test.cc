@@ -67,8 +67,8 @@ TEST(CrosscheckCommand, AerodynamicAxesOfTheNonlinearModel) {
   r.out = (tmp.path() / "stability").string();
   std::ostringstream out;
   run_crosscheck_command(r, out, false);
-  for (const auto& m : read_json(tmp.path() / "stability" / "crosscheck.json")["modes"])
-    EXPECT_EQ(m["consistent"], m["report"]) << m.dump();
+  const auto stability = read_json(tmp.path() / "stability" / "crosscheck.json");
+  for (const auto& m : stability["modes"]) EXPECT_EQ(m["consistent"], m["report"]) << m.dump();
   r.aero_axes = "wind";
   r.out = (tmp.path() / "wind").string();
   run_crosscheck_command(r, out, false);
