@@ -3,7 +3,6 @@
 // kytoon's messages; a file-system error names its path; anything else is reported as an
 // internal error of the command that was running.
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <new>
