@@ -11,7 +11,7 @@
 #include "app/input_text.h"
 #include "app/namelist_deck.h"
 #include "models/errors.h"
-#include "sim/lumped_tether.h"
+#include "app/simulate_command.h"
 #include "sim/simulation.h"
 
 namespace kytoon::app {
@@ -298,29 +298,28 @@ struct Reader {
       }
     };
     num("speed", s.speed, 0.0, models::kMaxWindSpeed, true, "a wind speed in m/s");
+    // The same ranges as kytoon simulate's options (app/simulate_command.cc).
     num("duration", s.duration, 0.0, sim::kMaxDuration, true, "a duration in s");
     num("output_interval", s.output_interval, 0.0, sim::kMaxDuration, true, "an interval in s");
     num("tether_interval", s.tether_interval, 0.0, sim::kMaxDuration, true, "an interval in s");
-    num("rtol", s.rtol, 0.0, 1.0, true, "a relative tolerance");
+    num("rtol", s.rtol, 0.0, 0.1, true, "a relative tolerance");
     num("atol", s.atol, 0.0, 1.0, true, "an absolute tolerance");
     num("ea", s.ea, 0.0, 1e12, true, "an axial stiffness EA in N");
-    num("axial_damping", s.axial_damping, 0.0, 1e9, false, "an axial damping in N s");
-    for (const char* key : {"rtol", "atol"})
-      if (const auto* n = t.get(key); n && !(number(*n, where + "." + key) < 1.0))
-        fail(*n, where + "." + key, "expected a tolerance in (0, 1), got 1");
+    num("axial_damping", s.axial_damping, 0.0, 1e12, false, "an axial damping in N s");
+    if (const auto* n = t.get("atol"); n && !(number(*n, where + ".atol") < 1.0))
+      fail(*n, where + ".atol", "expected an absolute tolerance in (0, 1), got 1");
     const sim::SimulationConfig defaults;
     const double duration = s.duration.value_or(defaults.duration);
-    for (const auto& [key, interval] :
-         {std::pair{"output_interval", s.output_interval.value_or(defaults.output_interval)},
-          std::pair{"tether_interval", s.tether_interval.value_or(duration)}})
-      if (!(duration / interval <= static_cast<double>(sim::kMaxSamples)))
-        fail(t.contains(key) ? *t.get(key) : *t.get("duration"),
-             where + "." + (t.contains(key) ? key : "duration"),
-             fmt::format("a duration of {:g} s in steps of {:g} s is {:.3g} samples; at most {} "
-                         "are allowed",
-                         duration, interval, duration / interval, sim::kMaxSamples));
+    if (const double interval = s.output_interval.value_or(defaults.output_interval);
+        !(duration / interval <= static_cast<double>(sim::kMaxSamples))) {
+      const char* at = t.contains("output_interval") ? "output_interval" : "duration";
+      fail(*t.get(at), where + "." + at,
+           fmt::format("a duration of {:g} s in steps of {:g} s is {:.3g} samples; at most {} "
+                       "are allowed",
+                       duration, interval, duration / interval, sim::kMaxSamples));
+    }
     if (const auto* n = t.get("nodes")) {
-      const double x = number_in(*n, where + ".nodes", 2.0, sim::kMaxSegments, false,
+      const double x = number_in(*n, where + ".nodes", 2.0, kMaxTetherSegments, false,
                                  "an integer number of tether segments");
       if (x != std::floor(x))
         fail(*n, where + ".nodes",
@@ -368,7 +367,7 @@ struct Reader {
       };
       dnum("pitch_deg", s.pitch_deg, 90.0, "an angle in deg");
       dnum("yaw_deg", s.yaw_deg, 180.0, "an angle in deg");
-      dnum("roll_deg", s.roll_deg, 180.0, "an angle in deg");
+      dnum("roll_deg", s.roll_deg, 90.0, "an angle in deg");
       dnum("gust", s.gust, models::kMaxWindSpeed, "a change of the wind speed in m/s");
       if (const auto* x = d.get("offset")) {
         auto v = numbers(*x, w + ".offset", 3);

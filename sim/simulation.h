@@ -32,7 +32,7 @@ struct Disturbance {
 
 // Limits of a run: its duration, s, and its number of output samples (duration /
 // output_interval), which are kept in memory and written as tables.
-inline constexpr double kMaxDuration = 1e6;
+inline constexpr double kMaxDuration = 1e7;
 inline constexpr long kMaxSamples = 1000000;
 
 struct SimulationConfig {

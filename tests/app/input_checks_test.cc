@@ -158,16 +158,18 @@ TEST(InputChecks, AerodynamicTables) {
 }
 
 TEST(InputChecks, SimulationSettings) {
-  expect_refused("[simulation]\nnodes = 100000\n", {"s.toml:2", "simulation.nodes", "500"});
-  expect_refused("[simulation]\nnodes = 1\n", {"simulation.nodes", "[2, 500]"});
+  expect_refused("[simulation]\nnodes = 100000\n", {"s.toml:2", "simulation.nodes", "200"});
+  expect_refused("[simulation]\nnodes = 1\n", {"simulation.nodes", "[2, 200]"});
   expect_refused("[simulation]\nnodes = 2.5\n", {"simulation.nodes", "integer"});
   expect_refused("[simulation]\nduration = 0\n", {"simulation.duration", "(0,"});
   expect_refused("[simulation]\nduration = -5\n", {"simulation.duration"});
-  expect_refused("[simulation]\nrtol = 1\n", {"simulation.rtol", "(0, 1)"});
+  expect_refused("[simulation]\nrtol = 0.5\n", {"simulation.rtol", "(0, 0.1]"});
+  expect_refused("[simulation]\natol = 1\n", {"simulation.atol", "(0, 1)"});
   expect_refused("[simulation]\natol = 0\n", {"simulation.atol"});
   expect_refused("[simulation]\nduration = 60\noutput_interval = 1e-9\n",
                  {"s.toml:3", "simulation.output_interval", "samples"});
   expect_refused("[simulation]\nduration = 1e6\n", {"simulation.duration", "samples"});
+  expect_refused("[simulation]\nduration = 1e8\n", {"simulation.duration", "(0, 1e+07]"});
   expect_refused("[simulation]\nspeed = 0\n", {"simulation.speed"});
   expect_refused("[simulation]\nea = -1\n", {"simulation.ea"});
   expect_refused("[simulation]\ndisturbance = { pitch_deg = 120 }\n",
