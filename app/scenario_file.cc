@@ -363,7 +363,10 @@ struct Reader {
       check_keys(d, w, {"pitch_deg", "yaw_deg", "roll_deg", "gust", "offset"});
       const auto dnum = [&](const char* key, std::optional<double>& out, double limit,
                             std::string_view what) {
-        if (const auto* x = d.get(key)) out = number_in(*x, w + "." + key, -limit, limit, false, what);
+        if (const auto* x = d.get(key)) {
+          out = number_in(*x, w + "." + key, -limit, limit, false, what);
+          s.set_at[std::string("disturbance.") + key] = line_of(*x);
+        }
       };
       dnum("pitch_deg", s.pitch_deg, 90.0, "an angle in deg");
       dnum("yaw_deg", s.yaw_deg, 180.0, "an angle in deg");
@@ -376,6 +379,7 @@ struct Reader {
           number_in(*x->as_array()->get(i), fmt::format("{}.offset[{}]", w, i), -1e4, 1e4, false,
                     "a displacement in m");
         s.offset = v;
+        s.set_at["disturbance.offset"] = line_of(*x);
       }
     }
   }

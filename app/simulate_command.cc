@@ -63,13 +63,13 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   pick("--ea", "ea", ss.ea, cli.axial_stiffness, config.axial_stiffness, {0, 1e12, true, " N"});
   pick("--axial-damping", "axial_damping", ss.axial_damping, cli.axial_damping,
        config.axial_damping, {0, 1e12, false, " N s"});
-  pick("--pitch", "disturbance", ss.pitch_deg, cli.disturbance.pitch_deg,
+  pick("--pitch", "disturbance.pitch_deg", ss.pitch_deg, cli.disturbance.pitch_deg,
        config.disturbance.pitch_deg, {-90, 90, false, " deg"});
-  pick("--yaw", "disturbance", ss.yaw_deg, cli.disturbance.yaw_deg, config.disturbance.yaw_deg,
+  pick("--yaw", "disturbance.yaw_deg", ss.yaw_deg, cli.disturbance.yaw_deg, config.disturbance.yaw_deg,
        {-180, 180, false, " deg"});
-  pick("--roll", "disturbance", ss.roll_deg, cli.disturbance.roll_deg,
+  pick("--roll", "disturbance.roll_deg", ss.roll_deg, cli.disturbance.roll_deg,
        config.disturbance.roll_deg, {-90, 90, false, " deg"});
-  pick("--gust", "disturbance", ss.gust, cli.disturbance.gust, config.disturbance.gust,
+  pick("--gust", "disturbance.gust", ss.gust, cli.disturbance.gust, config.disturbance.gust,
        {-1000, 1000, false, " m/s"});
   double tether_interval = 1.0;
   pick("--tether-interval", "tether_interval", ss.tether_interval,
@@ -86,7 +86,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(config.disturbance.offset[k]) ||
         std::abs(config.disturbance.offset[k]) > 1e4)
-      bad("--offset", "disturbance",
+      bad("--offset", "disturbance.offset",
           fmt::format("expected finite displacements of at most 1e4 m, got {} {} {}",
                       config.disturbance.offset.x(), config.disturbance.offset.y(),
                       config.disturbance.offset.z()));

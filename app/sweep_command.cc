@@ -31,9 +31,8 @@ void apply_parameter_override(const std::string& assignment, CaseConfig& c) {
   if (!parse_fortran_real(text, value))
     throw InputError("--set", 0, name,
                      fmt::format("expected a number such as 1., .5, 0.1E+01 or 1.D0, got '{}'", text));
-  if (std::holds_alternative<int models::BalloonParameters::*>(info->member) &&
-      value != std::floor(value))
-    throw InputError("--set", 0, name, fmt::format("expected an integer, got '{}'", text));
+  if (const std::string bad = models::check_parameter_value(*info, value); !bad.empty())
+    throw InputError("--set", 0, std::string(info->name), bad);
   models::set_parameter(c.params, *info, value);
   const std::string canonical(info->name);
   if (canonical == "VMIN" || canonical == "DELV" || canonical == "NVEL") c.speed_list.reset();
@@ -60,6 +59,9 @@ CaseRun run_case(CaseConfig config) {
       const auto problem = linear::balloon_tracking_problem(ax.axis, config.params, config.aero,
                                                             config.options);
       run.tracking.push_back(linear::track_modes(ax, problem));
+      // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
+      const Diagnostics& td = run.tracking.back().diagnostics;
+      run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
       run.crossings.push_back(linear::find_mode_crossings(ax, run.tracking.back(), problem));
     }
   } catch (const InputError& e) {

@@ -242,6 +242,22 @@ TEST_F(InputChecksCommand, OutOfRangeValuesAreBadInputAndWriteNothing) {
   }
 }
 
+// A bad value is named by its source: a --set assignment as --set, a [simulation] value by
+// the scenario's line and key, never as a command-line option that was not given.
+TEST_F(InputChecksCommand, BadValuesNamedByTheirSource) {
+  EXPECT_EQ(status("sweep " + kScenarios + "lrc-lateral.deck --set S=1e6" + out_arg()), 2);
+  EXPECT_NE(err().find("--set: S: expected"), std::string::npos) << err();
+  const std::string pitch = write("pitch.toml",
+                                  "title = \"t\"\n[simulation]\nspeed = 20.0\nduration = 1.0\n"
+                                  "[simulation.disturbance]\npitch_deg = 120.0\n")
+                                .string();
+  EXPECT_EQ(status("sweep " + pitch + out_arg()), 2) << err();
+  EXPECT_NE(err().find("pitch.toml:6"), std::string::npos) << err();
+  EXPECT_NE(err().find("disturbance.pitch_deg"), std::string::npos) << err();
+  EXPECT_EQ(err().find("--pitch"), std::string::npos) << err();
+  EXPECT_FALSE(fs::exists(out()));
+}
+
 TEST_F(InputChecksCommand, ScenarioSizesAndFilesAreBadInput) {
   const std::string nodes = write("nodes.toml", "title = \"t\"\n[simulation]\nnodes = 100000\n").string();
   EXPECT_EQ(status("sweep " + nodes + out_arg()), 2) << err();
