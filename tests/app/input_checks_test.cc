@@ -19,6 +19,7 @@
 #include "models/aero_coefficients.h"
 #include "models/balloon_parameters.h"
 #include "models/errors.h"
+#include "support/scenario_error.h"
 #include "support/temp_dir.h"
 
 namespace kytoon::app {
@@ -28,19 +29,11 @@ namespace fs = std::filesystem;
 
 const std::string kScenarios = std::string(KYTOON_SOURCE_DIR) + "/scenarios/";
 
-// The InputError of reading `text` as s.toml ("" if it reads).
-std::string error_of(const std::string& text) {
-  try {
-    read_scenario(text, "s.toml");
-    return "";
-  } catch (const InputError& e) {
-    return e.what();
-  }
-}
+using testing::scenario_error;
 
 // Expects `text` to be refused with a message holding each of `parts`.
 void expect_refused(const std::string& text, std::initializer_list<std::string> parts) {
-  const std::string msg = error_of(text);
+  const std::string msg = scenario_error(text);
   ASSERT_FALSE(msg.empty()) << "accepted:\n" << text;
   for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
 }
@@ -66,7 +59,7 @@ TEST(InputChecks, ParametersInTheirRanges) {
   expect_refused("[parameters]\nTMASS = 0\n", {"TMASS", "mass"});
   expect_refused("[parameters]\nNVEL = 2.5\n", {"NVEL", "integer"});
   // Values a user of the field gives are accepted.
-  EXPECT_EQ(error_of("[parameters]\nS = 2500.0\nCLC = 3000.0\nCDINS = -0.2\nDELCL = 0.5\n"), "");
+  EXPECT_EQ(scenario_error("[parameters]\nS = 2500.0\nCLC = 3000.0\nCDINS = -0.2\nDELCL = 0.5\n"), "");
 }
 
 TEST(InputChecks, SpeedsBounded) {
@@ -150,7 +143,7 @@ TEST(InputChecks, AerodynamicTables) {
   std::string poly = "[aero.CD]\nkind = \"polynomial\"\ncoefficients = [";
   for (std::size_t i = 0; i <= models::kMaxPolynomialTerms; ++i) poly += i ? ", 0" : "0";
   expect_refused(poly + "]\n", {"aero.CD.coefficients", "at most 32"});
-  EXPECT_EQ(error_of(head + "values = [0.0, 0.02, 0.04, 0.06]\n"), "");
+  EXPECT_EQ(scenario_error(head + "values = [0.0, 0.02, 0.04, 0.06]\n"), "");
   // The same limits hold for a program building a table.
   EXPECT_THROW(models::Coefficient::table({0, 1, 2, 3}, {0, 1, std::nan(""), 3},
                                           models::Interpolant::makima),
@@ -176,7 +169,7 @@ TEST(InputChecks, SimulationSettings) {
                  {"simulation.disturbance.pitch_deg", "[-90, 90]"});
   expect_refused("[simulation]\ndisturbance = { offset = [0, 1e9, 0] }\n",
                  {"simulation.disturbance.offset[1]"});
-  EXPECT_EQ(error_of("[simulation]\nnodes = 40\nduration = 600\noutput_interval = 0.01\n"
+  EXPECT_EQ(scenario_error("[simulation]\nnodes = 40\nduration = 600\noutput_interval = 0.01\n"
                      "rtol = 1e-8\natol = 1e-10\n"),
             "");
 }

@@ -5,6 +5,7 @@
 
 #include "app/input_text.h"
 #include "models/errors.h"
+#include "support/scenario_error.h"
 #include "support/temp_dir.h"
 
 #include <fstream>
@@ -12,15 +13,7 @@
 namespace kytoon::app {
 namespace {
 
-// What the reader says about `text`: "" if it reads, else the InputError's message.
-std::string error_of(const std::string& text) {
-  try {
-    read_scenario(text, "s.toml");
-    return "";
-  } catch (const InputError& e) {
-    return e.what();
-  }
-}
+using testing::scenario_error;
 
 TEST(ScenarioFile, AerodynamicAxes) {
   // Default: the report's stability axes, for the linear module and the nonlinear model.
@@ -35,12 +28,12 @@ TEST(ScenarioFile, AerodynamicAxes) {
   ASSERT_TRUE(s.simulation.aero_axes.has_value());
   EXPECT_EQ(*s.simulation.aero_axes, linear::AeroAxes::wind);
   // A wrong value names the file, the line, the key and the choices.
-  const std::string bad = error_of("\n[options]\naero_axes = \"body\"\n");
+  const std::string bad = scenario_error("\n[options]\naero_axes = \"body\"\n");
   EXPECT_NE(bad.find("s.toml:3"), std::string::npos) << bad;
   EXPECT_NE(bad.find("options.aero_axes"), std::string::npos) << bad;
   EXPECT_NE(bad.find("\"stability\" or \"wind\""), std::string::npos) << bad;
   // The former drag option is refused with the way to say what it meant.
-  const std::string old = error_of("[options]\nlateral_drag = \"listing\"\n");
+  const std::string old = scenario_error("[options]\nlateral_drag = \"listing\"\n");
   EXPECT_NE(old.find("options.lateral_drag"), std::string::npos) << old;
   EXPECT_NE(old.find("aero_axes"), std::string::npos) << old;
 }
