@@ -101,5 +101,22 @@ TEST(AxisModel, WindAxisDataIsTheStabilityAxisModelOfCYbetaMinusCD) {
   EXPECT_TRUE(has(roots_s, -0.68131));
 }
 
+// The pitch rate's drag at the reference point (the one group eq. 10a leaves out): long-1
+// of the reference balloon at 30 m/s is 0.096284 + 1.392046i with it, as an independent
+// implementation of the same terms gives, against the report's 0.105686 + 1.391963i.
+// Bound: half a unit of the sixth digit.
+TEST(AxisModel, PitchRateDragAtTheReferencePoint) {
+  const auto eq = equilibrium(30.0);
+  LinearOptions consistent;
+  consistent.pitch_rate_drag = PitchRateDrag::reference_point;
+  const auto has = [](const LinearOptions& o, const models::Equilibrium& e, Complex z) {
+    for (const auto& r : solve_quadratic_eigen(longitudinal_model(kParams, kAero, e, o).system).roots)
+      if (std::abs(r - z) < 5e-7) return true;
+    return false;
+  };
+  EXPECT_TRUE(has(consistent, eq, {0.096284, 1.392046}));
+  EXPECT_TRUE(has({}, eq, {0.105686, 1.391963}));
+}
+
 }  // namespace
 }  // namespace kytoon::linear
