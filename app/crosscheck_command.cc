@@ -14,6 +14,7 @@
 #include "app/output_files.h"
 #include "app/render_motion.h"
 #include "app/scenario_file.h"
+#include "app/simulate_command.h"
 #include "app/sweep_command.h"
 #include "app/sweep_report.h"
 #include "app/version.h"
@@ -121,10 +122,10 @@ sim::CrosscheckSettings settings_of(const CrosscheckRequest& r) {
   sim::CrosscheckSettings s = r.settings;
   s.tether = r.tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
   s.added_mass = r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
-  if (s.segments < 2 || s.segments > kMaxCrosscheckSegments)
+  if (s.segments < 2 || s.segments > kMaxTetherSegments)
     throw InputError("command line", 0, "--nodes",
                      fmt::format("expected 2 to {} tether segments, got {}",
-                                 kMaxCrosscheckSegments, s.segments));
+                                 kMaxTetherSegments, s.segments));
   if (!(s.amplitude_deg > 0.0) || !(s.amplitude_deg < 45.0))
     throw InputError("command line", 0, "--amplitude",
                      fmt::format("expected 0 < amplitude < 45 deg, got {}", s.amplitude_deg));

@@ -34,9 +34,9 @@ struct CrosscheckRequest {
   bool force = false;                   // may replace a kytoon result of another kind in `out`
 };
 
-// Bounds of the command line (docs/outputs.md): the speeds of one run, the tether's segments.
+// Bound of the command line (docs/outputs.md): the speeds of one run (the tether's segments:
+// kMaxTetherSegments of app/simulate_command.h).
 inline constexpr std::size_t kMaxCrosscheckSpeeds = 1000;
-inline constexpr int kMaxCrosscheckSegments = 200;
 
 // Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
 // into the out folder, with `render` a movie per mode in movie-<mode>-V<speed>/, (staged: nothing is left

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <fstream>
-#include <sstream>
 
+#include "app/input_text.h"
 #include "models/errors.h"
 
 namespace kytoon::app {
@@ -68,13 +67,7 @@ CsvFile parse_csv(std::string_view text, const std::filesystem::path& path) {
 
 CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
                  const std::string& expected) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path.string(), 0, key,
-                     fmt::format("cannot read {}; expected {}", path.filename().string(), expected));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_csv(ss.str(), path);
+  return parse_csv(read_input_file(path.string(), key, expected), path);
 }
 
 double csv_number(const CsvFile& f, std::size_t row, std::size_t col) {

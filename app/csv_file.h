@@ -20,9 +20,9 @@ struct CsvFile {
   bool has(const std::string& name) const { return column(name) < header.size(); }
 };
 
-// Reads `path`. A missing or unreadable file is InputError(path, 0, key, "cannot read
-// <path's name>; expected <expected>"); an empty file or a row with the wrong number of cells
-// is InputError naming the line.
+// Reads `path` (app/input_text.h's read_input_file: a missing, unreadable, non-regular or
+// oversized file is InputError(path, 0, key, "...; expected <expected>")); an empty file or a
+// row with the wrong number of cells is InputError naming the line.
 CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
                  const std::string& expected);
 

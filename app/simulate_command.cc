@@ -53,9 +53,9 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   };
   pick("--speed", "speed", ss.speed, cli.wind_speed, config.wind_speed, {0, 1000, true, " m/s"});
   pick("--duration", "duration", ss.duration, cli.duration, config.duration,
-       {0, 1e7, true, " s"});
+       {0, sim::kMaxDuration, true, " s"});
   pick("--output-interval", "output_interval", ss.output_interval, cli.output_interval,
-       config.output_interval, {0, 1e7, true, " s"});
+       config.output_interval, {0, sim::kMaxDuration, true, " s"});
   pick("--rtol", "rtol", ss.rtol, cli.relative_tolerance, config.relative_tolerance,
        {0, 0.1, true, ""});
   pick("--atol", "atol", ss.atol, cli.absolute_tolerance, config.absolute_tolerance,
@@ -73,7 +73,7 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
        {-1000, 1000, false, " m/s"});
   double tether_interval = 1.0;
   pick("--tether-interval", "tether_interval", ss.tether_interval,
-       request.tether_output_interval, tether_interval, {0, 1e7, true, " s"});
+       request.tether_output_interval, tether_interval, {0, sim::kMaxDuration, true, " s"});
   if (given("--nodes")) config.segments = cli.segments;
   else if (ss.nodes) config.segments = *ss.nodes;
   if ((given("--nodes") || ss.nodes) &&
@@ -109,13 +109,13 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   if (!given("--duration") && !ss.duration)
     throw InputError(c.source, 0, "duration",
                      "the duration is missing: give --duration T or duration in [simulation]");
-  if (config.duration / config.output_interval > kMaxSimulationSamples)
+  if (config.duration / config.output_interval > static_cast<double>(sim::kMaxSamples))
     bad(given("--output-interval") || !ss.output_interval ? "--output-interval" : "--duration",
         ss.output_interval ? "output_interval" : "duration",
         fmt::format("{} s every {} s is {:.3g} samples, more than {:g}: choose a longer "
                     "output interval",
                     config.duration, config.output_interval,
-                    config.duration / config.output_interval, kMaxSimulationSamples));
+                    config.duration / config.output_interval, static_cast<double>(sim::kMaxSamples)));
   if (config.duration / tether_interval * (config.segments + 1) > kMaxTetherRows)
     bad("--tether-interval", "tether_interval",
         fmt::format("{} s every {} s with {} nodes is {:.3g} rows of tether.csv, more than "

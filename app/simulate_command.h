@@ -28,10 +28,10 @@ struct SimulateRequest {
   bool force = false;  // may replace a kytoon result of another kind in `out`
 };
 
-// Upper bounds of the settings (docs/simulation.md): the output samples a run may produce
-// (duration / output_interval), the tether rows (duration / tether_interval * nodes) and the
-// tether's segments.
-inline constexpr double kMaxSimulationSamples = 1e6;
+// Upper bounds of the settings (docs/simulation.md), besides the simulator's own
+// (sim::kMaxDuration, sim::kMaxSamples): the tether rows (duration / tether_interval * nodes)
+// and the tether's segments on the command line and in scenarios (linearize and crosscheck
+// too).
 inline constexpr double kMaxTetherRows = 2e7;
 inline constexpr int kMaxTetherSegments = 200;
 
