@@ -2,6 +2,9 @@ add_library(kytoon_linear
   quadratic_eigen.cc
   axis_model.cc
   sweep.cc
-  mode_tracking.cc)
+  mode_tracking.cc
+  complex_modes.cc
+  frequency_response.cc
+  component_synthesis.cc)
 add_library(kytoon::linear ALIAS kytoon_linear)
 target_link_libraries(kytoon_linear PUBLIC kytoon::models Eigen3::Eigen PRIVATE kytoon_warnings)

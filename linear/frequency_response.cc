@@ -1,0 +1,121 @@
+#include "linear/frequency_response.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "models/errors.h"
+
+namespace kytoon::linear {
+
+using Complex = std::complex<double>;
+
+namespace {
+
+Eigen::MatrixXcd pick_rows(const Eigen::MatrixXcd& a, const std::vector<int>& rows) {
+  if (rows.empty()) return a;
+  Eigen::MatrixXcd out(static_cast<Eigen::Index>(rows.size()), a.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = a.row(rows[i]);
+  return out;
+}
+
+Eigen::MatrixXcd pick_cols(const Eigen::MatrixXcd& a, const std::vector<int>& cols) {
+  if (cols.empty()) return a;
+  Eigen::MatrixXcd out(a.rows(), static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t i = 0; i < cols.size(); ++i) out.col(static_cast<Eigen::Index>(i)) = a.col(cols[i]);
+  return out;
+}
+
+}  // namespace
+
+FrequencyResponse::FrequencyResponse(const StateSpace& system, const std::vector<int>& rows,
+                                     const std::vector<int>& inputs) {
+  const Eigen::HessenbergDecomposition<Eigen::MatrixXcd> hess(system.s);
+  h_ = hess.matrixH();
+  const Eigen::MatrixXcd q = hess.matrixQ();
+  qb_ = q.adjoint() * pick_cols(system.b, inputs);
+  cq_ = pick_rows(system.c, rows) * q;
+  work_.resize(h_.rows(), h_.cols());
+  rhs_.resize(h_.rows());
+}
+
+Eigen::VectorXcd FrequencyResponse::response(double omega, const Eigen::VectorXcd& f) const {
+  const Eigen::Index n = h_.rows();
+  if (n == 0) return Eigen::VectorXcd::Zero(cq_.rows());
+  // (i omega I - H) y = Q^H B f by Gaussian elimination with partial pivoting between the
+  // two rows that hold the subdiagonal entry, which keeps the Hessenberg pattern: O(n^2).
+  work_ = -h_;
+  work_.diagonal().array() += Complex(0.0, omega);
+  rhs_.noalias() = qb_ * f;
+  for (Eigen::Index k = 0; k + 1 < n; ++k) {
+    if (std::abs(work_(k + 1, k)) > std::abs(work_(k, k))) {
+      work_.row(k).tail(n - k).swap(work_.row(k + 1).tail(n - k));
+      std::swap(rhs_[k], rhs_[k + 1]);
+    }
+    if (work_(k + 1, k) == Complex(0.0, 0.0)) continue;
+    const Complex l = work_(k + 1, k) / work_(k, k);
+    work_.row(k + 1).tail(n - k - 1) -= l * work_.row(k).tail(n - k - 1);
+    rhs_[k + 1] -= l * rhs_[k];
+  }
+  const double scale = std::max(h_.cwiseAbs().maxCoeff(), std::abs(omega));
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    if (!(std::abs(work_(k, k)) > 1e-15 * scale))
+      throw NumericalError(fmt::format(
+          "frequency response at {:.6g} Hz: the frequency is a root of the system (an "
+          "undamped mode or a rigid-body motion at this frequency)",
+          omega / (2 * M_PI)));
+    Complex sum = rhs_[k];
+    for (Eigen::Index j = k + 1; j < n; ++j) sum -= work_(k, j) * rhs_[j];
+    rhs_[k] = sum / work_(k, k);
+  }
+  return cq_ * rhs_;
+}
+
+Eigen::VectorXcd ModalResponse::response(double omega, const Eigen::VectorXcd& f) const {
+  Eigen::VectorXcd q = wb * f;
+  for (Eigen::Index r = 0; r < q.size(); ++r) {
+    const Complex d = Complex(0.0, omega) - lambda[r];
+    if (d == Complex(0.0, 0.0))
+      throw NumericalError(fmt::format(
+          "frequency response at {:.6g} Hz: the frequency is a root of the system",
+          omega / (2 * M_PI)));
+    q[r] /= d;
+  }
+  return cv * q;
+}
+
+Eigen::VectorXcd HarmonicForces::at(double omega) const {
+  Eigen::VectorXcd f(static_cast<Eigen::Index>(forc0.size()));
+  const Complex s(0.0, omega);
+  for (std::size_t j = 0; j < forc0.size(); ++j) {
+    const double tau = j < phase.size() ? phase[j] : 0.0;
+    const double f1 = j < forc1.size() ? forc1[j] : 0.0;
+    const double f2 = j < forc2.size() ? forc2[j] : 0.0;
+    f[static_cast<Eigen::Index>(j)] =
+        (forc0[j] + s * f1 + s * s * f2) * std::exp(Complex(0.0, omega * tau));
+  }
+  return f;
+}
+
+Eigen::VectorXcd direct_response(const Eigen::MatrixXd& m, const Eigen::MatrixXd& c,
+                                 const Eigen::MatrixXd& k, double omega,
+                                 const Eigen::VectorXcd& f) {
+  const Eigen::MatrixXcd d = (-omega * omega) * m.cast<Complex>() +
+                             Complex(0.0, omega) * c.cast<Complex>() + k.cast<Complex>();
+  const Eigen::FullPivLU<Eigen::MatrixXcd> lu(d);
+  if (!lu.isInvertible())
+    throw NumericalError(fmt::format(
+        "direct response at {:.6g} Hz: the dynamic stiffness is singular", omega / (2 * M_PI)));
+  return lu.solve(f);
+}
+
+std::vector<double> log_frequencies(double omin, double omax, int nstep) {
+  std::vector<double> f(static_cast<std::size_t>(nstep) + 1);
+  const double a = std::log10(omin), b = std::log10(omax);
+  for (int i = 0; i <= nstep; ++i)
+    f[static_cast<std::size_t>(i)] =
+        i == 0 ? omin : i == nstep ? omax : std::pow(10.0, a + (b - a) * i / nstep);
+  return f;
+}
+
+}  // namespace kytoon::linear
