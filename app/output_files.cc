@@ -24,10 +24,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::array<ResultKind, 7> kKinds = {ResultKind::sweep,      ResultKind::plot,
+constexpr std::array<ResultKind, 8> kKinds = {ResultKind::sweep,      ResultKind::plot,
                                               ResultKind::modeplot,   ResultKind::simulate,
                                               ResultKind::crosscheck, ResultKind::linearize,
-                                              ResultKind::render};
+                                              ResultKind::render,     ResultKind::dynalist};
 
 std::optional<ResultKind> parse_kind(const std::string& s) {
   for (ResultKind k : kKinds)
@@ -194,6 +194,7 @@ std::string_view kind_name(ResultKind kind) {
     case ResultKind::crosscheck: return "crosscheck";
     case ResultKind::linearize: return "linearize";
     case ResultKind::render: return "render";
+    case ResultKind::dynalist: return "dynalist";
   }
   return "?";
 }

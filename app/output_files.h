@@ -23,7 +23,7 @@
 namespace kytoon::app {
 
 // The kinds of result folder, one per writing command.
-enum class ResultKind { sweep, plot, modeplot, simulate, crosscheck, linearize, render };
+enum class ResultKind { sweep, plot, modeplot, simulate, crosscheck, linearize, render, dynalist };
 
 // "sweep", "plot", ... (the `kind` of the marker file).
 std::string_view kind_name(ResultKind kind);
@@ -50,7 +50,8 @@ std::optional<ResultKind> result_kind(const std::filesystem::path& dir);
 
 // How a command writes into its folder.
 enum class WriteMode {
-  replace,  // the folder is replaced whole (sweep, simulate, crosscheck, linearize, render)
+  replace,  // the folder is replaced whole (sweep, simulate, crosscheck, linearize, render,
+            // dynalist)
   merge,    // the new files are added to those of an earlier result of the same kind, and
             // replace the files of the same name (plot, modeplot: one folder, several plots)
 };
