@@ -3,7 +3,8 @@ add_library(kytoon_models
   aero_coefficients.cc
   neumark_cable.cc
   trim.cc
-  equilibrium.cc)
+  equilibrium.cc
+  rail_vehicle.cc)
 add_library(kytoon::models ALIAS kytoon_models)
 target_include_directories(kytoon_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt PRIVATE kytoon_warnings)
+target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt Eigen3::Eigen PRIVATE kytoon_warnings)

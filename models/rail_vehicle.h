@@ -49,8 +49,18 @@ struct RailVehicleParameters {
   double slt = 0;       // SLT: truck-car lateral stiffness, per truck (force/length)
   double syt = 0;       // SYT: truck-car yaw stiffness, per truck (force length/rad)
   double asymm = 0.0025;  // ASYMM: relative step of the wheelset and truck masses and
-                          // inertias from one to the next, to part repeated roots (-)
+                          // inertias from one to the next, to part repeated roots (-): the
+                          // k-th wheelset's AMW and AIW are multiplied by 1 + (k-1) ASYMM and
+                          // the j-th truck's AMT and AIT by 1 + (j-1) ASYMM, k and j counted
+                          // from the front from 1 (a truck component has wheelsets 1, 2 and
+                          // truck 1). Nothing else changes.
 };
+
+// Input checks of both generators (InputError naming the key, with the caller's file and
+// line): every value used must be finite; VELO, RAD, GAGE, TWB and the masses and inertias
+// positive; CREEP and the springs and dampers >= 0 (passive elements); CONE of either sign;
+// 1 + (k-1) ASYMM > 0 for every wheelset k. generate_car also needs CWB, AMC and AIC
+// positive; generate_truck does not read them.
 
 // The input of one wheelset from a unit lateral rail irregularity y_r under it: the forces
 // FORC0 + s FORC1 + s^2 FORC2 (s = i Omega) at its lateral and yaw coordinates.
@@ -61,7 +71,9 @@ struct WheelsetInput {
   double yaw_forc0 = 0, yaw_forc1 = 0, yaw_forc2 = 0;              // moment per unit y_r
 };
 
-// A generated component: m qddot + c qdot + k q = f, all coordinates free.
+// A generated component: m qddot + c qdot + k q = f, all coordinates free. m and c are
+// symmetric; k is symmetric but for the creep terms k(y, psi) = -2f and
+// k(psi, y) = 2 f a lambda / r0 of each wheelset.
 struct RailComponent {
   Eigen::MatrixXd m, c, k;                // n x n
   std::vector<std::string> coordinates;   // n names, e.g. "wheelset 1 lateral"
@@ -71,13 +83,14 @@ struct RailComponent {
 // IGEN = 2: a truck of two wheelsets under a car body that does not move (the truck-car
 // springs and dampers act on the truck frame alone). 6 coordinates: front wheelset lateral,
 // yaw; truck frame lateral, yaw; rear wheelset lateral, yaw. Throws InputError (key named)
-// on a non-positive VELO, mass or inertia, or a non-finite value.
+// on data that fails the checks above.
 RailComponent generate_truck(const RailVehicleParameters& p, const std::string& file = {},
                              int line = 0);
 
 // IGEN = 1: a car body on two such trucks. 14 coordinates: wheelset 1 (y, psi), truck 1
 // (y, psi), wheelset 2 (y, psi), car body (y, psi), wheelset 3 (y, psi), truck 2 (y, psi),
-// wheelset 4 (y, psi); wheelset 1 leads. Same checks as generate_truck.
+// wheelset 4 (y, psi); wheelset 1 leads. Truck 1 is tied to the car at x = +CWB/2, truck 2
+// at x = -CWB/2. Throws InputError (key named) on data that fails the checks above.
 RailComponent generate_car(const RailVehicleParameters& p, const std::string& file = {},
                            int line = 0);
 
