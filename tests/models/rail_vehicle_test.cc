@@ -324,7 +324,7 @@ TEST(GenerateCar, RigidBodyTransformGivesTotalsAndNoInternalStiffness) {
       << "T^T M T =\n" << t.transpose() * car.m * t << "\nexpected\n" << totals;
   EXPECT_NEAR((t.transpose() * car.m * t)(0, 1), 0.0, m_tol);
   // All springs and dampers are internal: a rigid motion stretches none of them. Entries of
-  // K reach SYW + SLT CWB^2/4 ~ 3e7; the cancellation leaves a few eps of that.
+  // K reach 8.1e7 (a truck's yaw); the cancellation leaves a few eps of that.
   EXPECT_LE((car.k * t).cwiseAbs().maxCoeff(), 1e-12 * car.k.cwiseAbs().maxCoeff());
   EXPECT_LE((car.c * t).cwiseAbs().maxCoeff(), 1e-12 * car.c.cwiseAbs().maxCoeff());
   // With creep the rails hold the car: K T is then exactly the creep terms.
@@ -354,8 +354,8 @@ TEST(GenerateCar, StiffSuspensionTendsToTheRigidCar) {
   Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> es(car.k, car.m);
   ASSERT_EQ(es.info(), Eigen::Success);
   // The elastic correction is about omega^2/omega_internal^2 ~ 1e-7 (the softest internal
-  // mode, the car's yaw on its lateral springs, has omega^2 ~ 2e7); the rounding of the
-  // lowest eigenvalue is eps times the largest omega^2 ~ 3e8, again ~ 1e-7.
+  // modes, the car body on its secondary springs, have omega^2 ~ 1e7); the rounding of the
+  // lowest eigenvalues is eps times the largest omega^2 ~ 3e8, again ~ 1e-7.
   EXPECT_NEAR(es.eigenvalues()(0), 1.0, 1e-6);
   EXPECT_NEAR(es.eigenvalues()(1), 2.0, 2e-6);
   EXPECT_GT(es.eigenvalues()(2), 1e6);
