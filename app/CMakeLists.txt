@@ -15,7 +15,9 @@ add_library(kytoon_app
   simulate_command.cc
   crosscheck_command.cc
   render_motion.cc
-  render_command.cc)
+  render_command.cc
+  dynalist_files.cc
+  dynalist_command.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app

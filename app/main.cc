@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "app/crosscheck_command.h"
+#include "app/dynalist_command.h"
 #include "app/modeplot_command.h"
 #include "app/output_files.h"
 #include "app/plot_command.h"
@@ -24,7 +25,9 @@ int main(int argc, char** argv) {
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
       "report (Bennett, Bland, Redd: programs STABTY/STBLTY2, VPLOT, RTLOCUS, CALBALM, CALBLM2)\n"
       "with Neumark's flying-cable tether, a nonlinear time-domain simulator, the check of the\n"
-      "one against the other (linearize, crosscheck), and off-screen movies (render).\n"};
+      "one against the other (linearize, crosscheck), and off-screen movies (render); and\n"
+      "DYNALIST II (dynalist): complex component modes, synthesis, frequency and random\n"
+      "response of damped non-symmetric systems such as rail vehicles, from its decks.\n"};
   app.set_version_flag("--version", std::string("kytoon ") + kytoon::app::kVersion);
   app.require_subcommand(1);
   app.footer(
@@ -292,6 +295,31 @@ int main(int argc, char** argv) {
                          "earlier kytoon render result");
   render_cmd->add_flag("--force", render.force, force_help);
 
+  kytoon::app::DynalistRequest dynalist;
+  auto* dyn_cmd = app.add_subcommand(
+      "dynalist",
+      "Run a DYNALIST II deck: component modes (Segment 1), truncation (2), complex-mode\n"
+      "synthesis (3), frequency, random and sinusoidal response (4), case after case.");
+  dyn_cmd->add_option("DECK", dynalist.deck,
+                      "DYNALIST II deck: title card, then $START / $COMPO $EDITT $SYN $SHAKE\n"
+                      "NAMELIST pairs up to $START NTYPE=5 (docs/dynalist.md)")
+      ->required();
+  dyn_cmd->add_option("--out", dynalist.out,
+                      "result folder (default kytoon-results/<deck name>); replaced only if it\n"
+                      "is new, empty or an earlier kytoon dynalist result");
+  dyn_cmd->add_flag("--force", dynalist.force, force_help);
+  dyn_cmd->add_option("--component-data", dynalist.component_data,
+                      "start from the component data file of an earlier run\n"
+                      "(<result folder>/component-data.json), as the 1973 program's TAPE 10");
+  dyn_cmd->add_option("--modal-data", dynalist.modal_data,
+                      "the modal data file that Segment 4 reads with IRESP = 2\n"
+                      "(<result folder>/modal-data.json of an earlier run), as TAPE 12");
+  dyn_cmd->footer(
+      "Writes component-<COMNAM>/roots.csv, modes.csv; system/roots.csv, modes.csv;\n"
+      "response/frf.csv, mean_square.csv and plots (one folder per Segment-4 call);\n"
+      "component-data.json, modal-data.json, summary.json; several cases go to case-N/\n"
+      "(columns and units: docs/outputs.md). Units are the deck's.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -337,6 +365,7 @@ int main(int argc, char** argv) {
       kytoon::app::run_crosscheck_command(check, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     if (*lin_cmd) kytoon::app::run_linearize_command(check, std::cout);
+    if (*dyn_cmd) kytoon::app::run_dynalist_command(dynalist, std::cout);
     if (*render_cmd) {
       render.movie.trace = !no_trace;
       kytoon::app::run_render_command(render, std::cout, ::isatty(STDERR_FILENO) != 0);
