@@ -3,21 +3,31 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <charconv>
 #include <climits>
 #include <cmath>
 #include <cstddef>
 #include <map>
-#include <system_error>
 #include <variant>
 
 #include <fmt/format.h>
 
+#include "app/fortran_text.h"
 #include "models/errors.h"
 
 namespace kytoon::app {
 namespace {
+
+using fortran::card_title;
+using fortran::excerpt;
+using fortran::iequal;
+using fortran::is_alpha;
+using fortran::is_blank;
+using fortran::is_blank_char;
+using fortran::is_name_char;
+using fortran::NumberStatus;
+using fortran::scan_fortran_real;
+using fortran::split_lines;
+using fortran::trim;
 
 constexpr std::string_view kRealExpected = "a FORTRAN real such as 1., .5, 0.1E+01 or 1.D0";
 constexpr std::string_view kTerminators = "$, $END, &END or /";
@@ -40,115 +50,13 @@ struct GroupState {
   std::map<std::string, int> set_at;
 };
 
-bool is_blank_char(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
-bool is_digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
-bool is_alpha(char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; }
-bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_'; }
-
 // Ends a value or a stray token (besides blanks): separator, terminators, '='.
 bool is_delimiter(char c) { return std::string_view(",$&/=").find(c) != std::string_view::npos; }
-
-char upper(char c) { return static_cast<char>(std::toupper(static_cast<unsigned char>(c))); }
-
-bool iequal(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (upper(a[i]) != upper(b[i])) return false;
-  return true;
-}
-
-bool is_blank(std::string_view s) {
-  for (char c : s)
-    if (!is_blank_char(c)) return false;
-  return true;
-}
-
-std::string_view trim_right(std::string_view s) {
-  while (!s.empty() && is_blank_char(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank_char(s.front())) s.remove_prefix(1);
-  return trim_right(s);
-}
-
-// A short excerpt of a line for messages.
-std::string excerpt(std::string_view s) {
-  s = trim(s);
-  if (s.size() <= 40) return std::string(s);
-  return std::string(s.substr(0, 37)) + "...";
-}
-
-// The identification card's title: columns 1-80, trailing blanks removed (without cutting
-// a UTF-8 sequence in two).
-std::string card_title(std::string_view card) {
-  if (card.size() > 80) {
-    std::size_t cut = 80;
-    while (cut > 0 && (static_cast<unsigned char>(card[cut]) & 0xC0u) == 0x80u) --cut;
-    card = card.substr(0, cut);
-  }
-  return std::string(trim_right(card));
-}
-
-std::vector<std::string_view> split_lines(std::string_view text) {
-  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);  // UTF-8 byte-order mark
-  std::vector<std::string_view> lines;
-  while (!text.empty()) {
-    const std::size_t nl = text.find('\n');
-    std::string_view line = text.substr(0, nl);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    if (nl == std::string_view::npos) break;
-    text.remove_prefix(nl + 1);
-  }
-  return lines;
-}
 
 const GroupInfo* find_group(std::string_view name) {
   for (const auto& g : kGroups)
     if (iequal(g.name, name)) return &g;
   return nullptr;
-}
-
-enum class NumberStatus { ok, malformed, out_of_range };
-
-NumberStatus scan_fortran_real(std::string_view s, double& value) {
-  std::string buf;  // the literal in the form std::from_chars reads
-  buf.reserve(s.size());
-  std::size_t i = 0;
-  auto digits = [&] {
-    std::size_t n = 0;
-    for (; i < s.size() && is_digit(s[i]); ++i, ++n) buf.push_back(s[i]);
-    return n;
-  };
-  if (i < s.size() && (s[i] == '+' || s[i] == '-')) {
-    if (s[i] == '-') buf.push_back('-');
-    ++i;
-  }
-  const std::size_t int_digits = digits();
-  std::size_t frac_digits = 0;
-  if (i < s.size() && s[i] == '.') {
-    buf.push_back('.');
-    ++i;
-    frac_digits = digits();
-  }
-  if (int_digits + frac_digits == 0) return NumberStatus::malformed;
-  if (i < s.size() && (upper(s[i]) == 'E' || upper(s[i]) == 'D')) {
-    buf.push_back('e');
-    ++i;
-    if (i < s.size() && (s[i] == '+' || s[i] == '-')) buf.push_back(s[i++]);
-    if (digits() == 0) return NumberStatus::malformed;
-  }
-  if (i != s.size()) return NumberStatus::malformed;
-
-  double v = 0.0;
-  const char* end = buf.data() + buf.size();
-  const auto [ptr, ec] = std::from_chars(buf.data(), end, v);
-  if (ec == std::errc::result_out_of_range) return NumberStatus::out_of_range;
-  if (ec != std::errc() || ptr != end) return NumberStatus::malformed;
-  value = v;
-  return NumberStatus::ok;
 }
 
 // The names a group accepts, as the report spells them (LATDATA writes DELCM as DELCLM).
@@ -386,10 +294,6 @@ class DeckReader {
 };
 
 }  // namespace
-
-bool parse_fortran_real(std::string_view s, double& value) {
-  return scan_fortran_real(s, value) == NumberStatus::ok;
-}
 
 std::vector<CaseConfig> read_card_deck(std::string_view text, const std::string& file) {
   return DeckReader(text, file).read();

@@ -1,7 +1,8 @@
 // The report's card decks, read as they were written: for each case an 80-column
 // identification card, then a NAMELIST group $LONGDTA ... $ or $LATDATA ... $ (also closed
 // by $END or &END, or written &LONGDTA ... /), FORTRAN real literals (1., .5, 0.1E+01, 1.D0),
-// several cases stacked in one file.
+// several cases stacked in one file. The literal scanner, parse_fortran_real, is in
+// app/fortran_text.h.
 //
 // As in the FORTRAN programs, values persist from one case to the next of the same group:
 // the DATA statements set the LRC reference values once, and each NAMELIST read changes
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/case_config.h"
+#include "app/fortran_text.h"  // parse_fortran_real
 
 namespace kytoon::app {
 
@@ -20,9 +22,5 @@ namespace kytoon::app {
 // what was expected) on an unknown variable, a malformed number, a non-integer NVEL, a
 // missing or unterminated group.
 std::vector<CaseConfig> read_card_deck(std::string_view text, const std::string& file);
-
-// A FORTRAN real or integer literal: [sign] digits [. digits] [E|D [sign] digits], at least
-// one digit before or after the point. Returns false if `s` is not one.
-bool parse_fortran_real(std::string_view s, double& value);
 
 }  // namespace kytoon::app
