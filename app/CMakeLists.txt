@@ -5,6 +5,7 @@ add_library(kytoon_app
   input_text.cc
   fortran_text.cc
   namelist_deck.cc
+  dynalist_deck.cc
   scenario_file.cc
   output_files.cc
   csv_file.cc

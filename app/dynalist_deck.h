@@ -15,6 +15,25 @@
 // variable given a real, an index outside the variable's size, a list running past its end,
 // a count that does not match, a group out of place: InputError naming file, line and
 // variable, before anything is computed.
+//
+// Names are the manual's (Section IV): NCON, AMW, PSD (its directory misprints NCONS, MW,
+// PDS). Names assigned in any order are resolved at the group's end, when the counts are
+// known: AMASS, DAMP and STIFF are n x n with n = NCON + NRIGS + NFREE, PHI NU x n; in
+// $EDITT, column i of MODES holds the NMODE2(i) modes kept of component i (a list may not run
+// past NMODE2(i)); in $SYN, G has NROWG rows. INTEGER variables (NTYPE IFOUT NEWTAP IRESP IGEN
+// NU NCON NRIGS NFREE ISYMM ISYMC ISYMK NMODE2 MODES NCOMP NROWG KDEP MORE NAXLE LAXLE NLOOK
+// LOOK NSTEP KIND NPSD ISIN IPLOT NPLOT) take integer literals only. Each group is checked
+// on its own: the counts that every use needs (IGEN = 0: NU >= 1 and n >= 1; $SHAKE: NAXLE,
+// NLOOK, OMIN < OMAX, NSTEP; ...), every element of LAXLE, LOOK, KDEP, PRENAM, PSD, CYCLS and
+// of the MODES lists given, flags in their ranges, CYCLS ascending and bounding OMIN..OMAX,
+// no PSD and sinusoidal input in one call.
+//
+// Left to the runner, because they need the component data file or the assembled system:
+// NMODE2's length against the components on file, NMODE2(i) and MODES(k,i) against the modes
+// of component i, PRENAM against the names on file, G's columns and KDEP against the
+// system's uncoupled coordinates, LAXLE and LOOK against its u-coordinates, MORE and the
+// $SHAKE MODES against the number of system modes, and the rail vehicle data of IGEN != 0
+// (models::generate_car / generate_truck check them).
 #pragma once
 
 #include <string>
@@ -27,6 +46,19 @@
 #include "models/rail_vehicle.h"
 
 namespace kytoon::app::dynalist {
+
+// Bounds of the reader, checked before anything is allocated. They keep an input from asking
+// for absurd amounts of memory or time; the 1973 program's limits (25 component coordinates,
+// NROWG 25, NAXLE 100, ...) do not apply.
+inline constexpr int kMaxCoordinates = 2000;          // NU; NCON + NRIGS + NFREE of a component
+inline constexpr int kMaxSystemCoordinates = 20000;   // NROWG, NAXLE, NLOOK; G's columns; the
+                                                      // values of KDEP, LAXLE and LOOK
+inline constexpr int kMaxModes = 2 * kMaxSystemCoordinates;  // MORE and the mode numbers
+inline constexpr int kMaxComponents = 1000;           // NCOMP; the length of NMODE2
+inline constexpr long kMaxMatrixElements = 4'000'000; // G's NROWG x columns (dense, 32 MB)
+inline constexpr int kMaxPsdPoints = 10000;           // NPSD
+inline constexpr int kMaxFrequencySteps = 100000;     // NSTEP
+inline constexpr double kMaxPlotSize = 100;           // SIZE (inches)
 
 // $COMPO: one component (Segment 1).
 struct Compo {
@@ -102,7 +134,9 @@ struct Case {
   std::vector<Step> steps;   // the last one has NTYPE = 5
 };
 
-// Parses a deck. `file` names the source in messages. Throws InputError.
+// Parses a deck. `file` names the source in messages. The text must be UTF-8 (titles reach
+// JSON summaries and plot labels). Throws InputError (file, line, variable, what was
+// expected).
 std::vector<Case> read_deck(std::string_view text, const std::string& file);
 
 }  // namespace kytoon::app::dynalist
