@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
 #include <fstream>
 #include <limits>
@@ -147,6 +148,102 @@ std::string tick_label(double value, double step) {
   return s;
 }
 
+namespace {
+
+// Exponents of the powers of ten that are positive finite doubles (10^-323 is subnormal).
+constexpr int kMinExponent = -323, kMaxExponent = 308;
+
+// The double nearest 10^e: strtod of "1e<e>" rounds correctly, where pow(10, e) may not.
+double power_of_ten(int e) { return std::strtod(fmt::format("1e{}", e).c_str(), nullptr); }
+
+}  // namespace
+
+Range decade_range(Range data) {
+  double lo = std::min(data.lo, data.hi), hi = std::max(data.lo, data.hi);
+  if (!(hi > 0) || !std::isfinite(hi)) return {1, 10};
+  if (!(lo > 0) || !std::isfinite(lo)) lo = hi;
+  // log10 may land a hair off for a power of ten (and far off for subnormals): the
+  // exponents are corrected by comparing the doubles themselves.
+  int e0 = static_cast<int>(std::floor(std::log10(lo)));
+  int e1 = static_cast<int>(std::ceil(std::log10(hi)));
+  e0 = std::clamp(e0, kMinExponent, kMaxExponent);
+  e1 = std::clamp(e1, kMinExponent, kMaxExponent);
+  while (e0 > kMinExponent && power_of_ten(e0) > lo) --e0;
+  while (e0 < kMaxExponent && power_of_ten(e0 + 1) <= lo) ++e0;
+  while (e1 < kMaxExponent && power_of_ten(e1) < hi) ++e1;
+  while (e1 > kMinExponent && power_of_ten(e1 - 1) >= hi) --e1;
+  if (e0 == e1) {
+    --e0;
+    ++e1;
+  }
+  e0 = std::clamp(e0, kMinExponent, kMaxExponent - 1);
+  e1 = std::clamp(e1, e0 + 1, kMaxExponent);
+  return {power_of_ten(e0), power_of_ten(e1)};
+}
+
+std::string power_of_ten_label(int exponent) {
+  static constexpr std::array<const char*, 10> kSuperscript{
+      "\u2070", "\u00b9", "\u00b2", "\u00b3", "\u2074",
+      "\u2075", "\u2076", "\u2077", "\u2078", "\u2079"};
+  std::string s = "10";
+  if (exponent < 0) s += "\u207b";  // U+207B SUPERSCRIPT MINUS
+  for (char c : std::to_string(std::abs(exponent))) s += kSuperscript[static_cast<std::size_t>(c - '0')];
+  return s;
+}
+
+LogTicks log_ticks(Range r, int target) {
+  LogTicks t;
+  if (!(r.lo > 0) || !(r.hi > r.lo) || !std::isfinite(r.hi)) return t;
+  target = std::clamp(target, 1, kMaxTicks - 1);
+  const double l0 = std::log10(r.lo), l1 = std::log10(r.hi);
+  const double tol = 1e-9 * std::max(1.0, l1 - l0);  // of a decade, for bounds at a power of ten
+  auto in_range = [&](double v) {
+    const double l = std::log10(v);
+    return l >= l0 - tol && l <= l1 + tol;
+  };
+  const int e0 = static_cast<int>(std::ceil(l0 - tol)), e1 = static_cast<int>(std::floor(l1 + tol));
+  if (e1 - e0 >= 1) {
+    const int k = static_cast<int>(std::max(1.0, nice_step(e1 - e0, target)));
+    for (int e = e0; e <= e1; ++e)
+      if (e % k == 0) {
+        t.major.push_back(power_of_ten(e));
+        t.labels.push_back(power_of_ten_label(e));
+      }
+    if (k == 1) {
+      for (int e = e0 - 1; e <= e1; ++e)
+        for (int m = 2; m <= 9; ++m) {
+          const double v = m * power_of_ten(e);
+          if (std::isfinite(v) && in_range(v)) t.minor.push_back(v);
+        }
+      if (t.major.size() + t.minor.size() > static_cast<std::size_t>(kMaxTicks)) t.minor.clear();
+    }
+    return t;
+  }
+  // About a decade or less: mantissas 1, 2, 5 (else 1 ... 9) times the powers of ten.
+  for (const std::vector<int>& mantissas : {std::vector<int>{1, 2, 5}, std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9}}) {
+    std::vector<double> v;
+    for (int e = e0 - 1; e <= e1; ++e)
+      for (int m : mantissas) {
+        const double x = m * power_of_ten(e);
+        if (std::isfinite(x) && x > 0 && in_range(x)) v.push_back(x);
+      }
+    if (v.size() < 2) continue;
+    if (v.size() > static_cast<std::size_t>(target) + 1) break;
+    for (double x : v) {
+      t.major.push_back(x);
+      t.labels.push_back(tick_label(x, power_of_ten(static_cast<int>(std::floor(std::log10(x) + 1e-9)))));
+    }
+    return t;
+  }
+  const double step = nice_step(r.hi - r.lo, target);
+  for (double x : nice_ticks(r, target))
+    if (x > 0) {
+      t.major.push_back(x);
+      t.labels.push_back(tick_label(x, step));
+    }
+  return t;
+}
+
 // ---------------------------------------------------------------------------------------
 // Geometry helpers
 
@@ -187,12 +284,33 @@ std::optional<std::pair<Point, Point>> clip_segment(Point a, Point b, const Box&
   return std::make_pair(Point{a.x + t0 * dx, a.y + t0 * dy}, Point{a.x + t1 * dx, a.y + t1 * dy});
 }
 
+// A value on a linear axis, or its log10 on a logarithmic one (-inf for v <= 0).
+double scaled(double v, bool log) {
+  if (!log) return v;
+  if (v > 0) return std::log10(v);
+  return v <= 0 ? -std::numeric_limits<double>::infinity() : v;
+}
+
 // Pixel mapping of one panel.
 struct Transform {
   Box area;
   Range x, y;
-  double px(double v) const { return area.x0 + (v - x.lo) / (x.hi - x.lo) * (area.x1 - area.x0); }
-  double py(double v) const { return area.y1 - (v - y.lo) / (y.hi - y.lo) * (area.y1 - area.y0); }
+  bool logx = false, logy = false;
+  double px(double v) const {
+    const double a = scaled(x.lo, logx), b = scaled(x.hi, logx);
+    return area.x0 + (scaled(v, logx) - a) / (b - a) * (area.x1 - area.x0);
+  }
+  double py(double v) const {
+    const double a = scaled(y.lo, logy), b = scaled(y.hi, logy);
+    return area.y1 - (scaled(v, logy) - a) / (b - a) * (area.y1 - area.y0);
+  }
+  // A data point that can be drawn: finite, and > 0 on a logarithmic axis.
+  bool drawable(double vx, double vy) const {
+    return std::isfinite(vx) && std::isfinite(vy) && (!logx || vx > 0) && (!logy || vy > 0);
+  }
+  // Pixels per decade of a logarithmic axis.
+  double px_per_decade_x() const { return (area.x1 - area.x0) / (scaled(x.hi, true) - scaled(x.lo, true)); }
+  double px_per_decade_y() const { return (area.y1 - area.y0) / (scaled(y.hi, true) - scaled(y.lo, true)); }
 };
 
 struct FontSpec {
@@ -259,8 +377,9 @@ struct PlacedText {
 
 struct PanelLayout {
   Transform t;
-  std::vector<double> xticks, yticks;
-  double xstep = 1, ystep = 1;
+  std::vector<double> xticks, yticks;            // labelled ticks
+  std::vector<std::string> xtick_labels, ytick_labels;
+  std::vector<double> xminor, yminor;            // unlabelled ticks of logarithmic axes
   bool x_labels = true;           // tick labels and axis label under this panel
   std::vector<Point> data_points;  // px: series points and marks (for placement costs)
   std::vector<std::pair<Point, Point>> data_pieces;  // px: clipped line pieces and rules
@@ -305,8 +424,12 @@ Range resolve(const Axis& axis, DataExtent e) {
     if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo < r.hi && std::isfinite(r.hi - r.lo)))
       throw std::invalid_argument(fmt::format("chart: the axis range [{}, {}] is not finite with "
                                               "lo < hi", r.lo, r.hi));
+    if (axis.log && !(r.lo > 0))
+      throw std::invalid_argument(fmt::format("chart: the logarithmic axis range [{}, {}] does "
+                                              "not have lo > 0", r.lo, r.hi));
     return r;
   }
+  if (axis.log) return e.empty() ? Range{1, 10} : decade_range({e.lo, e.hi});
   if (axis.include_zero) e.add(0);
   if (e.empty()) return {0, 1};
   return padded_nice_range({e.lo, e.hi}, axis.target_ticks);
@@ -347,6 +470,34 @@ void fit_ticks(Range r, int target, double px_per_unit, double min_gap,
   }
 }
 
+// The multiples of `step` inside r (to 1e-9 of a step), when they are at most kMaxTicks.
+std::optional<std::vector<double>> step_ticks(Range r, double step) {
+  if (!(step > 0) || !std::isfinite(step) || !(r.hi > r.lo)) return std::nullopt;
+  const double first = std::ceil(r.lo / step - 1e-9), last = std::floor(r.hi / step + 1e-9);
+  if (!(last - first < kMaxTicks) || !(last >= first)) return std::nullopt;
+  std::vector<double> ticks;
+  for (double k = first; k <= last; k += 1) ticks.push_back(k == 0 ? 0.0 : k * step);
+  return ticks;
+}
+
+// The same for a logarithmic axis: the closest two labelled ticks keep `min_gap` px between
+// their labels. Minor ticks are dropped where a decade is shorter than `min_decade` px.
+LogTicks fit_log_ticks(Range r, int target, double px_per_decade, double min_gap, double min_decade,
+                       const std::function<double(const std::string&)>& extent) {
+  LogTicks ticks;
+  for (int tgt = target; tgt >= 1; --tgt) {
+    ticks = log_ticks(r, tgt);
+    double widest = 0, closest = std::numeric_limits<double>::infinity();
+    for (const auto& str : ticks.labels) widest = std::max(widest, extent(str));
+    for (std::size_t i = 1; i < ticks.major.size(); ++i)
+      closest = std::min(closest, (std::log10(ticks.major[i]) - std::log10(ticks.major[i - 1])) *
+                                      px_per_decade);
+    if (closest >= widest + min_gap) break;
+  }
+  if (px_per_decade < min_decade) ticks.minor.clear();
+  return ticks;
+}
+
 // The 8 places of a text of size w x h around an anchor, `g` px away, in order of
 // preference: right, above right, above, above left, left, below right, below, below left.
 std::array<Box, 8> around(Point p, double w, double h, double g) {
@@ -383,7 +534,7 @@ void place_labels(cairo_t* cr, const Panel& panel, Layout& L, PanelLayout& pl) {
     const double w = m.width + 2 * hp, h = m.height() + 2 * hp;
     std::vector<Box> candidates;
     for (const auto& a : lab.at) {
-      if (!finite(a.x) || !finite(a.y)) continue;
+      if (!pl.t.drawable(a.x, a.y)) continue;
       const Point p{pl.t.px(a.x), pl.t.py(a.y)};
       if (lab.around) {
         for (const auto& b : around(p, w, h, lab.gap * L.s)) candidates.push_back(b);
@@ -434,21 +585,26 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   L.panels.resize(n);
 
   // Ranges.
+  // On logarithmic axes only the drawable (positive) values count.
+  const bool shared_logx = fig.share_x && n > 0 && fig.panels[0].x.log;
   DataExtent shared_x;
   for (const auto& p : fig.panels)
     for (const auto& se : p.series)
       for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
-        if (finite(se.y[i])) shared_x.add(se.x[i]);
+        if (finite(se.y[i]) && (!p.y.log || se.y[i] > 0) && (!shared_logx || se.x[i] > 0))
+          shared_x.add(se.x[i]);
   for (std::size_t k = 0; k < n; ++k) {
     const Panel& p = fig.panels[k];
+    auto& t = L.panels[k].t;
+    t.logx = fig.share_x ? shared_logx : p.x.log;
+    t.logy = p.y.log;
     DataExtent ex, ey;
     for (const auto& se : p.series)
       for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i)
-        if (finite(se.x[i]) && finite(se.y[i])) {
+        if (t.drawable(se.x[i], se.y[i])) {
           ex.add(se.x[i]);
           ey.add(se.y[i]);
         }
-    auto& t = L.panels[k].t;
     t.x = fig.share_x ? resolve(fig.panels[0].x, shared_x) : resolve(p.x, ex);
     t.y = resolve(p.y, ey);
     if (!(t.x.hi > t.x.lo)) t.x = nice_range(t.x, 1);
@@ -462,15 +618,19 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     auto& rep = pl.report;
     rep.x = pl.t.x;
     rep.y = pl.t.y;
-    const double tx = 1e-12 * (pl.t.x.hi - pl.t.x.lo), ty = 1e-12 * (pl.t.y.hi - pl.t.y.lo);
+    // Compared on the drawn scale (log10 on a logarithmic axis, where values <= 0 map to
+    // -inf and so are off), to 1e-12 of its span.
+    const double x0 = scaled(pl.t.x.lo, pl.t.logx), x1 = scaled(pl.t.x.hi, pl.t.logx);
+    const double y0 = scaled(pl.t.y.lo, pl.t.logy), y1 = scaled(pl.t.y.hi, pl.t.logy);
+    const double tx = 1e-12 * (x1 - x0), ty = 1e-12 * (y1 - y0);
     for (const auto& se : fig.panels[k].series) {
       if (!se.count_off_scale) continue;
       for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
-        const double x = se.x[i], y = se.y[i];
-        if (!finite(x) || !finite(y)) continue;
-        if (x < pl.t.x.lo - tx || x > pl.t.x.hi + tx) {
+        if (!finite(se.x[i]) || !finite(se.y[i])) continue;
+        const double x = scaled(se.x[i], pl.t.logx), y = scaled(se.y[i], pl.t.logy);
+        if (x < x0 - tx || x > x1 + tx) {
           ++rep.off_x;
-        } else if (y < pl.t.y.lo - ty || y > pl.t.y.hi + ty) {
+        } else if (y < y0 - ty || y > y1 + ty) {
           ++rep.off_y;
         }
       }
@@ -489,10 +649,20 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   for (std::size_t k = 0; k < n; ++k) {
     const auto& t = L.panels[k].t;
     const int tgt = fig.panels[k].y.target_ticks;
+    any_ylabel = any_ylabel || !fig.panels[k].y.label.empty();
+    if (t.logy) {
+      for (const auto& str : log_ticks(t.y, tgt).labels)
+        ytick_w = std::max(ytick_w, measure(cr, str, L.tick_font).width);
+      continue;
+    }
+    if (const auto ticks = step_ticks(t.y, fig.panels[k].y.step)) {
+      for (double v : *ticks)
+        ytick_w = std::max(ytick_w, measure(cr, tick_label(v, fig.panels[k].y.step), L.tick_font).width);
+      continue;
+    }
     const double step = nice_step(t.y.hi - t.y.lo, tgt);
     for (double v : nice_ticks(t.y, tgt))
       ytick_w = std::max(ytick_w, measure(cr, tick_label(v, step), L.tick_font).width);
-    any_ylabel = any_ylabel || !fig.panels[k].y.label.empty();
   }
   bool any_note = false;
   for (std::size_t k = 0; k < n; ++k)
@@ -550,12 +720,41 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   for (std::size_t k = 0; k < n; ++k) {
     auto& pl = L.panels[k];
     const auto& a = pl.t.area;
-    fit_ticks(pl.t.x, fig.panels[k].x.target_ticks, (a.x1 - a.x0) / (pl.t.x.hi - pl.t.x.lo),
-              16 * s, [&](const std::string& str) { return measure(cr, str, L.tick_font).width; },
-              pl.xticks, pl.xstep);
-    fit_ticks(pl.t.y, fig.panels[k].y.target_ticks, (a.y1 - a.y0) / (pl.t.y.hi - pl.t.y.lo),
-              12 * s, [&](const std::string&) { return L.tick_m.height(); }, pl.yticks,
-              pl.ystep);
+    const auto width = [&](const std::string& str) { return measure(cr, str, L.tick_font).width; };
+    const auto height = [&](const std::string&) { return L.tick_m.height(); };
+    const int xtarget = (fig.share_x ? fig.panels[0] : fig.panels[k]).x.target_ticks;
+    if (pl.t.logx) {
+      LogTicks t = fit_log_ticks(pl.t.x, xtarget, pl.t.px_per_decade_x(), 16 * s, 36 * s, width);
+      pl.xticks = std::move(t.major);
+      pl.xtick_labels = std::move(t.labels);
+      pl.xminor = std::move(t.minor);
+    } else {
+      const Axis& xaxis = fig.share_x ? fig.panels[0].x : fig.panels[k].x;
+      double step = xaxis.step;
+      if (const auto ticks = step_ticks(pl.t.x, step)) {
+        pl.xticks = *ticks;
+      } else {
+        fit_ticks(pl.t.x, fig.panels[k].x.target_ticks, (a.x1 - a.x0) / (pl.t.x.hi - pl.t.x.lo),
+                  16 * s, width, pl.xticks, step);
+      }
+      for (double v : pl.xticks) pl.xtick_labels.push_back(tick_label(v, step));
+    }
+    if (pl.t.logy) {
+      LogTicks t = fit_log_ticks(pl.t.y, fig.panels[k].y.target_ticks, pl.t.px_per_decade_y(),
+                                 12 * s, 36 * s, height);
+      pl.yticks = std::move(t.major);
+      pl.ytick_labels = std::move(t.labels);
+      pl.yminor = std::move(t.minor);
+    } else {
+      double step = fig.panels[k].y.step;
+      if (const auto ticks = step_ticks(pl.t.y, step)) {
+        pl.yticks = *ticks;
+      } else {
+        fit_ticks(pl.t.y, fig.panels[k].y.target_ticks, (a.y1 - a.y0) / (pl.t.y.hi - pl.t.y.lo),
+                  12 * s, height, pl.yticks, step);
+      }
+      for (double v : pl.yticks) pl.ytick_labels.push_back(tick_label(v, step));
+    }
   }
 
   // Data in pixels, for the placement costs.
@@ -564,11 +763,11 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     const Box clip = pl.t.area;
     for (const auto& se : fig.panels[k].series) {
       for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
-        if (!finite(se.x[i]) || !finite(se.y[i])) continue;
+        if (!pl.t.drawable(se.x[i], se.y[i])) continue;
         const Point p{pl.t.px(se.x[i]), pl.t.py(se.y[i])};
         if (contains(clip, p.x, p.y)) pl.data_points.push_back(p);
         if (se.line_width > 0 && i + 1 < se.x.size() && i + 1 < se.y.size() &&
-            finite(se.x[i + 1]) && finite(se.y[i + 1])) {
+            pl.t.drawable(se.x[i + 1], se.y[i + 1])) {
           const Point q{pl.t.px(se.x[i + 1]), pl.t.py(se.y[i + 1])};
           if (auto c = clip_segment(p, q, clip)) pl.data_pieces.push_back(*c);
         }
@@ -599,6 +798,7 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     } else {
       const double in = 10 * s;
       for (std::size_t k = 0; k < n && !L.legend_box; ++k) {
+        if (fig.legend_panel >= 0 && k != static_cast<std::size_t>(fig.legend_panel)) continue;
         const auto& a = L.panels[k].t.area;
         if (legend_w + 2 * in > a.x1 - a.x0 || legend_h + 2 * in > a.y1 - a.y0) continue;
         const double cx = 0.5 * (a.x0 + a.x1 - legend_w);
@@ -800,13 +1000,13 @@ class Painter {
   std::vector<std::string>* texts_;
 };
 
-// A polyline in pixels, broken at NaN, pre-clipped (so far-off points never reach cairo's
+// A polyline in pixels, broken at NaN (and at values <= 0 on a logarithmic axis), pre-clipped (so far-off points never reach cairo's
 // fixed-point range) to the area grown by a margin; cairo's clip does the exact cut.
 void polyline(cairo_t* cr, const Transform& t, const std::vector<double>& xs,
               const std::vector<double>& ys, const Box& bounds) {
   bool pen_at_prev = false;  // the current point is the previous data point
   for (std::size_t i = 0; i + 1 < xs.size() && i + 1 < ys.size(); ++i) {
-    if (!finite(xs[i]) || !finite(ys[i]) || !finite(xs[i + 1]) || !finite(ys[i + 1])) {
+    if (!t.drawable(xs[i], ys[i]) || !t.drawable(xs[i + 1], ys[i + 1])) {
       pen_at_prev = false;
       continue;
     }
@@ -845,10 +1045,23 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
     cairo_fill(cr);
   }
 
-  // Grid at the labelled ticks.
+  // Grid at the labelled ticks, lighter at the minor ticks of logarithmic axes.
+  P.dash({});
+  if (!pl.xminor.empty() || !pl.yminor.empty()) {
+    cairo_set_source_rgb(cr, 0.95, 0.95, 0.95);
+    P.width(0.8);
+    for (double v : pl.xminor) {
+      cairo_move_to(cr, t.px(v), a.y0);
+      cairo_line_to(cr, t.px(v), a.y1);
+    }
+    for (double v : pl.yminor) {
+      cairo_move_to(cr, a.x0, t.py(v));
+      cairo_line_to(cr, a.x1, t.py(v));
+    }
+    cairo_stroke(cr);
+  }
   cairo_set_source_rgb(cr, 0.89, 0.89, 0.89);
   P.width(1.0);
-  P.dash({});
   for (double v : pl.xticks) {
     cairo_move_to(cr, t.px(v), a.y0);
     cairo_line_to(cr, t.px(v), a.y1);
@@ -860,6 +1073,7 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
   cairo_stroke(cr);
 
   for (const auto& r : panel.rules) {
+    if (!finite(r.vertical ? t.px(r.at) : t.py(r.at))) continue;  // <= 0 on a logarithmic axis
     P.colour(r.colour);
     P.width(r.width);
     P.dash(r.dash);
@@ -873,6 +1087,7 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
     cairo_stroke(cr);
   }
   for (const auto& sg : panel.segments) {
+    if (!t.drawable(sg.from.x, sg.from.y) || !t.drawable(sg.to.x, sg.to.y)) continue;
     const auto c = clip_segment({t.px(sg.from.x), t.py(sg.from.y)}, {t.px(sg.to.x), t.py(sg.to.y)},
                                 bounds);
     if (!c) continue;
@@ -899,7 +1114,7 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
   for (const auto& se : panel.series) {
     if (se.marker == Marker::none) continue;
     for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
-      if (!finite(se.x[i]) || !finite(se.y[i])) continue;
+      if (!t.drawable(se.x[i], se.y[i])) continue;
       const double px = t.px(se.x[i]), py = t.py(se.y[i]);
       if (contains(marker_bounds, px, py)) P.marker(se.marker, px, py, se.marker_size, se.colour, false);
     }
@@ -925,24 +1140,32 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
     cairo_move_to(cr, a.x0, t.py(v));
     cairo_line_to(cr, a.x0 - L.tick_len, t.py(v));
   }
+  for (double v : pl.xminor) {
+    cairo_move_to(cr, t.px(v), a.y1);
+    cairo_line_to(cr, t.px(v), a.y1 + 0.6 * L.tick_len);
+  }
+  for (double v : pl.yminor) {
+    cairo_move_to(cr, a.x0, t.py(v));
+    cairo_line_to(cr, a.x0 - 0.6 * L.tick_len, t.py(v));
+  }
   cairo_stroke(cr);
   P.colour(kBlack);
   if (pl.x_labels) {
     const double baseline = a.y1 + L.tick_len + 6 * s + L.tick_m.ascent;
-    for (double v : pl.xticks) {
-      const std::string str = tick_label(v, pl.xstep);
-      P.text(str, L.tick_font, t.px(v) - 0.5 * P.advance(str, L.tick_font), baseline);
+    for (std::size_t i = 0; i < pl.xticks.size(); ++i) {
+      const std::string& str = pl.xtick_labels[i];
+      P.text(str, L.tick_font, t.px(pl.xticks[i]) - 0.5 * P.advance(str, L.tick_font), baseline);
     }
     const std::string& xl = panel.x.label.empty() ? fig.panels.back().x.label : panel.x.label;
     const double w = P.advance(xl, L.axis_font);
     P.text(xl, L.axis_font, 0.5 * (a.x0 + a.x1 - w),
            baseline + L.tick_m.descent + 10 * s + L.axis_m.ascent);
   }
-  for (double v : pl.yticks) {
-    const std::string str = tick_label(v, pl.ystep);
+  for (std::size_t i = 0; i < pl.yticks.size(); ++i) {
+    const std::string& str = pl.ytick_labels[i];
     const double w = P.advance(str, L.tick_font);
     P.text(str, L.tick_font, a.x0 - L.tick_len - 6 * s - w,
-           t.py(v) + 0.5 * (L.tick_m.ascent - L.tick_m.descent));
+           t.py(pl.yticks[i]) + 0.5 * (L.tick_m.ascent - L.tick_m.descent));
   }
   if (!panel.y.label.empty()) {
     const double w = P.advance(panel.y.label, L.axis_font);

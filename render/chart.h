@@ -8,7 +8,8 @@
 // font sizes) in pixels of a 1400 x 1000 figure, scaled by sqrt(width/1400 * height/1000). A NaN in a
 // polyline breaks the line. Everything inside a panel is clipped to the panel; points of a
 // polyline outside the panel's ranges are counted (FigureReport), as the report's plotting
-// programs count and print the points "off scale".
+// programs count and print the points "off scale". On a logarithmic axis (Axis::log) values
+// <= 0 break a polyline like NaN and count as off scale.
 #pragma once
 
 #include <cstddef>
@@ -66,6 +67,28 @@ Range nice_range(Range r, int target);
 Range padded_nice_range(Range data, int target);
 // A tick's text: as many decimals as the step needs, a true minus sign, never "-0".
 std::string tick_label(double value, double step);
+
+// Logarithmic axes (Axis::log). The decades enclosing the positive data lo..hi:
+// [10^floor(log10 lo), 10^ceil(log10 hi)], a decade either side of data that is one power of
+// ten; exponents kept within -323..308 (the positive doubles). No positive data (hi <= 0 or
+// not finite): [1, 10].
+Range decade_range(Range positive_data);
+// A power of ten as text: 10 with a superscript exponent, 10⁻² 10⁰ 10³ (the superscript
+// minus U+207B, the raised form of the true minus sign of tick_label).
+std::string power_of_ten_label(int exponent);
+struct LogTicks {
+  std::vector<double> major;        // labelled ticks, ascending
+  std::vector<std::string> labels;  // one per major tick
+  std::vector<double> minor;        // unlabelled ticks (2..9 times a decade)
+};
+// Ticks of a logarithmic axis over r (0 < lo < hi, else none). With at least two powers of
+// ten inside r: those whose exponent is a multiple of k, k the smallest of 1, 2, 5, 10, 20, ...
+// giving at most `target` intervals between them, labelled by power_of_ten_label; with k = 1
+// also minor ticks at 2..9 times each decade, unless major and minor ticks together would
+// exceed the 64-tick limit. With fewer (a range of about a decade or less): 1, 2, 5 (or 1 ... 9)
+// times the powers of ten, else the positive nice_ticks(r, target), labelled as numbers. At most
+// 64 ticks in all (target is clamped to 1..63, as in nice_step).
+LogTicks log_ticks(Range r, int target);
 
 struct Point {
   double x = 0, y = 0;
@@ -141,7 +164,15 @@ struct Axis {
   std::string label;              // with unit, e.g. "wind speed V (m/s)"
   std::optional<Range> range;     // given: used as is; otherwise padded_nice_range of the data
   int target_ticks = 7;           // at most this many intervals between labelled ticks
-  bool include_zero = false;      // automatic range: always include 0
+  bool include_zero = false;      // automatic range: always include 0 (linear axes only)
+  // Logarithmic: data stays in natural units and is drawn at log10 of its value; ticks and
+  // the automatic range as log_ticks and decade_range (of the positive data) give them; a
+  // given range must have lo > 0. Values <= 0 cannot be drawn: they break a line as NaN does
+  // and are counted off scale. Minor ticks are drawn where a decade is at least 36 px long.
+  bool log = false;
+  double step = 0;                // > 0, linear axes: labelled ticks at the multiples of this
+                                  // step (at most 64 in the range, else nice ticks), e.g. 90
+                                  // for a phase in degrees; 0: nice ticks
 };
 
 // Words for the note "N <what> off scale" written above the panel's top right corner when
@@ -190,6 +221,8 @@ struct Figure {
   std::vector<LegendEntry> legend;  // empty: from the named series of all panels (one entry
                                     // per distinct name, first occurrence)
   LegendPlace legend_place = LegendPlace::automatic;
+  int legend_panel = -1;            // automatic: search only this panel's corners (index into
+                                    // panels); -1: every panel, top to bottom
 };
 
 struct Box {
