@@ -4,6 +4,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 add_library(kytoon_render
   chart.cc
   root_plots.cc
+  frf_plot.cc
   crosscheck_plot.cc
   balloon_outline.cc
   mode_shape.cc

@@ -29,12 +29,21 @@ struct FrfCurve {
 
 struct FrfPlotOptions {
   std::string title;                   // e.g. the deck's title
-  double size_inches = 11;             // SIZE: height of the figure; 100 px per inch
+  double size_inches = 11;             // SIZE: height of the figure, 100 px per inch, clamped
+                                       // to 300 ... 3000 px; the width is 1.3 x the height
 };
 
-// Writes stem.png and stem.svg. Zero amplitudes or PSD values (which a logarithmic axis
-// cannot show) are left out of the line, and counted in the figure's off-scale note.
-// Throws std::runtime_error naming the file when it cannot be written.
+// Writes stem.png and stem.svg: one figure of stacked panels sharing a logarithmic frequency
+// axis (the decades enclosing hz): the amplitude (logarithmic), the phase (-180 ... 180 deg,
+// ticks every 90, a break in the line where it wraps), then the input and response PSD with
+// the mean square written in the panel (random input), then the input and response
+// amplitudes (sinusoidal input); one legend, in the third panel, names input and response.
+// The returned report's panels are in that order. Zero or negative amplitudes, PSD values or
+// sine amplitudes (which a logarithmic axis cannot show) are left out of the line and counted
+// in the panel's off-scale note ("N points off scale") and PanelReport::off_y.
+// Throws std::invalid_argument when a vector's length differs from hz's (or hz is empty) or
+// size_inches is not a positive number; std::runtime_error naming the file when it cannot be
+// written.
 FigureReport write_frf_plot(const FrfCurve& curve, const FrfPlotOptions& options,
                             const std::filesystem::path& stem);
 

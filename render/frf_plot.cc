@@ -1,0 +1,184 @@
+// Frequency-response charts: the figure of render/frf_plot.h built from render/chart.h's
+// panels (logarithmic frequency axis shared by all panels) and written by write_figure.
+#include "render/frf_plot.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace kytoon::render {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void check_length(const std::vector<double>& v, std::size_t n, const char* what) {
+  if (v.size() != n)
+    throw std::invalid_argument(fmt::format("frequency-response chart: {} has {} values for {} "
+                                            "frequencies", what, v.size(), n));
+}
+
+// The phase with a NaN between neighbours more than 180 deg apart, so a wrap from +180 to
+// -180 breaks the line instead of drawing a vertical stroke across the panel.
+std::pair<std::vector<double>, std::vector<double>> unwrapped_breaks(const std::vector<double>& hz,
+                                                                     const std::vector<double>& deg) {
+  std::vector<double> x, y;
+  x.reserve(hz.size() + 8);
+  y.reserve(hz.size() + 8);
+  for (std::size_t i = 0; i < hz.size(); ++i) {
+    if (i > 0 && std::abs(deg[i] - deg[i - 1]) > 180) {
+      x.push_back(kNaN);
+      y.push_back(kNaN);
+    }
+    x.push_back(hz[i]);
+    y.push_back(deg[i]);
+  }
+  return {std::move(x), std::move(y)};
+}
+
+// Four significant digits, the true minus sign in an exponent or a negative value.
+std::string four_digits(double v) {
+  std::string s = fmt::format("{:.4g}", v);
+  std::string out;
+  for (char c : s) {
+    if (c == '-') {
+      out += "\u2212";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+Panel log_panel(const std::string& ylabel, double weight) {
+  Panel p;
+  p.x.log = true;
+  p.x.label = "frequency (Hz)";
+  p.y.log = true;
+  p.y.label = ylabel;
+  p.y.target_ticks = 6;
+  p.weight = weight;
+  p.off_scale = {"point", "points", true};
+  return p;
+}
+
+Series line(std::string name, const std::vector<double>& x, const std::vector<double>& y,
+            Colour colour, std::vector<double> dash = {}) {
+  Series s;
+  s.name = std::move(name);
+  s.x = x;
+  s.y = y;
+  s.colour = colour;
+  s.line_width = 2.2;
+  s.dash = std::move(dash);
+  return s;
+}
+
+// The input (vermillion, dashed) and the response (blue, solid) in a panel of their own; the
+// names are the same in the PSD and the sine panels, so one legend serves both.
+void add_input_and_response(Panel& p, const std::vector<double>& hz, const std::vector<double>& in,
+                            const std::vector<double>& out) {
+  p.series.push_back(line("input", hz, in, series_colour(1), {9, 5}));
+  p.series.push_back(line("response", hz, out, series_colour(0)));
+}
+
+// Width to height of the figure.
+constexpr double kAspect = 1.3;
+
+int figure_height(double size_inches) {
+  if (!(size_inches > 0) || !std::isfinite(size_inches))
+    throw std::invalid_argument(fmt::format("frequency-response chart: the size {} in is not a "
+                                            "positive number", size_inches));
+  return static_cast<int>(std::lround(std::clamp(size_inches * 100, 300.0, 3000.0)));
+}
+
+Figure frf_figure(const FrfCurve& curve, const FrfPlotOptions& options) {
+  const std::size_t n = curve.hz.size();
+  if (n == 0) throw std::invalid_argument("frequency-response chart: no frequencies");
+  check_length(curve.amplitude, n, "the amplitude");
+  check_length(curve.phase_deg, n, "the phase");
+  const bool psd = !curve.psd_input.empty() || !curve.psd_response.empty();
+  const bool sine = !curve.sine_input.empty() || !curve.sine_response.empty();
+  if (psd) {
+    check_length(curve.psd_input, n, "the input PSD");
+    check_length(curve.psd_response, n, "the response PSD");
+  }
+  if (sine) {
+    check_length(curve.sine_input, n, "the sinusoidal input");
+    check_length(curve.sine_response, n, "the sinusoidal response");
+  }
+
+  Figure fig;
+  fig.height = figure_height(options.size_inches);
+  fig.width = static_cast<int>(std::lround(kAspect * fig.height));
+  fig.title = options.title;
+  fig.subtitle = fmt::format("{} response per unit input at {}", curve.response, curve.coordinate);
+  fig.share_x = true;
+
+  const std::string unit = curve.unit.empty() ? "" : fmt::format(" ({})", curve.unit);
+  Panel amplitude = log_panel("amplitude" + unit, 1.3);  // the subtitle says of what
+  amplitude.series.push_back(line("", curve.hz, curve.amplitude, series_colour(0)));
+  fig.panels.push_back(std::move(amplitude));
+
+  Panel phase;
+  phase.x.log = true;
+  phase.x.label = "frequency (Hz)";
+  phase.y.label = "phase (deg)";
+  phase.y.range = Range{-180, 180};
+  phase.y.step = 90;
+  phase.weight = 0.8;
+  phase.off_scale = {"point", "points", true};
+  auto [px, py] = unwrapped_breaks(curve.hz, curve.phase_deg);
+  phase.series.push_back(line("", px, py, series_colour(0)));
+  phase.rules.push_back({false, 0, kGrey, 1.0, {}});
+  fig.panels.push_back(std::move(phase));
+
+  if (psd) {
+    Panel p = log_panel("PSD (per Hz)", 1.0);
+    add_input_and_response(p, curve.hz, curve.psd_input, curve.psd_response);
+    if (curve.mean_square >= 0) {
+      // At a corner of the panel, whose range is set here so the corners are known: the
+      // decades the chart would choose itself.
+      std::vector<double> values = curve.psd_input;
+      values.insert(values.end(), curve.psd_response.begin(), curve.psd_response.end());
+      Range y{std::numeric_limits<double>::infinity(), 0};
+      for (double v : values)
+        if (v > 0 && std::isfinite(v)) y = {std::min(y.lo, v), std::max(y.hi, v)};
+      const Range ry = decade_range(y.hi > 0 ? y : Range{1, 10});
+      Range x{std::numeric_limits<double>::infinity(), 0};
+      for (double v : curve.hz)
+        if (v > 0 && std::isfinite(v)) x = {std::min(x.lo, v), std::max(x.hi, v)};
+      const Range rx = decade_range(x.hi > 0 ? x : Range{1, 10});
+      p.y.range = ry;
+      Label ms;
+      ms.text = "mean square " + four_digits(curve.mean_square);
+      ms.at = {{rx.lo, ry.hi}, {rx.hi, ry.hi}, {rx.lo, ry.lo}, {rx.hi, ry.lo}};
+      ms.gap = 14;
+      ms.size = 17;
+      ms.optional = false;
+      ms.priority = 1;
+      p.labels.push_back(std::move(ms));
+    }
+    fig.panels.push_back(std::move(p));
+  }
+  if (sine) {
+    Panel p = log_panel("sinusoidal amplitude", 1.0);
+    add_input_and_response(p, curve.hz, curve.sine_input, curve.sine_response);
+    fig.panels.push_back(std::move(p));
+  }
+  if (psd || sine) fig.legend_panel = 2;
+  return fig;
+}
+
+}  // namespace
+
+FigureReport write_frf_plot(const FrfCurve& curve, const FrfPlotOptions& options,
+                            const std::filesystem::path& stem) {
+  return write_figure(frf_figure(curve, options), stem);
+}
+
+}  // namespace kytoon::render
