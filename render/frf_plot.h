@@ -37,7 +37,8 @@ struct FrfPlotOptions {
 // axis (the decades enclosing hz): the amplitude (logarithmic), the phase (-180 ... 180 deg,
 // ticks every 90, a break in the line where it wraps), then the input and response PSD with
 // the mean square written in the panel (random input), then the input and response
-// amplitudes (sinusoidal input); one legend, in the third panel, names input and response.
+// amplitudes (sinusoidal input); one legend names input and response, in a free corner of the
+// third panel (else right of the panels).
 // The returned report's panels are in that order. Zero or negative amplitudes, PSD values or
 // sine amplitudes (which a logarithmic axis cannot show) are left out of the line and counted
 // in the panel's off-scale note ("N points off scale") and PanelReport::off_y.
