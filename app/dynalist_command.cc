@@ -51,8 +51,10 @@ struct CaseOutput {
 
 std::string name_text(double name) { return fmt::format("{:.2f}", name); }
 
+// A root as "re ± im i" (a complex root stands for its conjugate pair).
 std::string root_text(Complex l) {
-  return fmt::format("{:.7g} {} {:.7g}i", l.real(), l.imag() < 0 ? '-' : '+', std::abs(l.imag()));
+  if (l.imag() == 0) return fmt::format("{:.7g}", l.real());
+  return fmt::format("{:.7g} ± {:.7g}i", l.real(), std::abs(l.imag()));
 }
 
 // Damping ratio -Re / |lambda| (1 for a zero root, which has no oscillation to damp).
@@ -62,8 +64,8 @@ double damping_ratio(Complex l) { return std::abs(l) > 0 ? -l.real() / std::abs(
 int least_damped(const Eigen::VectorXcd& lambda) {
   int best = -1;
   for (int r = 0; r < lambda.size(); ++r)
-    if (best < 0 || damping_ratio(lambda[r]) < damping_ratio(lambda[best]) - 1e-15 ||
-        (std::abs(damping_ratio(lambda[r]) - damping_ratio(lambda[best])) <= 1e-15 &&
+    if (best < 0 || damping_ratio(lambda[r]) < damping_ratio(lambda[best]) - 1e-9 ||
+        (std::abs(damping_ratio(lambda[r]) - damping_ratio(lambda[best])) <= 1e-9 &&
          lambda[r].imag() > lambda[best].imag()))
       best = r;
   return best;
@@ -515,7 +517,10 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
     s["mean_square_input"] = input_ms;
     line += fmt::format("; mean squares {}, input {:.4g}", fmt::join(ms_text, ", "), input_ms);
   }
-  if (g.isin != 0) s["sine"] = {{"hite", g.hite}, {"hertz", g.hertz}};
+  if (g.isin != 0) {
+    s["sine"] = {{"hite", g.hite}, {"hertz", g.hertz}};
+    line += fmt::format("; sinusoidal input {:g} at {:g} Hz (amplitude proportional to 1/f)", g.hite, g.hertz);
+  }
   out.lines.push_back(line + " -> " + folder + "/");
   out.steps.push_back(s);
 }

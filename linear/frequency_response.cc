@@ -35,8 +35,9 @@ FrequencyResponse::FrequencyResponse(const StateSpace& system, const std::vector
   const Eigen::MatrixXcd q = hess.matrixQ();
   qb_ = q.adjoint() * pick_cols(system.b, inputs);
   cq_ = pick_rows(system.c, rows) * q;
-  work_.resize(h_.rows(), h_.cols());
+  work_ = RowMajor::Zero(h_.rows(), h_.cols());
   rhs_.resize(h_.rows());
+  scale_ = h_.size() > 0 ? h_.cwiseAbs().maxCoeff() : 0.0;
 }
 
 Eigen::VectorXcd FrequencyResponse::response(double omega, const Eigen::VectorXcd& f) const {
@@ -44,29 +45,36 @@ Eigen::VectorXcd FrequencyResponse::response(double omega, const Eigen::VectorXc
   if (n == 0) return Eigen::VectorXcd::Zero(cq_.rows());
   // (i omega I - H) y = Q^H B f by Gaussian elimination with partial pivoting between the
   // two rows that hold the subdiagonal entry, which keeps the Hessenberg pattern: O(n^2).
-  work_ = -h_;
-  work_.diagonal().array() += Complex(0.0, omega);
+  // Only the Hessenberg band is copied: row k from column k - 1 on.
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const Eigen::Index j0 = k == 0 ? 0 : k - 1;
+    work_.row(k).tail(n - j0) = -h_.row(k).tail(n - j0);
+    work_(k, k) += Complex(0.0, omega);
+  }
   rhs_.noalias() = qb_ * f;
+  Complex* a = work_.data();
   for (Eigen::Index k = 0; k + 1 < n; ++k) {
-    if (std::abs(work_(k + 1, k)) > std::abs(work_(k, k))) {
-      work_.row(k).tail(n - k).swap(work_.row(k + 1).tail(n - k));
+    Complex* rk = a + k * n;
+    Complex* r1 = rk + n;
+    if (std::norm(r1[k]) > std::norm(rk[k])) {
+      std::swap_ranges(rk + k, rk + n, r1 + k);
       std::swap(rhs_[k], rhs_[k + 1]);
     }
-    if (work_(k + 1, k) == Complex(0.0, 0.0)) continue;
-    const Complex l = work_(k + 1, k) / work_(k, k);
-    work_.row(k + 1).tail(n - k - 1) -= l * work_.row(k).tail(n - k - 1);
+    if (r1[k] == Complex(0.0, 0.0)) continue;
+    const Complex l = r1[k] / rk[k];
+    for (Eigen::Index j = k + 1; j < n; ++j) r1[j] -= l * rk[j];
     rhs_[k + 1] -= l * rhs_[k];
   }
-  const double scale = std::max(h_.cwiseAbs().maxCoeff(), std::abs(omega));
   for (Eigen::Index k = n - 1; k >= 0; --k) {
-    if (!(std::abs(work_(k, k)) > 1e-15 * scale))
+    const Complex* rk = a + k * n;
+    if (!(std::abs(rk[k]) > 1e-15 * std::max(scale_, std::abs(omega))))
       throw NumericalError(fmt::format(
           "frequency response at {:.6g} Hz: the frequency is a root of the system (an "
           "undamped mode or a rigid-body motion at this frequency)",
           omega / (2 * M_PI)));
     Complex sum = rhs_[k];
-    for (Eigen::Index j = k + 1; j < n; ++j) sum -= work_(k, j) * rhs_[j];
-    rhs_[k] = sum / work_(k, k);
+    for (Eigen::Index j = k + 1; j < n; ++j) sum -= rk[j] * rhs_[j];
+    rhs_[k] = sum / rk[k];
   }
   return cq_ * rhs_;
 }

@@ -41,11 +41,13 @@ class FrequencyResponse {
   int states() const { return static_cast<int>(h_.rows()); }
 
  private:
-  Eigen::MatrixXcd h_;   // Q^H S Q, upper Hessenberg
+  using RowMajor = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor h_;           // Q^H S Q, upper Hessenberg (rows contiguous for the elimination)
   Eigen::MatrixXcd qb_;  // Q^H B (kept inputs)
   Eigen::MatrixXcd cq_;  // C Q (kept outputs)
-  mutable Eigen::MatrixXcd work_;
+  mutable RowMajor work_;
   mutable Eigen::VectorXcd rhs_;
+  double scale_ = 0;     // largest |H_ij|: the size below which a pivot is zero
 };
 
 // Modal sum over the modes given: lambda (m), C V (outputs x m), W^T B (m x inputs).
