@@ -252,6 +252,15 @@ void segment3(RunState& state, const Step& step, const Syn& g, const fs::path& d
     a.parts.push_back(&c->component);
     names.push_back(name_text(c->component.name));
   }
+  // The synthesis works on dense matrices of twice the uncoupled p-coordinates: bounded
+  // before anything is allocated, as the components are.
+  long np = 0;
+  for (const auto* c : a.parts) np += c->order();
+  if (np > kMaxCoordinates)
+    throw InputError(state.file, g.line, "PRENAM",
+                     fmt::format("the system would have {} uncoupled p-coordinates; kytoon "
+                                 "synthesizes systems of at most {}",
+                                 np, kMaxCoordinates));
   a.g = g.g;
   for (int k : g.kdep) a.kdep.push_back(k - 1);
   linear::ModalSystem sys;
@@ -360,6 +369,13 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
                                  g.omin, g.omax));
   if (g.nstep < 1 || g.nstep > 100000)
     throw InputError(state.file, g.line, "NSTEP", "expected 1 to 100000 divisions");
+  // The response table holds NLOOK x (NSTEP + 1) complex values: bounded before allocation.
+  if (static_cast<double>(g.look.size()) * (g.nstep + 1) > 2e7)
+    throw InputError(state.file, g.line, "NSTEP",
+                     fmt::format("{} coordinates x {} frequencies is more than the 2e7 "
+                                 "response values one call of Segment 4 may compute: observe "
+                                 "fewer coordinates or use fewer divisions",
+                                 g.look.size(), g.nstep + 1));
   if (g.kind < 0 || g.kind > 2)
     throw InputError(state.file, g.line, "KIND", "expected 0 (displacement), 1 (velocity) or 2 (acceleration)");
   const bool random = g.npsd >= 2;

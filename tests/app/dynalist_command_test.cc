@@ -231,6 +231,75 @@ TEST(DynalistSamples3And4, TheModalDataFileCarriesTheSystemToTheNextRun) {
   EXPECT_FALSE(fs::exists(dir.path() / "s4" / "response" / "u45.png")) << "NPLOT(4) = 0";
 }
 
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Sample 2 split in two: the components (Segment 1) and the rest, which finds them on the
+// component data file of the case before, or of an earlier run given by --component-data.
+struct SplitSample2 {
+  std::string components, rest;
+  SplitSample2() {
+    const std::string text = read_text(deck("dynalist-sample-2.deck"));
+    const auto cut = text.find(" $START NTYPE=3");
+    components = text.substr(0, cut) + " $START NTYPE=5,$\n";
+    rest = "SYNTHESIS AND RESPONSE FROM THE COMPONENT DATA FILE\n" + text.substr(cut);
+  }
+};
+
+TEST(DynalistStackedCases, ACaseUsesTheComponentDataFileOfTheCaseBefore) {
+  testing::TempDir dir("stacked");
+  const SplitSample2 parts;
+  const fs::path d = dir.path() / "two.deck";
+  std::ofstream(d) << parts.components << parts.rest;
+  const std::string printed = run(d, dir.path() / "out");
+  expect_roots(dir.path() / "out" / "case-1" / "component-1.00" / "roots.csv",
+               "dynalist_s2_component_roots.csv");
+  expect_roots(dir.path() / "out" / "case-2" / "system" / "roots.csv", "dynalist_s2_system_roots.csv");
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "component-data.json"));
+  EXPECT_NE(printed.find("case-2"), std::string::npos) << printed;
+}
+
+TEST(DynalistDataFiles, ARunStartsFromTheComponentDataFileOfAnEarlierRun) {
+  testing::TempDir dir("cdf");
+  const SplitSample2 parts;
+  const fs::path a = dir.path() / "a.deck", b = dir.path() / "b.deck";
+  std::ofstream(a) << parts.components;
+  std::ofstream(b) << parts.rest;
+  run(a, dir.path() / "a");
+  DynalistRequest r;
+  r.deck = b.string();
+  r.out = (dir.path() / "b").string();
+  r.component_data = (dir.path() / "a" / "component-data.json").string();
+  std::ostringstream text;
+  run_dynalist_command(r, text);
+  // The file holds every number in full: the system is the one of a single run, exactly.
+  testing::TempDir whole("whole");
+  run(deck("dynalist-sample-2.deck"), whole.path() / "out");
+  EXPECT_EQ(read_text(dir.path() / "b" / "system" / "roots.csv"),
+            read_text(whole.path() / "out" / "system" / "roots.csv"));
+  EXPECT_EQ(read_text(dir.path() / "b" / "response" / "frf.csv"),
+            read_text(whole.path() / "out" / "response" / "frf.csv"));
+  // A damaged file is bad input naming the file and the entry.
+  std::string cdf = read_text(dir.path() / "a" / "component-data.json");
+  cdf.replace(cdf.find("\"nfree\": 6"), 10, "\"nfree\": 7");
+  std::ofstream(dir.path() / "bad.json") << cdf;
+  r.out = (dir.path() / "c").string();
+  r.component_data = (dir.path() / "bad.json").string();
+  try {
+    run_dynalist_command(r, text);
+    ADD_FAILURE() << "a damaged component data file was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("components[0]"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "c"));
+}
+
 // Runs of the executable on bad decks: exit 2, a message naming file, line and variable,
 // and nothing written.
 class DynalistBadDeck : public ::testing::Test {
