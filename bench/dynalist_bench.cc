@@ -42,7 +42,9 @@ void run_sample2(benchmark::State& state, bool plots) {
   const fs::path deck = sample2_deck(plots);
   const fs::path out = deck.parent_path() / "out";
   for (auto _ : state) {
+    state.PauseTiming();  // removing the previous iteration's folder is not the command's work
     fs::remove_all(out);
+    state.ResumeTiming();
     app::DynalistRequest r;
     r.deck = deck.string();
     r.out = out.string();
