@@ -71,6 +71,19 @@ int least_damped(const Eigen::VectorXcd& lambda) {
   return best;
 }
 
+int unstable_roots(const Eigen::VectorXcd& lambda) {
+  int n = 0;
+  for (Eigen::Index r = 0; r < lambda.size(); ++r) n += lambda[r].real() > 0 ? 1 : 0;
+  return n;
+}
+
+// "; unstable: 2 roots with a positive real part" (nothing when stable).
+std::string stability_text(const Eigen::VectorXcd& lambda) {
+  const int n = unstable_roots(lambda);
+  if (n == 0) return {};
+  return fmt::format("; UNSTABLE: {} root{} with a positive real part", n, n == 1 ? "" : "s");
+}
+
 json root_json(Complex l) {
   return {{"re", l.real()}, {"im", l.imag()}, {"damping_ratio", damping_ratio(l)},
           {"hz", std::abs(l.imag()) / (2 * std::numbers::pi)}};
@@ -167,9 +180,11 @@ void segment1(RunState& state, const Step& step, const Compo& g, const fs::path&
     const int ld = least_damped(c.modes.lambda);
     s["folder"] = folder;
     s["least_damped"] = root_json(c.modes.lambda[ld]);
-    line += fmt::format("; {} modes, least damped {} (damping ratio {:.4g}) -> {}/",
+    s["unstable_roots"] = unstable_roots(c.modes.lambda);
+    line += fmt::format("; {} modes, least damped {} (damping ratio {:.4g}){} -> {}/",
                         c.modes.lambda.size(), root_text(c.modes.lambda[ld]),
-                        damping_ratio(c.modes.lambda[ld]), folder);
+                        damping_ratio(c.modes.lambda[ld]), stability_text(c.modes.lambda),
+                        folder);
   } else {
     line += "; no free coordinates, no modes";
   }
@@ -288,6 +303,8 @@ void segment3(RunState& state, const Step& step, const Syn& g, const fs::path& d
                         damping_ratio(sys.lambda[ld]),
                         std::abs(sys.lambda[ld].imag()) / (2 * std::numbers::pi));
   }
+  s["unstable_roots"] = unstable_roots(sys.lambda);
+  line += stability_text(sys.lambda);
   out.lines.push_back(line + " -> " + folder + "/");
   keep_response_data(state, step.iresp, modal_data("system", std::move(sys), parts), s);
   out.steps.push_back(s);
@@ -400,6 +417,12 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
                                    "frequency range OMIN = {} to OMAX = {} Hz",
                                    spectrum.lowest(), spectrum.highest(), g.omin, g.omax));
   }
+  if (const int n = unstable_roots(sys.lambda); n > 0)
+    out.warnings.push_back(fmt::format(
+        "the {} responding at line {} has {} root{} with a positive real part: its frequency "
+        "response is the Fourier transform of an unstable system, not a steady state it "
+        "reaches",
+        data->source, step.line, n, n == 1 ? "" : "s"));
   linear::HarmonicForces forces{g.forc0, g.forc1, g.forc2, g.phase};
   if (g.igen != 0) generated_forces(state, *data, g, forces);
 

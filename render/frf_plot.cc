@@ -54,6 +54,17 @@ std::string four_digits(double v) {
   return out;
 }
 
+// The positive, finite frequencies' extent (a decade around 1 Hz when there is none; a
+// single frequency widened to the decade around it).
+Range frequency_range(const std::vector<double>& hz) {
+  Range x{std::numeric_limits<double>::infinity(), 0};
+  for (double v : hz)
+    if (v > 0 && std::isfinite(v)) x = {std::min(x.lo, v), std::max(x.hi, v)};
+  if (!(x.hi > 0)) return {1, 10};
+  if (!(x.hi > x.lo)) return decade_range(x);
+  return x;
+}
+
 Panel log_panel(const std::string& ylabel, double weight) {
   Panel p;
   p.x.log = true;
@@ -121,6 +132,9 @@ Figure frf_figure(const FrfCurve& curve, const FrfPlotOptions& options) {
 
   const std::string unit = curve.unit.empty() ? "" : fmt::format(" ({})", curve.unit);
   Panel amplitude = log_panel("amplitude" + unit, 1.3);  // the subtitle says of what
+  // The frequency axis spans the computed range exactly (OMIN..OMAX), not enclosing decades.
+  const Range hz_range = frequency_range(curve.hz);
+  amplitude.x.range = hz_range;
   amplitude.series.push_back(line("", curve.hz, curve.amplitude, series_colour(0)));
   fig.panels.push_back(std::move(amplitude));
 
@@ -149,10 +163,7 @@ Figure frf_figure(const FrfCurve& curve, const FrfPlotOptions& options) {
       for (double v : values)
         if (v > 0 && std::isfinite(v)) y = {std::min(y.lo, v), std::max(y.hi, v)};
       const Range ry = decade_range(y.hi > 0 ? y : Range{1, 10});
-      Range x{std::numeric_limits<double>::infinity(), 0};
-      for (double v : curve.hz)
-        if (v > 0 && std::isfinite(v)) x = {std::min(x.lo, v), std::max(x.hi, v)};
-      const Range rx = decade_range(x.hi > 0 ? x : Range{1, 10});
+      const Range rx = hz_range;
       p.y.range = ry;
       Label ms;
       ms.text = "mean square " + four_digits(curve.mean_square);

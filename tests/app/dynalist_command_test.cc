@@ -264,6 +264,27 @@ TEST(DynalistStackedCases, ACaseUsesTheComponentDataFileOfTheCaseBefore) {
   EXPECT_NE(printed.find("case-2"), std::string::npos) << printed;
 }
 
+// Segment 2 keeping mode 11 of the truck without its conjugate, mode 12: the run says so,
+// and the synthesized system has 2 (2 + 2 + 2 - 4) + 11 + 11 = 26 roots.
+TEST(DynalistTruncation, ASplitConjugatePairIsReported) {
+  testing::TempDir dir("split");
+  std::string text = read_text(deck("dynalist-sample-2.deck"));
+  text.insert(text.find(" $START NTYPE=3"),
+              " $START NTYPE=2,\n $END\n $EDITT\n NMODE2(1)=11,0,\n"
+              " MODES(1,1)=1,2,3,4,5,6,7,8,9,10,11,\n $END\n");
+  const fs::path d = dir.path() / "split.deck";
+  std::ofstream(d) << text;
+  const std::string printed = run(d, dir.path() / "out");
+  EXPECT_NE(printed.find("warning: component 1.00: mode 11 is kept without its complex conjugate"),
+            std::string::npos) << printed;
+  EXPECT_NE(printed.find("truncation: 1.00 keeps 11 of 12, 2.00 keeps 0 of 0"), std::string::npos)
+      << printed;
+  EXPECT_EQ(table(dir.path() / "out" / "system" / "roots.csv").rows.size(), 26u);
+  std::ifstream in(dir.path() / "out" / "summary.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["cases"][0]["steps"][2]["components"][0]["split_pairs"], nlohmann::json::array({11}));
+}
+
 TEST(DynalistDataFiles, ARunStartsFromTheComponentDataFileOfAnEarlierRun) {
   testing::TempDir dir("cdf");
   const SplitSample2 parts;
