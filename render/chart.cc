@@ -1047,30 +1047,22 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
 
   // Grid at the labelled ticks, lighter at the minor ticks of logarithmic axes.
   P.dash({});
-  if (!pl.xminor.empty() || !pl.yminor.empty()) {
-    cairo_set_source_rgb(cr, 0.95, 0.95, 0.95);
-    P.width(0.8);
-    for (double v : pl.xminor) {
+  const auto grid = [&](const std::vector<double>& xs, const std::vector<double>& ys,
+                        double grey, double width) {
+    cairo_set_source_rgb(cr, grey, grey, grey);
+    P.width(width);
+    for (double v : xs) {
       cairo_move_to(cr, t.px(v), a.y0);
       cairo_line_to(cr, t.px(v), a.y1);
     }
-    for (double v : pl.yminor) {
+    for (double v : ys) {
       cairo_move_to(cr, a.x0, t.py(v));
       cairo_line_to(cr, a.x1, t.py(v));
     }
     cairo_stroke(cr);
-  }
-  cairo_set_source_rgb(cr, 0.89, 0.89, 0.89);
-  P.width(1.0);
-  for (double v : pl.xticks) {
-    cairo_move_to(cr, t.px(v), a.y0);
-    cairo_line_to(cr, t.px(v), a.y1);
-  }
-  for (double v : pl.yticks) {
-    cairo_move_to(cr, a.x0, t.py(v));
-    cairo_line_to(cr, a.x1, t.py(v));
-  }
-  cairo_stroke(cr);
+  };
+  if (!pl.xminor.empty() || !pl.yminor.empty()) grid(pl.xminor, pl.yminor, 0.95, 0.8);
+  grid(pl.xticks, pl.yticks, 0.89, 1.0);
 
   for (const auto& r : panel.rules) {
     if (!finite(r.vertical ? t.px(r.at) : t.py(r.at))) continue;  // <= 0 on a logarithmic axis

@@ -4,7 +4,6 @@
 #include "app/dynalist_command.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <fstream>
@@ -20,6 +19,7 @@
 #include "linear/component_synthesis.h"
 #include "models/errors.h"
 #include "support/reference_table.h"
+#include "support/command_run.h"
 #include "support/temp_dir.h"
 
 namespace kytoon::app {
@@ -325,25 +325,11 @@ TEST(DynalistDataFiles, ARunStartsFromTheComponentDataFileOfAnEarlierRun) {
 // and nothing written.
 class DynalistBadDeck : public ::testing::Test {
  protected:
-  int status(const std::string& args) {
-    const int s = std::system((std::string(KYTOON_EXECUTABLE) + " dynalist " + args + " >" +
-                               (dir_.path() / "o.txt").string() + " 2>" +
-                               (dir_.path() / "e.txt").string())
-                                  .c_str());
-    return WEXITSTATUS(s);
-  }
-  std::string err() const {
-    std::ifstream in(dir_.path() / "e.txt");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  int status(const std::string& args) { return run_.status("dynalist " + args); }
+  std::string err() const { return run_.err(); }
   // The sample 2 deck with `from` replaced by `to`.
   fs::path variant(const std::string& from, const std::string& to) {
-    std::ifstream in(deck("dynalist-sample-2.deck"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
+    std::string text = read_text(deck("dynalist-sample-2.deck"));
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
@@ -359,6 +345,7 @@ class DynalistBadDeck : public ::testing::Test {
     EXPECT_FALSE(fs::exists(out)) << "nothing is written";
   }
   testing::TempDir dir_;
+  testing::CommandRun run_{KYTOON_EXECUTABLE, dir_.path()};
 };
 
 TEST_F(DynalistBadDeck, UnknownComponentInPrenam) {

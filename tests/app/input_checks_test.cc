@@ -5,7 +5,6 @@
 // out-of-range or extreme inputs end with exit code 2 (or finish) and write nothing on failure.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "models/balloon_parameters.h"
 #include "models/errors.h"
 #include "support/scenario_error.h"
+#include "support/command_run.h"
 #include "support/temp_dir.h"
 
 namespace kytoon::app {
@@ -198,19 +198,8 @@ TEST(InputChecks, InputMustBeARegularUtf8File) {
 // Runs of the kytoon executable: exit status, and what it wrote.
 class InputChecksCommand : public ::testing::Test {
  protected:
-  int status(const std::string& args) {
-    const int s = std::system((std::string(KYTOON_EXECUTABLE) + " " + args + " >" +
-                               (dir_.path() / "o.txt").string() + " 2>" +
-                               (dir_.path() / "e.txt").string())
-                                  .c_str());
-    return WEXITSTATUS(s);
-  }
-  std::string err() const {
-    std::ifstream in(dir_.path() / "e.txt");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  int status(const std::string& args) { return run_.status(args); }
+  std::string err() const { return run_.err(); }
   fs::path write(const std::string& name, const std::string& text) {
     const fs::path p = dir_.path() / name;
     std::ofstream(p, std::ios::binary) << text;
@@ -219,6 +208,7 @@ class InputChecksCommand : public ::testing::Test {
   fs::path out() const { return dir_.path() / "res"; }
   std::string out_arg() const { return " --out " + out().string(); }
   testing::TempDir dir_;
+  testing::CommandRun run_{KYTOON_EXECUTABLE, dir_.path()};
 };
 
 TEST_F(InputChecksCommand, OutOfRangeValuesAreBadInputAndWriteNothing) {
