@@ -62,7 +62,12 @@ Eigen::VectorXcd FrequencyResponse::response(double omega, const Eigen::VectorXc
     }
     if (r1[k] == Complex(0.0, 0.0)) continue;
     const Complex l = r1[k] / rk[k];
-    for (Eigen::Index j = k + 1; j < n; ++j) r1[j] -= l * rk[j];
+    // Written out: std::complex's operator* checks for infinities on every product.
+    const double lr = l.real(), li = l.imag();
+    for (Eigen::Index j = k + 1; j < n; ++j) {
+      const double ar = rk[j].real(), ai = rk[j].imag();
+      r1[j] = Complex(r1[j].real() - (lr * ar - li * ai), r1[j].imag() - (lr * ai + li * ar));
+    }
     rhs_[k + 1] -= l * rhs_[k];
   }
   for (Eigen::Index k = n - 1; k >= 0; --k) {
@@ -72,9 +77,14 @@ Eigen::VectorXcd FrequencyResponse::response(double omega, const Eigen::VectorXc
           "frequency response at {:.6g} Hz: the frequency is a root of the system (an "
           "undamped mode or a rigid-body motion at this frequency)",
           omega / (2 * M_PI)));
-    Complex sum = rhs_[k];
-    for (Eigen::Index j = k + 1; j < n; ++j) sum -= rk[j] * rhs_[j];
-    rhs_[k] = sum / rk[k];
+    double sr = rhs_[k].real(), si = rhs_[k].imag();
+    for (Eigen::Index j = k + 1; j < n; ++j) {
+      const double ar = rk[j].real(), ai = rk[j].imag();
+      const double br = rhs_[j].real(), bi = rhs_[j].imag();
+      sr -= ar * br - ai * bi;
+      si -= ar * bi + ai * br;
+    }
+    rhs_[k] = Complex(sr, si) / rk[k];
   }
   return cq_ * rhs_;
 }

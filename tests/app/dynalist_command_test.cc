@@ -285,6 +285,70 @@ TEST(DynalistTruncation, ASplitConjugatePairIsReported) {
   EXPECT_EQ(j["cases"][0]["steps"][2]["components"][0]["split_pairs"], nlohmann::json::array({11}));
 }
 
+// MORE / MODES: the response from a chosen set of system modes (the modal sum with V^-1).
+// With all 28 modes it is the full response to 1e-6 of the largest amplitude of each
+// coordinate: the modal sum loses digits in proportion to the conditioning of V, which the
+// two identical trucks make ~1e5 (the full response uses no eigenvectors). Keeping the 20
+// lowest modes changes the response by more than 10 % somewhere: the dropped wheelset
+// modes carry the quasi-static path from the rail to the car, which a modal sum without
+// residual terms loses.
+TEST(DynalistResponse, ModalTruncationOfTheSystem) {
+  testing::TempDir dir("more");
+  const std::string text = read_text(deck("dynalist-sample-2.deck"));
+  auto with_modes = [&](int more, int first) {
+    std::string list;
+    for (int m = first; m < first + more; ++m) list += std::to_string(m) + ",";
+    std::string t = text;
+    t.insert(t.find(" NAXLE=4"), " MORE=" + std::to_string(more) + ",MODES(1)=" + list + "\n");
+    t.replace(t.find("IPLOT=1"), 7, "IPLOT=0");
+    const fs::path d = dir.path() / ("more" + std::to_string(more) + ".deck");
+    std::ofstream(d) << t;
+    return d;
+  };
+  run(deck("dynalist-sample-2.deck"), dir.path() / "full");
+  run(with_modes(28, 1), dir.path() / "all");
+  const std::string printed = run(with_modes(20, 9), dir.path() / "low");
+  EXPECT_NE(printed.find("20 of 28 modes"), std::string::npos) << printed;
+  const auto full = table(dir.path() / "full" / "response" / "frf.csv");
+  const auto all = table(dir.path() / "all" / "response" / "frf.csv");
+  const auto low = table(dir.path() / "low" / "response" / "frf.csv");
+  ASSERT_EQ(full.rows.size(), all.rows.size());
+  std::map<int, double> largest;
+  for (const auto& r : full.rows) largest[static_cast<int>(r[0])] = std::max(largest[static_cast<int>(r[0])], r[3]);
+  double changed = 0;
+  for (std::size_t i = 0; i < full.rows.size(); ++i) {
+    EXPECT_NEAR(all.rows[i][3], full.rows[i][3], 1e-6 * largest[static_cast<int>(full.rows[i][0])]) << i;
+    changed = std::max(changed, std::abs(low.rows[i][3] - full.rows[i][3]) / full.rows[i][3]);
+  }
+  EXPECT_GT(changed, 0.1) << "20 of 28 modes is a truncation";
+}
+
+// NEWTAP = 0 starts a new component data file; NEWTAP != 0 adds, or replaces a component of
+// the same name in place.
+TEST(DynalistDataFiles, NewtapStartsAddsAndReplaces) {
+  testing::TempDir dir("newtap");
+  const std::string car = " $COMPO\n COMNAM=2,NU=2,NCON=0,NRIGS=2,NFREE=0,\n"
+                          " AMASS(1,1)=1700,AMASS(2,2)=1.85E6,PHI(1,1)=1,PHI(2,2)=1,\n $END\n";
+  const std::string heavy = " $COMPO\n COMNAM=2,NU=2,NCON=0,NRIGS=2,NFREE=0,\n"
+                            " AMASS(1,1)=3400,AMASS(2,2)=1.85E6,PHI(1,1)=1,PHI(2,2)=1,\n $END\n";
+  const std::string other = " $COMPO\n COMNAM=3,NU=1,NCON=0,NRIGS=1,NFREE=0,\n"
+                            " AMASS(1,1)=1,PHI(1,1)=1,\n $END\n";
+  const fs::path d = dir.path() / "newtap.deck";
+  std::ofstream(d) << " COMPONENTS\n"
+                   << " $START NTYPE=1,NEWTAP=0,\n $END\n" << other
+                   << " $START NTYPE=1,NEWTAP=0,\n $END\n" << car      // drops 3.00
+                   << " $START NTYPE=1,NEWTAP=1,\n $END\n" << other    // adds 3.00
+                   << " $START NTYPE=1,NEWTAP=1,\n $END\n" << heavy    // replaces 2.00
+                   << " $START NTYPE=5,\n $END\n";
+  run(d, dir.path() / "out");
+  std::ifstream in(dir.path() / "out" / "component-data.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["components"].size(), 2u);
+  EXPECT_EQ(j["components"][0]["name"], 2.0);
+  EXPECT_EQ(j["components"][0]["mass"]["data"][0], 3400.0);
+  EXPECT_EQ(j["components"][1]["name"], 3.0);
+}
+
 TEST(DynalistDataFiles, ARunStartsFromTheComponentDataFileOfAnEarlierRun) {
   testing::TempDir dir("cdf");
   const SplitSample2 parts;
