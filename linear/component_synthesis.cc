@@ -248,16 +248,9 @@ ModalSystem synthesize(const Assembly& a) {
   const int nx = 2 * l.nb + l.ne;
   Eigen::MatrixXcd r = Eigen::MatrixXcd::Zero(2 * l.np, nx);
   Eigen::MatrixXcd lt = Eigen::MatrixXcd::Zero(2 * l.np, nx);
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(2 * l.np, 2 * l.np);
-  Eigen::MatrixXd amat = Eigen::MatrixXd::Zero(2 * l.np, 2 * l.np);
-  e.topLeftCorner(l.np, l.np).setIdentity();
-  amat.topRightCorner(l.np, l.np).setIdentity();
   for (std::size_t i = 0; i < a.parts.size(); ++i) {
     const Component& c = *a.parts[i];
-    const int p0 = l.p0[i], nb = c.boundary(), nf = c.nfree, n = c.order();
-    e.block(l.np + p0, l.np + p0, n, n) = c.m;
-    amat.block(l.np + p0, p0, n, n) = -c.k;
-    amat.block(l.np + p0, l.np + p0, n, n) = -c.c;
+    const int p0 = l.p0[i], nb = c.boundary(), nf = c.nfree;
     for (int j = 0; j < nb; ++j) {
       r(p0 + j, l.b0[i] + j) = 1.0;
       r(l.np + p0 + j, l.nb + l.b0[i] + j) = 1.0;
@@ -339,8 +332,21 @@ ModalSystem synthesize(const Assembly& a) {
 
   const Eigen::MatrixXcd lty = lt * y;  // 2np x ni
   const Eigen::MatrixXcd rt = r * t;    // 2np x ni
-  const Eigen::MatrixXcd es = lty.transpose() * e.cast<Complex>() * rt;
-  const Eigen::MatrixXcd as = lty.transpose() * amat.cast<Complex>() * rt;
+  // E R T and A R T part by part (E = [I 0; 0 M], A = [0 I; -K -C], M, C, K block diagonal).
+  Eigen::MatrixXcd ert(2 * l.np, ni), art(2 * l.np, ni);
+  ert.topRows(l.np) = rt.topRows(l.np);
+  art.topRows(l.np) = rt.bottomRows(l.np);
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    const Component& c = *a.parts[i];
+    const int p0 = l.p0[i], n = c.order();
+    const auto q = rt.middleRows(p0, n);
+    const auto qd = rt.middleRows(l.np + p0, n);
+    ert.middleRows(l.np + p0, n).noalias() = c.m.cast<Complex>() * qd;
+    art.middleRows(l.np + p0, n).noalias() = -(c.k.cast<Complex>() * q);
+    art.middleRows(l.np + p0, n).noalias() -= c.c.cast<Complex>() * qd;
+  }
+  const Eigen::MatrixXcd es = lty.transpose() * ert;
+  const Eigen::MatrixXcd as = lty.transpose() * art;
   // Forces f_u enter the p'-rows as phi^T f_u.
   const Eigen::MatrixXcd bs = lty.bottomRows(l.np).transpose() * phi.transpose().cast<Complex>();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> elu(es);
