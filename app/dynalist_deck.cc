@@ -26,8 +26,6 @@ namespace {
 using fortran::iequal;
 using fortran::is_alpha;
 using fortran::is_blank;
-using fortran::is_blank_char;
-using fortran::is_name_char;
 using fortran::NumberStatus;
 
 constexpr std::string_view kTerminators = "$END, $, &END or /";
@@ -669,20 +667,19 @@ Shake resolve_shake(const Resolver& r) {
 
 class DeckReader {
  public:
-  DeckReader(std::string_view text, const std::string& file)
-      : lines_(fortran::split_lines(text)), file_(file) {}
+  DeckReader(std::string_view text, const std::string& file) : text_(text), file_(file) {}
 
   std::vector<Case> read() {
     std::vector<Case> cases;
     int ifout = 0;  // IFOUT keeps its value from one $START to the next
     for (;;) {
-      skip_blank_lines();
-      if (at_end()) break;
+      text_.skip_blank_lines();
+      if (text_.at_end()) break;
       reject_group_as_title();
       Case c;
-      c.line = line();
-      c.title = std::string(fortran::trim(fortran::card_title(lines_[li_])));
-      next_line();
+      c.line = text_.line();
+      c.title = std::string(fortran::trim(fortran::card_title(text_.card())));
+      text_.next_line();
       for (;;) {
         const int start_line = read_group_head(start_group(), c, nullptr);
         const GroupText start = read_group_body(start_group(), start_line);
@@ -706,66 +703,28 @@ class DeckReader {
       cases.push_back(std::move(c));
     }
     if (cases.empty())
-      throw InputError(file_, std::max(1, static_cast<int>(lines_.size())), "",
+      throw InputError(file_, text_.last_line(), "",
                        "the deck holds no case: expected a title card, then pairs of NAMELIST "
                        "groups ($START and the group its NTYPE calls for) up to $START NTYPE=5");
     return cases;
   }
 
  private:
-  static int line_number(std::size_t index) { return static_cast<int>(index) + 1; }
-  int line() const { return line_number(li_); }
-  int last_line() const { return std::max(1, static_cast<int>(lines_.size())); }
-  bool at_end() const { return li_ >= lines_.size(); }
-  std::string_view rest() const { return lines_[li_].substr(pos_); }
-  char cur() const { return lines_[li_][pos_]; }
-  void next_line() {
-    ++li_;
-    pos_ = 0;
-  }
-
   [[noreturn]] void fail(int line, std::string_view key, const std::string& what) const {
     throw InputError(file_, line, std::string(key), what);
-  }
-
-  void skip_blank_lines() {
-    while (!at_end() && is_blank(lines_[li_])) ++li_;
-    pos_ = 0;
-  }
-
-  // Skips blanks and, if `commas`, commas, moving on to later lines. False at the end of
-  // the text.
-  bool skip_separators(bool commas) {
-    while (!at_end()) {
-      const std::string_view l = lines_[li_];
-      while (pos_ < l.size() && (is_blank_char(l[pos_]) || (commas && l[pos_] == ','))) ++pos_;
-      if (pos_ < l.size()) return true;
-      next_line();
-    }
-    return false;
-  }
-
-  std::string_view read_name() {
-    const std::string_view l = lines_[li_];
-    const std::size_t start = pos_;
-    while (pos_ < l.size() && is_name_char(l[pos_])) ++pos_;
-    return l.substr(start, pos_ - start);
   }
 
   // A group or a terminator is not a title: a case whose title card is missing would
   // otherwise take its first group line as the title.
   void reject_group_as_title() const {
-    const std::string_view l = fortran::trim(lines_[li_]);
-    if (l.empty() || (l[0] != '$' && l[0] != '&')) return;
-    std::size_t n = 1;
-    while (n < l.size() && is_name_char(l[n])) ++n;
-    const std::string_view word = l.substr(1, n - 1);
-    if (find_group(word) != nullptr)
-      fail(line(), fmt::format("{}{}", l[0], fortran::upper(word)),
+    const auto mark = text_.group_mark();
+    if (!mark) return;
+    if (find_group(mark->name) != nullptr)
+      fail(text_.line(), fmt::format("{}{}", mark->lead, fortran::upper(mark->name)),
            "a NAMELIST group where the title card of a case was expected: each case begins "
            "with a title card (up to 80 characters), then its $START group");
-    if (iequal(word, "END") || (l[0] == '$' && word.empty()))
-      fail(line(), std::string(l.substr(0, n)),
+    if (fortran::is_terminator(mark->lead, mark->name))
+      fail(text_.line(), std::string(mark->text),
            "a group terminator where the title card of a case was expected (a terminator too "
            "many, or a case that ends without its groups)");
   }
@@ -780,34 +739,34 @@ class DeckReader {
                  : fmt::format("${}, which $START NTYPE={} at line {} calls for", want.name,
                                step->ntype, step->line);
     };
-    skip_blank_lines();
-    if (at_end()) {
+    text_.skip_blank_lines();
+    if (text_.at_end()) {
       if (step == nullptr)
-        fail(last_line(), "$START",
+        fail(text_.last_line(), "$START",
              fmt::format("the deck ends inside the case that begins at line {}: expected "
                          "{}; a case ends with $START NTYPE=5",
                          c.line, expected()));
-      fail(last_line(), fmt::format("${}", want.name),
+      fail(text_.last_line(), fmt::format("${}", want.name),
            fmt::format("the deck ends before {}", expected()));
     }
-    const std::string_view l = lines_[li_];
-    while (pos_ < l.size() && is_blank_char(l[pos_])) ++pos_;
-    if (cur() != '$' && cur() != '&')
-      fail(line(), "", fmt::format("expected {}, found \"{}\"", expected(), fortran::excerpt(l)));
-    const char lead = cur();
-    ++pos_;
-    const std::string_view name = read_name();
+    text_.skip_blanks();
+    const char lead = text_.cur();
+    if (lead != '$' && lead != '&')
+      fail(text_.line(), "",
+           fmt::format("expected {}, found \"{}\"", expected(), fortran::excerpt(text_.card())));
+    text_.advance();
+    const std::string_view name = text_.read_name();
     const GroupInfo* g = find_group(name);
     const std::string key = fmt::format("{}{}", lead, fortran::upper(name));
     if (g == nullptr) {
       std::vector<std::string_view> names;
       for (const auto& k : kGroups) names.push_back(k.name);
-      fail(line(), key,
+      fail(text_.line(), key,
            fmt::format("unknown NAMELIST group; expected {} (did you mean ${}?)", expected(),
                        models::nearest_word(name, names)));
     }
-    if (g != &want) fail(line(), key, fmt::format("expected {}, found {}", expected(), key));
-    return line();
+    if (g != &want) fail(text_.line(), key, fmt::format("expected {}, found {}", expected(), key));
+    return text_.line();
   }
 
   [[noreturn]] void unterminated(const GroupInfo& g, int group_line,
@@ -823,18 +782,18 @@ class DeckReader {
     out.info = &g;
     out.line = group_line;
     for (;;) {
-      if (!skip_separators(true)) unterminated(g, group_line, "the end of the deck");
-      const char c = cur();
+      if (!text_.skip_separators(true)) unterminated(g, group_line, "the end of the deck");
+      const char c = text_.cur();
       if (c == '/') {
-        ++pos_;
+        text_.advance();
         end_of_group(g);
         return out;
       }
       if (c == '$' || c == '&') {
-        const int at = line();
-        ++pos_;
-        const std::string_view word = read_name();
-        if ((c == '$' && word.empty()) || iequal(word, "END")) {
+        const int at = text_.line();
+        text_.advance();
+        const std::string_view word = text_.read_name();
+        if (fortran::is_terminator(c, word)) {
           end_of_group(g);
           return out;
         }
@@ -844,27 +803,23 @@ class DeckReader {
         fail(at, key, fmt::format("unexpected inside ${}; a group ends with {}", g.name,
                                   kTerminators));
       }
-      if (!is_alpha(c)) {
-        std::size_t n = 0;
-        const std::string_view r = rest();
-        while (n < r.size() && !is_blank_char(r[n]) && r[n] != ',') ++n;
-        fail(line(), fmt::format("${}", g.name),
+      if (!is_alpha(c))
+        fail(text_.line(), fmt::format("${}", g.name),
              fmt::format("expected a variable name of ${}, found \"{}\"", g.name,
-                         r.substr(0, n)));
-      }
+                         text_.peek_token(",")));
       out.items.push_back(read_item(g));
     }
   }
 
   // After a terminator: the rest of the card is blank.
   void end_of_group(const GroupInfo& g) {
-    const std::string_view after = rest();
+    const std::string_view after = text_.rest();
     if (!is_blank(after))
-      fail(line(), fmt::format("${}", g.name),
+      fail(text_.line(), fmt::format("${}", g.name),
            fmt::format("unexpected \"{}\" after the end of ${}; the next group or case "
                        "begins on a new card",
                        fortran::excerpt(after), g.name));
-    next_line();
+    text_.next_line();
   }
 
   [[noreturn]] void unknown_name(const GroupInfo& g, std::string_view name, int at) const {
@@ -885,18 +840,16 @@ class DeckReader {
 
   // One index of a subscript: a positive integer literal.
   long long read_index(const Var& var, int at) {
-    if (!skip_separators(false)) fail(at, var.name, fmt::format("{}( is not closed", var.name));
-    const std::string_view l = lines_[li_];
-    const std::size_t start = pos_;
-    while (pos_ < l.size() && !is_blank_char(l[pos_]) && l[pos_] != ',' && l[pos_] != ')') ++pos_;
-    const std::string_view text = l.substr(start, pos_ - start);
+    if (!text_.skip_separators(false))
+      fail(at, var.name, fmt::format("{}( is not closed", var.name));
+    const std::string_view text = text_.read_token(",)");
     int v = 0;
     const NumberStatus st = fortran::scan_fortran_integer(text, v);
     if (st == NumberStatus::out_of_range || (st == NumberStatus::ok && v < 1))
-      fail(line(), var.name,
+      fail(text_.line(), var.name,
            fmt::format("index {} of {} is out of range: indices start at 1", text, var.name));
     if (st != NumberStatus::ok)
-      fail(line(), var.name,
+      fail(text_.line(), var.name,
            fmt::format("\"{}\" is not an index of {}; expected a positive integer",
                        fortran::excerpt(text), var.name));
     return v;
@@ -904,36 +857,36 @@ class DeckReader {
 
   Item read_item(const GroupInfo& g) {
     Item it;
-    it.line = line();
-    const std::string_view name = read_name();
+    it.line = text_.line();
+    const std::string_view name = text_.read_name();
     it.var = find_var(g, name);
     if (it.var == nullptr) unknown_name(g, name, it.line);
     const Var& var = *it.var;
 
     const auto found = [&] {
-      return at_end() ? std::string("the end of the deck")
-                      : fmt::format("\"{}\"", fortran::excerpt(rest()));
+      return text_.at_end() ? std::string("the end of the deck")
+                            : fmt::format("\"{}\"", fortran::excerpt(text_.rest()));
     };
-    if (!skip_separators(false))
+    if (!text_.skip_separators(false))
       fail(it.line, var.name, fmt::format("expected '=' after {}, found {}", name, found()));
-    if (cur() == '(') {
-      ++pos_;
+    if (text_.cur() == '(') {
+      text_.advance();
       for (;;) {
         if (it.nsub == 2)
-          fail(line(), var.name, fmt::format("{} takes at most two indices", var.name));
+          fail(text_.line(), var.name, fmt::format("{} takes at most two indices", var.name));
         it.sub[static_cast<std::size_t>(it.nsub++)] = read_index(var, it.line);
-        if (!skip_separators(false)) break;
-        if (cur() == ',') {
-          ++pos_;
+        if (!text_.skip_separators(false)) break;
+        if (text_.cur() == ',') {
+          text_.advance();
           continue;
         }
-        if (cur() == ')') break;
-        fail(line(), var.name,
+        if (text_.cur() == ')') break;
+        fail(text_.line(), var.name,
              fmt::format("expected ',' or ')' in the indices of {}, found {}", var.name,
                          found()));
       }
-      if (at_end()) fail(it.line, var.name, fmt::format("{}( is not closed", var.name));
-      ++pos_;  // ')'
+      if (text_.at_end()) fail(it.line, var.name, fmt::format("{}( is not closed", var.name));
+      text_.advance();  // ')'
       const int want = var.shape == Shape::scalar ? 0 : var.shape == Shape::vector ? 1 : 2;
       if (it.nsub != want)
         fail(it.line, var.name,
@@ -944,12 +897,12 @@ class DeckReader {
                  : fmt::format("{} is a matrix: write {}(i,j)=a,b,... (filled column by "
                                "column)",
                                var.name, var.name));
-      if (!skip_separators(false))
+      if (!text_.skip_separators(false))
         fail(it.line, var.name, fmt::format("expected '=' after {}(...), found {}", name, found()));
     }
-    if (cur() != '=')
+    if (text_.cur() != '=')
       fail(it.line, var.name, fmt::format("expected '=' after {}, found {}", name, found()));
-    ++pos_;
+    text_.advance();
     read_values(it);
     return it;
   }
@@ -959,24 +912,20 @@ class DeckReader {
   void read_values(Item& it) {
     const Var& var = *it.var;
     for (;;) {
-      if (!skip_separators(false)) break;
-      const char c = cur();
+      if (!text_.skip_separators(false)) break;
+      const char c = text_.cur();
       if (c == ',') {
-        it.values.push_back(Value{line(), false, 0});
-        ++pos_;
+        it.values.push_back(Value{text_.line(), false, 0});
+        text_.advance();
         continue;
       }
       if (is_alpha(c) || c == '$' || c == '&' || c == '/') break;
-      const std::string_view l = lines_[li_];
-      const std::size_t start = pos_;
-      while (pos_ < l.size() && !is_blank_char(l[pos_]) &&
-             std::string_view(",$&/=").find(l[pos_]) == std::string_view::npos)
-        ++pos_;
-      const std::string_view text = l.substr(start, pos_ - start);
+      const std::string_view text = text_.read_token(",$&/=");
       if (text.empty())
-        fail(line(), var.name, fmt::format("unexpected '{}' in the values of {}", c, var.name));
-      it.values.push_back(Value{line(), true, number(var, text)});
-      if (skip_separators(false) && cur() == ',') ++pos_;
+        fail(text_.line(), var.name,
+             fmt::format("unexpected '{}' in the values of {}", c, var.name));
+      it.values.push_back(Value{text_.line(), true, number(var, text)});
+      if (text_.skip_separators(false) && text_.cur() == ',') text_.advance();
     }
     if (it.values.empty())
       fail(it.line, var.name,
@@ -998,17 +947,17 @@ class DeckReader {
         case NumberStatus::ok:
           return v;
         case NumberStatus::out_of_range:
-          fail(line(), var.name,
+          fail(text_.line(), var.name,
                fmt::format("\"{}\" is out of the range of an INTEGER", fortran::excerpt(text)));
         case NumberStatus::malformed:
           break;
       }
       double d = 0;
       if (fortran::scan_fortran_real(text, d) != NumberStatus::malformed)
-        fail(line(), var.name,
+        fail(text_.line(), var.name,
              fmt::format("\"{}\" is not an integer; {} is an INTEGER, e.g. {}=1",
                          fortran::excerpt(text), var.name, var.name));
-      fail(line(), var.name,
+      fail(text_.line(), var.name,
            fmt::format("\"{}\" is not a number; expected {}", fortran::excerpt(text),
                        expected_value(var)));
     }
@@ -1017,24 +966,23 @@ class DeckReader {
       case NumberStatus::ok:
         break;
       case NumberStatus::out_of_range:
-        fail(line(), var.name,
+        fail(text_.line(), var.name,
              fmt::format("\"{}\" is out of the range of a double (a finite number with "
                          "|x| between 2.2E-308 and 1.8E308, or 0)",
                          fortran::excerpt(text)));
       case NumberStatus::malformed:
-        fail(line(), var.name,
+        fail(text_.line(), var.name,
              fmt::format("\"{}\" is not a number; expected {}", fortran::excerpt(text),
                          expected_value(var)));
     }
     if (!std::isfinite(d))
-      fail(line(), var.name, fmt::format("\"{}\" is not a finite number", fortran::excerpt(text)));
+      fail(text_.line(), var.name,
+           fmt::format("\"{}\" is not a finite number", fortran::excerpt(text)));
     return d;
   }
 
-  std::vector<std::string_view> lines_;
+  fortran::DeckCursor text_;
   const std::string& file_;
-  std::size_t li_ = 0;   // current line (0-based)
-  std::size_t pos_ = 0;  // current column in it (0-based)
 };
 
 }  // namespace

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "models/errors.h"
+#include "support/input_error.h"
 
 namespace kytoon::app::dynalist {
 namespace {
@@ -67,19 +67,7 @@ Shake read_shake(const std::string& items) {
 // contains every one of `parts`.
 void expect_error(const std::string& text, int line, const std::string& key,
                   std::initializer_list<std::string> parts) {
-  try {
-    read(text);
-    ADD_FAILURE() << "no error; expected one at line " << line << " about " << key;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), kFile) << what;
-    EXPECT_EQ(e.line(), line) << what;
-    EXPECT_EQ(e.key(), key) << what;
-    EXPECT_NE(what.find(std::string(kFile) + ":" + std::to_string(line) + ": "),
-              std::string::npos)
-        << what;
-    for (const auto& p : parts) EXPECT_NE(what.find(p), std::string::npos) << what << "\n  lacks: " << p;
-  }
+  testing::expect_input_error([&] { read(text); }, kFile, line, key, parts);
 }
 
 std::vector<int> ntypes(const Case& c) {
@@ -171,15 +159,9 @@ TEST(DynalistDeck, SampleTwoAppendixA) {
 
 TEST(DynalistDeck, AppendixAsPrintedNamesTheForcoSlip) {
   // Appendix A prints FORCO for FORC0 (line 44 of the file); everything before it reads.
-  try {
-    read_scenario("dynalist-sample-2-appendix.deck");
-    ADD_FAILURE() << "the as-printed deck read without error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "dynalist-sample-2-appendix.deck");
-    EXPECT_EQ(e.line(), 44);
-    EXPECT_EQ(e.key(), "FORCO");
-    EXPECT_NE(std::string(e.what()).find("did you mean FORC0?"), std::string::npos) << e.what();
-  }
+  testing::expect_input_error([] { read_scenario("dynalist-sample-2-appendix.deck"); },
+                              "dynalist-sample-2-appendix.deck", 44, "FORCO",
+                              {"did you mean FORC0?"});
   // And the corrected deck differs from it in that name only.
   std::string printed = scenario_text("dynalist-sample-2-appendix.deck");
   const std::size_t at = printed.find("FORCO(1)");

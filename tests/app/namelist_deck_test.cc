@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "models/errors.h"
+#include "support/input_error.h"
 
 namespace kytoon::app {
 namespace {
@@ -285,20 +285,7 @@ TEST(NamelistDeck, NvelTakesIntegralValues) {
 void expect_error(const std::string& deck, int line, const std::string& key,
                   const std::string& text) {
   SCOPED_TRACE(deck);
-  try {
-    read(deck);
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), kFile) << what;
-    EXPECT_EQ(e.line(), line) << what;
-    EXPECT_EQ(e.key(), key) << what;
-    EXPECT_NE(what.find(std::string(kFile) + ":" + std::to_string(line) + ": "),
-              std::string::npos)
-        << what;
-    EXPECT_NE(what.find(key), std::string::npos) << what;
-    EXPECT_NE(what.find(text), std::string::npos) << what;
-  }
+  testing::expect_input_error([&] { read(deck); }, kFile, line, key, {text});
 }
 
 TEST(NamelistDeck, UnknownVariableSuggestsNearestOfTheGroup) {
