@@ -722,39 +722,33 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     const auto& a = pl.t.area;
     const auto width = [&](const std::string& str) { return measure(cr, str, L.tick_font).width; };
     const auto height = [&](const std::string&) { return L.tick_m.height(); };
-    const int xtarget = (fig.share_x ? fig.panels[0] : fig.panels[k]).x.target_ticks;
-    if (pl.t.logx) {
-      LogTicks t = fit_log_ticks(pl.t.x, xtarget, pl.t.px_per_decade_x(), 16 * s, 36 * s, width);
-      pl.xticks = std::move(t.major);
-      pl.xtick_labels = std::move(t.labels);
-      pl.xminor = std::move(t.minor);
-    } else {
-      const Axis& xaxis = fig.share_x ? fig.panels[0].x : fig.panels[k].x;
-      double step = xaxis.step;
-      if (const auto ticks = step_ticks(pl.t.x, step)) {
-        pl.xticks = *ticks;
-      } else {
-        fit_ticks(pl.t.x, fig.panels[k].x.target_ticks, (a.x1 - a.x0) / (pl.t.x.hi - pl.t.x.lo),
-                  16 * s, width, pl.xticks, step);
+    // Ticks and labels of one axis: decades on a logarithmic one, else a fixed step or the
+    // nicest step that fits.
+    const auto axis_ticks = [&](Range r, const Axis& axis, bool log, double px_per_decade,
+                                double px_per_unit, double min_gap, const auto& measure,
+                                std::vector<double>& ticks, std::vector<std::string>& labels,
+                                std::vector<double>& minor) {
+      if (log) {
+        LogTicks t = fit_log_ticks(r, axis.target_ticks, px_per_decade, min_gap, 36 * s, measure);
+        ticks = std::move(t.major);
+        labels = std::move(t.labels);
+        minor = std::move(t.minor);
+        return;
       }
-      for (double v : pl.xticks) pl.xtick_labels.push_back(tick_label(v, step));
-    }
-    if (pl.t.logy) {
-      LogTicks t = fit_log_ticks(pl.t.y, fig.panels[k].y.target_ticks, pl.t.px_per_decade_y(),
-                                 12 * s, 36 * s, height);
-      pl.yticks = std::move(t.major);
-      pl.ytick_labels = std::move(t.labels);
-      pl.yminor = std::move(t.minor);
-    } else {
-      double step = fig.panels[k].y.step;
-      if (const auto ticks = step_ticks(pl.t.y, step)) {
-        pl.yticks = *ticks;
-      } else {
-        fit_ticks(pl.t.y, fig.panels[k].y.target_ticks, (a.y1 - a.y0) / (pl.t.y.hi - pl.t.y.lo),
-                  12 * s, height, pl.yticks, step);
-      }
-      for (double v : pl.yticks) pl.ytick_labels.push_back(tick_label(v, step));
-    }
+      double step = axis.step;
+      if (const auto fixed = step_ticks(r, step))
+        ticks = *fixed;
+      else
+        fit_ticks(r, axis.target_ticks, px_per_unit, min_gap, measure, ticks, step);
+      for (double v : ticks) labels.push_back(tick_label(v, step));
+    };
+    const Axis& xaxis = fig.share_x ? fig.panels[0].x : fig.panels[k].x;
+    axis_ticks(pl.t.x, xaxis, pl.t.logx, pl.t.logx ? pl.t.px_per_decade_x() : 0,
+               (a.x1 - a.x0) / (pl.t.x.hi - pl.t.x.lo), 16 * s, width, pl.xticks,
+               pl.xtick_labels, pl.xminor);
+    axis_ticks(pl.t.y, fig.panels[k].y, pl.t.logy, pl.t.logy ? pl.t.px_per_decade_y() : 0,
+               (a.y1 - a.y0) / (pl.t.y.hi - pl.t.y.lo), 12 * s, height, pl.yticks,
+               pl.ytick_labels, pl.yminor);
   }
 
   // Data in pixels, for the placement costs.
