@@ -433,6 +433,10 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
   std::optional<linear::FrequencyResponse> full;
   std::optional<linear::ModalResponse> modal;
   std::vector<int> kept;
+  if (g.more > nmodes)
+    throw InputError(state.file, g.line, "MORE",
+                     fmt::format("{} modes to keep, but the {} has {}", g.more, data->source,
+                                 nmodes));
   if (g.more > 0 && g.more < nmodes) {
     for (std::size_t i = 0; i < g.modes.size(); ++i) {
       if (g.modes[i] < 1 || g.modes[i] > nmodes)
