@@ -31,6 +31,11 @@ using namespace dynalist;
 
 namespace {
 
+// The largest system Segment 3 synthesizes (uncoupled p-coordinates): its dense first-order
+// matrices of twice that order stay within a few hundred MB, and its eigenproblem within
+// minutes. DYNALIST's own limit was 50 system coordinates.
+constexpr long kMaxSynthesisCoordinates = 1000;
+
 // The state of a run, carried from step to step and from case to case, as the 1973
 // program's tapes and common blocks were.
 struct RunState {
@@ -140,7 +145,7 @@ void keep_response_data(RunState& state, int iresp, ModalData data, json& step) 
   step["response_data"] = iresp == 2 ? "core and modal data file" : "core";
   if (iresp == 2) {
     state.mdf = data;
-    state.mdf->part_inputs.assign(state.mdf->part_inputs.size(), std::nullopt);
+    state.mdf->part_inputs.clear();  // a file does not keep the generated forces
     state.mdf_written = true;
   }
   state.core = std::move(data);
@@ -150,6 +155,9 @@ void keep_response_data(RunState& state, int iresp, ModalData data, json& step) 
 
 void segment1(RunState& state, const Step& step, const Compo& g, const fs::path& dir,
               CaseOutput& out) {
+  if (!(std::abs(g.comnam) < 1e6))
+    throw InputError(state.file, g.line, "COMNAM",
+                     "expected a component name below 1E6 in magnitude, such as 1.00");
   StoredComponent stored;
   if (g.igen != 0) {
     const models::RailComponent rail = g.igen == 1
@@ -269,13 +277,19 @@ void segment3(RunState& state, const Step& step, const Syn& g, const fs::path& d
   }
   // The synthesis works on dense matrices of twice the uncoupled p-coordinates: bounded
   // before anything is allocated, as the components are.
-  long np = 0;
-  for (const auto* c : a.parts) np += c->order();
-  if (np > kMaxCoordinates)
+  long np = 0, nu_all = 0;
+  for (const auto* c : a.parts) np += c->order(), nu_all += c->nu();
+  if (np > kMaxSynthesisCoordinates || nu_all > 4 * kMaxSynthesisCoordinates)
     throw InputError(state.file, g.line, "PRENAM",
-                     fmt::format("the system would have {} uncoupled p-coordinates; kytoon "
-                                 "synthesizes systems of at most {}",
-                                 np, kMaxCoordinates));
+                     fmt::format("the system would have {} uncoupled p-coordinates and {} "
+                                 "u-coordinates; kytoon synthesizes systems of at most {} and {}",
+                                 np, nu_all, kMaxSynthesisCoordinates,
+                                 4 * kMaxSynthesisCoordinates));
+  if (g.nrowg > np)
+    throw InputError(state.file, g.line, "NROWG",
+                     fmt::format("{} constraints on {} p-coordinates: each constraint "
+                                 "eliminates one coordinate",
+                                 g.nrowg, np));
   a.g = g.g;
   for (int k : g.kdep) a.kdep.push_back(k - 1);
   linear::ModalSystem sys;
@@ -437,12 +451,25 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
     throw InputError(state.file, g.line, "MORE",
                      fmt::format("{} modes to keep, but the {} has {}", g.more, data->source,
                                  nmodes));
-  if (g.more > 0 && g.more < nmodes) {
+  // MORE given: the modal sum over MODES (all of them too: MORE = NCOLT sums every mode).
+  const bool truncated = g.more > 0;
+  if (truncated) {
+    if (sys.left_t.rows() != nmodes)
+      throw NumericalError(fmt::format(
+          "the eigenvectors of the {} are not independent (reciprocal condition {:.3g}), so its "
+          "response cannot be formed from a set of its modes: leave MORE and MODES out (the "
+          "full response needs no eigenvectors)",
+          data->source, sys.conditioning));
+    std::vector<bool> listed(static_cast<std::size_t>(nmodes), false);
     for (std::size_t i = 0; i < g.modes.size(); ++i) {
       if (g.modes[i] < 1 || g.modes[i] > nmodes)
         throw InputError(state.file, g.line, fmt::format("MODES({})", i + 1),
                          fmt::format("mode {} does not exist: the {} has modes 1 to {}",
                                      g.modes[i], data->source, nmodes));
+      if (listed[static_cast<std::size_t>(g.modes[i] - 1)])
+        throw InputError(state.file, g.line, fmt::format("MODES({})", i + 1),
+                         fmt::format("mode {} is listed twice", g.modes[i]));
+      listed[static_cast<std::size_t>(g.modes[i] - 1)] = true;
       kept.push_back(g.modes[i] - 1);
     }
     if (static_cast<int>(kept.size()) != g.more)
@@ -455,10 +482,12 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
     for (int r = 0; r < g.more; ++r) {
       const int mode = kept[static_cast<std::size_t>(r)];
       m.lambda[r] = sys.lambda[mode];
+      // C V is the stored u-shape; w_r^T B a plain (not conjugating) product.
       for (std::size_t i = 0; i < look.size(); ++i)
-        m.cv(static_cast<Eigen::Index>(i), r) = sys.state.c.row(look[i]).dot(sys.right.col(mode));
+        m.cv(static_cast<Eigen::Index>(i), r) = sys.modes_u(look[i], mode);
       for (std::size_t j = 0; j < axle.size(); ++j)
-        m.wb(r, static_cast<Eigen::Index>(j)) = sys.left_t.row(mode).dot(sys.state.b.col(axle[j]));
+        m.wb(r, static_cast<Eigen::Index>(j)) =
+            (sys.left_t.row(mode) * sys.state.b.col(axle[j])).value();
     }
     modal = std::move(m);
   } else {
@@ -502,7 +531,8 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
     std::vector<double> psd_r(nf);
     for (std::size_t k = 0; k < nf; ++k) {
       const double amp = std::abs(y[i][k]);
-      const double phase = std::arg(y[i][k]) * 180 / std::numbers::pi;
+      double phase = std::arg(y[i][k]) * 180 / std::numbers::pi;
+      if (phase <= -180) phase += 360;  // (-180, 180]
       frf.number(g.look[i]).number(hz[k]).number(std::log10(hz[k])).number(amp).number(phase);
       curve.hz.push_back(hz[k]);
       curve.amplitude.push_back(amp);
@@ -534,7 +564,7 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
       options.size_inches = g.size;
       try {
         render::write_frf_plot(curve, options, dir / folder / fmt::format("u{}", g.look[i]));
-      } catch (const std::runtime_error& e) {
+      } catch (const std::invalid_argument& e) {
         throw InputError((dir / folder).string(), 0, "IPLOT", e.what());
       }
     }
@@ -550,11 +580,11 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
   json s = {{"segment", 4}, {"line", step.line}, {"folder", folder}, {"source", data->source},
             {"kind", kind_word[g.kind]}, {"look", g.look}, {"forced", g.laxle},
             {"frequencies", nf}, {"omin_hz", g.omin}, {"omax_hz", g.omax},
-            {"modes_used", g.more > 0 && g.more < nmodes ? g.more : nmodes}};
+            {"modes_used", truncated ? g.more : nmodes}};
   std::string line = fmt::format("  response: {} at u {} to forces at u {}, {} frequencies {:g}-{:g} Hz",
                                  kind_word[g.kind], fmt::join(g.look, " "), fmt::join(g.laxle, " "),
                                  nf, g.omin, g.omax);
-  if (g.more > 0 && g.more < nmodes) line += fmt::format(", {} of {} modes", g.more, nmodes);
+  if (truncated) line += fmt::format(", {} of {} modes", g.more, nmodes);
   if (random) {
     s["mean_square"] = mean_squares;
     s["mean_square_input"] = input_ms;
@@ -566,6 +596,17 @@ void segment4(RunState& state, const Step& step, const Shake& g, const fs::path&
   }
   out.lines.push_back(line + " -> " + folder + "/");
   out.steps.push_back(s);
+}
+
+// Writes a data file compactly; a file larger than kytoon reads back (kMaxInputBytes) is
+// still written, with a warning.
+void write_data_file(const fs::path& file, const json& j, std::vector<std::string>& warnings) {
+  const std::string text = j.dump() + "\n";
+  if (text.size() > kMaxInputBytes)
+    warnings.push_back(fmt::format(
+        "{} is {} MB, more than the {} MB that --component-data and --modal-data read back",
+        file.filename().string(), text.size() >> 20, kMaxInputBytes >> 20));
+  write_text_file(file, text);
 }
 
 // Runs one case into `dir`.
@@ -612,14 +653,16 @@ void run_dynalist_command(const DynalistRequest& request, std::ostream& out) {
   }
   json summary = {{"kytoon", kVersion}, {"deck", request.deck}, {"units", "the deck's"},
                   {"cases", case_list}};
+  std::vector<std::string> out_warnings;
   if (!state.cdf.components.empty()) {
-    write_text_file(staged.path() / kComponentDataName, to_json(state.cdf).dump(1) + "\n");
+    write_data_file(staged.path() / kComponentDataName, to_json(state.cdf), out_warnings);
     summary["component_data"] = kComponentDataName;
   }
   if (state.mdf_written) {
-    write_text_file(staged.path() / kModalDataName, to_json(*state.mdf).dump(1) + "\n");
+    write_data_file(staged.path() / kModalDataName, to_json(*state.mdf), out_warnings);
     summary["modal_data"] = kModalDataName;
   }
+  summary["warnings"] = out_warnings;
   write_text_file(staged.path() / "summary.json", summary.dump(2) + "\n");
   staged.commit();
   for (std::size_t i = 0; i < outputs.size(); ++i) {
@@ -627,6 +670,7 @@ void run_dynalist_command(const DynalistRequest& request, std::ostream& out) {
     for (const auto& l : outputs[i].lines) out << l << "\n";
     out << "  results: " << where.lexically_normal().string() << "/\n";
   }
+  for (const auto& w : out_warnings) out << "  warning: " << w << "\n";
 }
 
 }  // namespace kytoon::app

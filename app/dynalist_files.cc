@@ -107,13 +107,13 @@ struct Reader {
 
 const StoredComponent* ComponentDataFile::find(double name) const {
   for (const auto& c : components)
-    if (std::lround(c.component.name * 100) == std::lround(name * 100)) return &c;
+    if (std::round(c.component.name * 100) == std::round(name * 100)) return &c;
   return nullptr;
 }
 
 void ComponentDataFile::add_or_replace(StoredComponent c) {
   for (auto& old : components)
-    if (std::lround(old.component.name * 100) == std::lround(c.component.name * 100)) {
+    if (std::round(old.component.name * 100) == std::round(c.component.name * 100)) {
       old = std::move(c);
       return;
     }
@@ -170,6 +170,10 @@ ComponentDataFile read_component_data(const fs::path& file) {
     const std::string key = fmt::format("components[{}].", i);
     linear::Component comp;
     comp.name = r.number(r.at(c, "name", key), key + "name");
+    if (!(std::abs(comp.name) < 1e6))
+      r.fail(key + "name", "expected a component name below 1E6 in magnitude, such as 1.00");
+    if (out.find(comp.name) != nullptr)
+      r.fail(key + "name", fmt::format("component {:.2f} is on the file twice", comp.name));
     comp.ncon = r.integer(r.at(c, "ncon", key), key + "ncon", 0, 1 << 16);
     comp.nrigs = r.integer(r.at(c, "nrigs", key), key + "nrigs", 0, 1 << 16);
     comp.nfree = r.integer(r.at(c, "nfree", key), key + "nfree", 0, 1 << 16);
@@ -178,6 +182,7 @@ ComponentDataFile read_component_data(const fs::path& file) {
     comp.c = r.real(r.at(c, "damping", key), key + "damping", n, n);
     comp.k = r.real(r.at(c, "stiffness", key), key + "stiffness", n, n);
     comp.phi = r.real(r.at(c, "phi", key), key + "phi", -1, n);
+    if (comp.phi.rows() > 1 << 16) r.fail(key + "phi", "expected at most 65536 u-coordinates");
     const Eigen::MatrixXcd lambda = r.complex(r.at(c, "eigenvalues", key), key + "eigenvalues", -1, 1);
     const Eigen::Index k = lambda.rows();
     comp.modes.lambda = lambda.col(0);
@@ -212,7 +217,9 @@ ModalData read_modal_data(const fs::path& file) {
   s.state.c = r.complex(r.at(j, "output_matrix", ""), "output_matrix", nu, n);
   s.lambda = r.complex(r.at(j, "eigenvalues", ""), "eigenvalues", n, 1).col(0);
   s.right = r.complex(r.at(j, "right", ""), "right", n, n);
-  s.left_t = r.complex(r.at(j, "left_t", ""), "left_t", n, n);
+  s.left_t = r.complex(r.at(j, "left_t", ""), "left_t");
+  if (!(s.left_t.size() == 0 || (s.left_t.rows() == n && s.left_t.cols() == n)))
+    r.fail("left_t", fmt::format("expected a {} x {} matrix or none", n, n));
   s.modes_u = r.complex(r.at(j, "modes_u", ""), "modes_u", nu, n);
   s.conditioning = r.number(r.at(j, "conditioning", ""), "conditioning");
   return out;

@@ -81,7 +81,7 @@ ComplexModes complex_modes(const Eigen::MatrixXd& m, const Eigen::MatrixXd& c,
   const Eigen::Index n = m.rows();
   const Eigen::PartialPivLU<Eigen::MatrixXd> mass(m);
   if (n == 0) return {};
-  if (!(std::abs(mass.determinant()) > 0) || !(mass.rcond() > 1e-14))
+  if (!(mass.rcond() > 1e-14))
     throw NumericalError(fmt::format(
         "{}: the mass matrix of its free coordinates is singular (reciprocal condition "
         "{:.3g}); every free coordinate needs a mass or an inertia",

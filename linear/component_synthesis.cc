@@ -214,6 +214,8 @@ namespace {
 void solve_modes(ModalSystem& sys, const std::string& what) {
   const Eigen::Index n = sys.state.s.rows();
   if (n == 0) return;
+  if (!sys.state.s.allFinite() || !sys.state.b.allFinite() || !sys.state.c.allFinite())
+    throw NumericalError(what + ": the first-order system matrix is not finite");
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(sys.state.s, true);
   if (solver.info() != Eigen::Success)
     throw NumericalError(what + ": the QR iteration for the eigenvalues did not converge");
@@ -228,11 +230,14 @@ void solve_modes(ModalSystem& sys, const std::string& what) {
   // Scale the state vectors with their u-shapes, so that V and C V stay consistent.
   const Eigen::VectorXcd factor = normalise_largest(sys.modes_u);
   for (Eigen::Index r = 0; r < n; ++r) sys.right.col(r) *= factor[r];
+  if (!sys.lambda.allFinite() || !sys.modes_u.allFinite())
+    throw NumericalError(what + ": an eigenvalue or eigenvector is not finite");
+  // V^-1 only when V is regular: a defective system (a double root with one eigenvector)
+  // still has roots, shapes and a full response, but no modal sum (left_t stays empty).
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(sys.right);
   sys.conditioning = lu.rcond();
-  sys.left_t = lu.inverse();
-  if (!sys.lambda.allFinite() || !sys.left_t.allFinite())
-    throw NumericalError(what + ": an eigenvalue or eigenvector is not finite");
+  if (sys.conditioning > 1e-13) sys.left_t = lu.inverse();
+  if (!sys.left_t.allFinite()) sys.left_t.resize(0, 0);
 }
 
 }  // namespace

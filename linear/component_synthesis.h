@@ -69,7 +69,8 @@ struct ModalSystem {
   StateSpace state;
   Eigen::VectorXcd lambda;         // DYNALIST's order
   Eigen::MatrixXcd right;          // n x n state eigenvectors (columns, lambda's order)
-  Eigen::MatrixXcd left_t;         // V^-1: row r is the left eigenvector of mode r
+  Eigen::MatrixXcd left_t;         // V^-1: row r is the left eigenvector of mode r (empty
+                                   // when V is singular to working precision)
   Eigen::MatrixXcd modes_u;        // u x n: C V, each column scaled to largest entry 1
   double conditioning = 0;         // reciprocal condition estimate of V
 };

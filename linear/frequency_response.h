@@ -1,5 +1,5 @@
-// Steady-state response to harmonic forces, one engine for every linear model in kytoon:
-// a first-order (state-space) system
+// Steady-state response to harmonic forces of any linear model in first-order
+// (state-space) form
 //   z' = S z + B f,   y = C z,
 // driven by f e^(i Omega t) responds with y = C (i Omega I - S)^-1 B f.
 //

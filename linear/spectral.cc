@@ -12,11 +12,14 @@ namespace {
 
 // Integral of the power law through (f0, y0) and (f1, y1) over [f0, f1].
 double power_law_piece(double f0, double y0, double f1, double y1) {
+  if (!(f1 > f0)) return 0.0;
   if (!(y0 > 0) || !(y1 > 0)) return 0.5 * (y0 + y1) * (f1 - f0);
-  const double ratio = f1 / f0;
-  const double s = std::log(y1 / y0) / std::log(ratio);
-  if (std::abs(s + 1) < 1e-9) return y0 * f0 * std::log(ratio);
-  return y0 * f0 * (std::pow(ratio, s + 1) - 1) / (s + 1);
+  const double log_ratio = std::log(f1 / f0);
+  const double s1 = std::log(y1 / y0) / log_ratio + 1;  // s + 1
+  // y0 f0 ((f1/f0)^(s+1) - 1) / (s+1), with expm1 so that it stays exact near s = -1.
+  const double x = s1 * log_ratio;
+  if (std::abs(x) < 1e-12) return y0 * f0 * log_ratio;
+  return y0 * f0 * std::expm1(x) / s1;
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 //   y = y0 (f / f0)^s,  s = ln(y1 / y0) / ln(f1 / f0),
 //   integral = y0 f0 ((f1 / f0)^(s+1) - 1) / (s + 1)   (y0 f0 ln(f1 / f0) when s = -1),
 // which integrates a broken-line PSD exactly and is second-order accurate for a smooth
-// response PSD on a logarithmic grid. (A trapezoid in Hz overestimates a PSD that falls like
-// f^-2 by 0.4 % on DYNALIST's 50-points-per-decade grid.)
+// response PSD on a logarithmic grid. (On DYNALIST's 50-points-per-decade grid a trapezoid in
+// Hz overestimates sample problem 2's response mean squares by 0.4 % and its input by 0.05 %.)
 #pragma once
 
 #include <vector>

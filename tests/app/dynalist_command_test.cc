@@ -371,7 +371,7 @@ TEST(DynalistDataFiles, ARunStartsFromTheComponentDataFileOfAnEarlierRun) {
             read_text(whole.path() / "out" / "response" / "frf.csv"));
   // A damaged file is bad input naming the file and the entry.
   std::string cdf = read_text(dir.path() / "a" / "component-data.json");
-  cdf.replace(cdf.find("\"nfree\": 6"), 10, "\"nfree\": 7");
+  cdf.replace(cdf.find("\"nfree\":6"), 9, "\"nfree\":7");
   std::ofstream(dir.path() / "bad.json") << cdf;
   r.out = (dir.path() / "c").string();
   r.component_data = (dir.path() / "bad.json").string();
