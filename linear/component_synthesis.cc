@@ -376,7 +376,30 @@ ModalSystem component_system(const Component& c) {
   const Eigen::MatrixXcd phi_f = c.phi.rightCols(nf).cast<Complex>();
   out.state.b = c.modes.left.bottomRows(nf).transpose() * phi_f.transpose();
   out.state.c = phi_f * c.modes.right.topRows(nf);
-  solve_modes(out, component_label(c.name));
+  // The state is already modal: its modes are the kept ones, V a scaled permutation (into
+  // DYNALIST's order), V^-1 its transpose with the inverse scales; nothing to solve.
+  const Eigen::Index n = c.modes.lambda.size();
+  const std::vector<int> order = dynalist_order(c.modes.lambda);
+  out.lambda.resize(n);
+  out.modes_u.resize(out.state.c.rows(), n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    out.lambda[r] = c.modes.lambda[order[static_cast<std::size_t>(r)]];
+    out.modes_u.col(r) = out.state.c.col(order[static_cast<std::size_t>(r)]);
+  }
+  const Eigen::VectorXcd factor = normalise_largest(out.modes_u);
+  out.right = Eigen::MatrixXcd::Zero(n, n);
+  out.left_t = Eigen::MatrixXcd::Zero(n, n);
+  double lo = 1, hi = 1;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const int k = order[static_cast<std::size_t>(r)];
+    out.right(k, r) = factor[r];
+    out.left_t(r, k) = 1.0 / factor[r];
+    lo = r == 0 ? std::abs(factor[r]) : std::min(lo, std::abs(factor[r]));
+    hi = r == 0 ? std::abs(factor[r]) : std::max(hi, std::abs(factor[r]));
+  }
+  out.conditioning = n > 0 ? lo / hi : 1.0;
+  if (!out.modes_u.allFinite() || !out.left_t.allFinite())
+    throw NumericalError(component_label(c.name) + ": a mode shape is not finite");
   return out;
 }
 
