@@ -125,7 +125,8 @@ struct Constraints {
   Eigen::MatrixXd gp;               // G phi: rows x uncoupled p
   std::vector<int> dep;             // KDEP (uncoupled p)
   std::vector<int> independent;     // the other p-coordinates, ascending
-  Eigen::PartialPivLU<Eigen::MatrixXd> d;  // of gp's KDEP columns
+  Eigen::MatrixXd dm;                      // gp's KDEP columns, D
+  Eigen::PartialPivLU<Eigen::MatrixXd> d;  // of D
 };
 
 Constraints constraints_of(const Assembly& a, const Layout& l, const Eigen::MatrixXd& phi) {
@@ -167,6 +168,7 @@ Constraints constraints_of(const Assembly& a, const Layout& l, const Eigen::Matr
   Eigen::MatrixXd dm(rows, rows);
   for (Eigen::Index i = 0; i < rows; ++i) dm.col(i) = out.gp.col(out.dep[static_cast<std::size_t>(i)]);
   out.d.compute(dm);
+  out.dm = dm;
   Eigen::FullPivLU<Eigen::MatrixXd> rank(dm);
   rank.setThreshold(1e-12);
   if (rows > 0 && (rank.rank() < rows || !(out.d.rcond() > 1e-12)))
@@ -291,7 +293,7 @@ ModalSystem synthesize(const Assembly& a) {
   const Eigen::MatrixXcd cpos = gp * r.topRows(l.np);
   const Eigen::MatrixXcd cvel = gp * r.bottomRows(l.np);
   const Eigen::MatrixXcd cwork = gp * lt.bottomRows(l.np);
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> d(con.d.reconstructedMatrix().cast<Complex>());
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> d(con.dm.cast<Complex>());
 
   // Builds the map from the independent entries to xi for constraint rows `rows` (the
   // dependent entries of block `block` solved from them).
