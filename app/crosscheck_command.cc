@@ -97,7 +97,8 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
   const auto sweep = linear::run_sweep(c.params, c.aero, speeds, {axis}, c.options);
   const auto& ax = sweep.axes.front();
   const auto tracking =
-      linear::track_modes(ax, linear::balloon_tracking_problem(axis, c.params, c.aero, c.options));
+      linear::track_modes(linear::sweep_modes(ax, sweep.equilibria, linear::balloon_mode_weights(axis, c.params)),
+                          linear::balloon_tracking_problem(axis, c.params, c.aero, c.options));
   std::vector<SpeedModes> out;
   for (double V : checked) {
     const auto it = std::find_if(speeds.begin(), speeds.end(),

@@ -58,11 +58,13 @@ CaseRun run_case(CaseConfig config) {
     for (const auto& ax : run.sweep.axes) {
       const auto problem = linear::balloon_tracking_problem(ax.axis, config.params, config.aero,
                                                             config.options);
-      run.tracking.push_back(linear::track_modes(ax, problem));
+      run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria, linear::balloon_mode_weights(ax.axis, config.params)));
+      run.tracking.push_back(linear::track_modes(run.modes.back(), problem));
+      run.names.push_back(linear::physical_names(ax.axis, run.modes.back()));
       // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
       const Diagnostics& td = run.tracking.back().diagnostics;
       run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
-      run.crossings.push_back(linear::find_mode_crossings(ax, run.tracking.back(), problem));
+      run.crossings.push_back(linear::find_mode_crossings(run.modes.back(), run.tracking.back(), problem));
     }
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;

@@ -55,9 +55,10 @@ std::vector<std::string> with_v(const std::vector<std::string_view>& names) {
 
 // One row of mode_table.csv: frequencies, damping ratio, period, and the time to half or
 // double amplitude (empty where not defined: period of a real root, halving of a growth).
-void write_mode_table_row(CsvTable& t, double V, const std::string& mode, Complex r) {
+void write_mode_table_row(CsvTable& t, double V, const std::string& mode,
+                          const std::string& name, Complex r) {
   const double wn = std::abs(r), two_pi = 2.0 * std::numbers::pi;
-  t.number(V).text(mode).number(r.real()).number(r.imag());
+  t.number(V).text(mode).text(name).number(r.real()).number(r.imag());
   t.number(r.imag() / two_pi).number(wn / two_pi);
   if (wn > 0.0) t.number(-r.real() / wn); else t.text("");
   if (r.imag() > 0.0) t.number(two_pi / r.imag()); else t.text("");
@@ -74,12 +75,15 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   // Lateral phi/psi is written in deg/deg (the tape-8 number is rad/deg, see docs).
   const double second_scale = ax.axis == Axis::lateral ? kDeg : 1.0;
 
-  CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode"});
+  const auto& parts = linear::shape_components(ax.axis);
+  CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode", "name"});
   CsvTable modes(dir / "modes.csv",
-                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode"});
+                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode", "name",
+                  "share_" + std::string(parts[0]), "share_" + std::string(parts[1]),
+                  "share_" + std::string(parts[2])});
   CsvTable table(dir / "mode_table.csv",
-                 {"V", "mode", "re", "im", "damped_freq_hz", "natural_freq_hz", "damping_ratio",
-                  "period_s", "time_to_half_s", "time_to_double_s"});
+                 {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
+                  "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
   CsvTable critical(dir / "critical.csv", {"mode", "V", "re", "im", "kind"});
   for (const auto& c : run.crossings[a]) {
     critical.text(c.mode).number(c.V).number(c.root.real()).number(c.root.imag());
@@ -97,17 +101,20 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
     std::size_t next_mode = 0;  // pt.modes holds the roots with Im >= 0, in root order
     for (std::size_t k = 0; k < 6; ++k) {
       const Complex r = pt.eigen.roots[k];
-      const std::string& name = tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
-      roots.number(pt.V).number(r.real()).number(r.imag()).text(name);
+      const std::string& branch = tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
+      const std::string& name = run.names[a][i][k];
+      roots.number(pt.V).number(r.real()).number(r.imag()).text(branch).text(name);
       roots.end_row();
       if (r.imag() < 0.0) continue;
       const auto& m = pt.modes.at(next_mode++);
       modes.number(pt.V).number(m.root.real()).number(m.root.imag());
       modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
       modes.number(m.ratio(1).real() * second_scale).number(m.ratio(1).imag() * second_scale);
-      modes.text(name);
+      modes.text(branch).text(name);
+      const linear::ModeShares sh = linear::mode_shares(ax.axis, run.modes[a][i], static_cast<int>(k));
+      for (const double v : sh.balloon) modes.number(v);
       modes.end_row();
-      write_mode_table_row(table, pt.V, name, r);
+      write_mode_table_row(table, pt.V, branch, name, r);
     }
     aero.number(pt.V);
     for (double v : pt.model.aero) aero.number(v);
@@ -188,6 +195,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
       least[std::string(linear::axis_name(ax.axis))] = {
           {"V", ax.points[best_s].V},
           {"mode", tr.names[static_cast<std::size_t>(tr.branch_of[best_s][best_k])]},
+          {"name", run.names[a][best_s][best_k]},
           {"root", complex_json(ax.points[best_s].eigen.roots[best_k])}};
   }
   j["least_stable_root"] = least;
@@ -245,9 +253,10 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
     const auto& ax = run.sweep.axes[a];
     const std::string name(linear::axis_name(ax.axis));
     const auto& l = j["least_stable_root"][name];
-    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s ({}) at V = {:g} m/s", name,
+    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s", name,
                      l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
-                     l["mode"].get<std::string>(), l["V"].get<double>());
+                     linear::describe_mode(l["name"].get<std::string>(), l["mode"].get<std::string>()),
+                     l["V"].get<double>());
     std::string crit;
     for (const auto& c : run.crossings[a])
         crit += fmt::format("{}critical speed {:.6f} m/s, mode {} ({}, Im = {:.5g} rad/s, {})",

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/case_config.h"
+#include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 
@@ -18,7 +19,10 @@ struct CaseRun {
   CaseConfig config;                              // as used (after --set)
   std::vector<double> speeds;                     // m/s
   linear::SweepResult sweep;
+  std::vector<std::vector<linear::ModeSet>> modes;  // parallel to sweep.axes: as tracked
   std::vector<linear::ModeTracking> tracking;     // parallel to sweep.axes
+  // Physical name of each root of each speed (linear/mode_names.h): names[axis][speed][k].
+  std::vector<std::vector<std::vector<std::string>>> names;
   std::vector<std::vector<linear::ModeCrossing>> crossings;  // parallel to sweep.axes
 };
 

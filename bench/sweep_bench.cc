@@ -57,8 +57,9 @@ void BM_TrackingAndCrossingsBothAxes(benchmark::State& state) {
   for (auto _ : state)
     for (const auto& ax : r.axes) {
       const auto problem = linear::balloon_tracking_problem(ax.axis, p, aero, {});
-      const auto t = linear::track_modes(ax, problem);
-      benchmark::DoNotOptimize(linear::find_mode_crossings(ax, t, problem));
+      const auto modes = linear::sweep_modes(ax, r.equilibria, linear::balloon_mode_weights(ax.axis, p));
+      const auto t = linear::track_modes(modes, problem);
+      benchmark::DoNotOptimize(linear::find_mode_crossings(modes, t, problem));
     }
 }
 BENCHMARK(BM_TrackingAndCrossingsBothAxes)->Unit(benchmark::kMicrosecond);

@@ -3,6 +3,7 @@ add_library(kytoon_linear
   axis_model.cc
   sweep.cc
   mode_tracking.cc
+  mode_names.cc
   complex_modes.cc
   frequency_response.cc
   component_synthesis.cc

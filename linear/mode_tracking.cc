@@ -14,49 +14,33 @@
 namespace kytoon::linear {
 namespace {
 
-// A solved speed: roots and mode vectors.
-struct Solved {
-  double V = 0.0;
-  std::array<Complex, 6> roots;
-  std::array<Eigen::Vector3cd, 6> vectors;
-};
-
-Solved solved_from(double V, const SecondOrderSystem& system,
-                   const std::array<Complex, 6>& roots, const Eigen::Vector3d& w) {
-  Solved s;
-  s.V = V;
-  s.roots = roots;
-  for (int k = 0; k < 6; ++k)
-    s.vectors[k] = mode_vector(system, roots[k], 1.0).cwiseProduct(w.cast<Complex>()).normalized();
-  return s;
-}
-
-Solved solved_from(const SpeedPoint& pt, const Eigen::Vector3d& w) {
-  return solved_from(pt.V, pt.model.system, pt.eigen.roots, w);
-}
+using Solved = ModeSet;
 
 // Cost of continuing root i of `a` as root j of `b`: the eigenvalue distance relative to
 // |lambda_i| plus the median root magnitude of `a` (relative for large roots, absolute near
 // zero, where a purely relative measure would prefer any far root), plus half the MAC
 // deficit.
 Eigen::MatrixXd pairing_cost(const Solved& a, const Solved& b) {
-  std::array<double, 6> mag;
-  for (int k = 0; k < 6; ++k) mag[k] = std::abs(a.roots[k]);
-  std::nth_element(mag.begin(), mag.begin() + 3, mag.end());
-  const double median = std::max(mag[3], 1e-12);
-  Eigen::MatrixXd c(6, 6);
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j)
-      c(i, j) = std::abs(a.roots[i] - b.roots[j]) / (std::abs(a.roots[i]) + median) +
-                0.5 * (1.0 - mac(a.vectors[i], b.vectors[j]));
+  const int n = a.size();
+  std::vector<double> mag(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) mag[static_cast<std::size_t>(k)] = std::abs(a.roots(k));
+  std::nth_element(mag.begin(), mag.begin() + n / 2, mag.end());
+  const double median = std::max(mag[static_cast<std::size_t>(n / 2)], 1e-12);
+  // |a_i^H b_j|^2 for all pairs at once (the vectors are of unit norm).
+  const Eigen::MatrixXd macs = (a.vectors.adjoint() * b.vectors).cwiseAbs2();
+  Eigen::MatrixXd c(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      c(i, j) = std::abs(a.roots(i) - b.roots(j)) / (std::abs(a.roots(i)) + median) +
+                0.5 * (1.0 - macs(i, j));
   return c;
 }
 
 bool is_real(Complex r) { return r.imag() == 0.0; }
 
-int conjugate_of(const std::array<Complex, 6>& roots, int k) {
+int conjugate_of(const Eigen::VectorXcd& roots, int k) {
   int best = -1;
-  for (int j = 0; j < 6; ++j)
+  for (int j = 0; j < roots.size(); ++j)
     if (j != k && (best < 0 || std::abs(roots[j] - std::conj(roots[k])) <
                                    std::abs(roots[best] - std::conj(roots[k]))))
       best = j;
@@ -67,17 +51,18 @@ int conjugate_of(const std::array<Complex, 6>& roots, int k) {
 std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
   const Eigen::MatrixXd c = pairing_cost(a, b);
   std::vector<int> to = min_cost_assignment(c);
+  const int n = a.size();
 
   // Mirror symmetry: a conjugate pair of `a` meeting two real roots of `b` (a split), or two
   // real roots meeting a conjugate pair (a merge), costs the same either way: fix the choice.
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     const int ic = conjugate_of(a.roots, i);
     if (a.roots[i].imag() > 0.0 && is_real(b.roots[to[i]]) && is_real(b.roots[to[ic]]) &&
         b.roots[to[i]].real() < b.roots[to[ic]].real())
       std::swap(to[i], to[ic]);
   }
-  for (int i = 0; i < 6; ++i)
-    for (int k = 0; k < 6; ++k)
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < n; ++k)
       if (k != i && is_real(a.roots[i]) && is_real(a.roots[k]) &&
           a.roots[i].real() > a.roots[k].real() && !is_real(b.roots[to[i]]) &&
           b.roots[to[i]].imag() < 0.0 && std::abs(b.roots[to[k]] - std::conj(b.roots[to[i]])) <=
@@ -89,10 +74,10 @@ std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
   // A smaller step shrinks the best cost and not the second, so halving resolves it.
   constexpr double kFloor = 0.01;
   ambiguous = false;
-  for (int i = 0; i < 6 && !ambiguous; ++i) {
+  for (int i = 0; i < n && !ambiguous; ++i) {
     if (a.roots[i].imag() < 0.0) continue;
     int j1 = -1, j2 = -1;
-    for (int j = 0; j < 6; ++j) {
+    for (int j = 0; j < n; ++j) {
       if (j1 < 0 || c(i, j) < c(i, j1)) {
         j2 = j1;
         j1 = j;
@@ -113,8 +98,9 @@ struct Tracker {
   int refinements = 0;
 
   Solved solve(double V) const {
-    const SecondOrderSystem s = problem.system_at(V);
-    return solved_from(V, s, solve_quadratic_eigen(s).roots, problem.weights);
+    Solved s = problem.solve(V);
+    s.V = V;
+    return s;
   }
 
   // Pairing from a to b, halving the step where ambiguous (down to min_step), with at most
@@ -133,7 +119,7 @@ struct Tracker {
     const Solved mid = solve(0.5 * (a.V + b.V));
     const std::vector<int> first = link(a, mid, min_step, budget, unresolved),
                            second = link(mid, b, min_step, budget, unresolved);
-    for (int i = 0; i < 6; ++i) to[i] = second[first[i]];
+    for (std::size_t i = 0; i < to.size(); ++i) to[i] = second[static_cast<std::size_t>(first[i])];
     return to;
   }
 };
@@ -208,97 +194,133 @@ std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost) {
   return col_of_row;
 }
 
+ModeSet second_order_modes(double V, const SecondOrderSystem& s,
+                           const std::array<Complex, 6>& roots, const Eigen::Vector3d& weights) {
+  ModeSet m;
+  m.V = V;
+  m.roots.resize(6);
+  m.vectors.resize(3, 6);
+  for (int k = 0; k < 6; ++k) {
+    m.roots(k) = roots[static_cast<std::size_t>(k)];
+    m.vectors.col(k) = mode_vector(s, m.roots(k), 1.0).cwiseProduct(weights.cast<Complex>()).normalized();
+  }
+  return m;
+}
+
+Eigen::Vector3d balloon_mode_weights(Axis axis, const models::BalloonParameters& p) {
+  const double L = 0.5 * p.CBAR;
+  return axis == Axis::longitudinal ? Eigen::Vector3d(1.0, 1.0, L) : Eigen::Vector3d(1.0, L, L);
+}
+
+std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
+                                 const std::vector<models::Equilibrium>& equilibria,
+                                 const Eigen::Vector3d& weights) {
+  std::vector<ModeSet> out;
+  out.reserve(sweep.points.size());
+  for (std::size_t i = 0; i < sweep.points.size(); ++i) {
+    const auto& pt = sweep.points[i];
+    out.push_back(second_order_modes(pt.V, pt.model.system, pt.eigen.roots, weights));
+    if (i < equilibria.size()) out.back().tether_elevation = equilibria[i].tether.gamma1;
+  }
+  return out;
+}
+
 TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParameters& p,
                                          const models::AeroModel& aero,
                                          const LinearOptions& options) {
-  // Rotations times half the reference length, so that a rotation and a translation of the
-  // hull's ends compare (theta for longitudinal; phi and psi for lateral).
-  const double L = 0.5 * p.CBAR;
   TrackingProblem problem;
   problem.prefix = axis == Axis::longitudinal ? "long" : "lat";
-  problem.weights = axis == Axis::longitudinal ? Eigen::Vector3d(1.0, 1.0, L)
-                                               : Eigen::Vector3d(1.0, L, L);
-  problem.system_at = [axis, p, aero, options](double V) {
+  problem.axis = axis;
+  const Eigen::Vector3d w = balloon_mode_weights(axis, p);
+  problem.solve = [axis, p, aero, options, w](double V) {
     Diagnostics scratch;  // diagnostics at intermediate speeds are not the sweep's
-    return axis_model(axis, p, aero, models::solve_equilibrium(p, aero, V, scratch), options)
-        .system;
+    const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, scratch);
+    const SecondOrderSystem s = axis_model(axis, p, aero, eq, options).system;
+    ModeSet m = second_order_modes(V, s, solve_quadratic_eigen(s).roots, w);
+    m.tether_elevation = eq.tether.gamma1;
+    return m;
   };
   return problem;
 }
 
-ModeTracking track_modes(const AxisSweep& sweep, const TrackingProblem& problem) {
+ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem) {
   ModeTracking t;
-  if (sweep.points.empty()) return t;
+  if (points.empty()) return t;
   Tracker tracker{problem};
   const std::string& prefix = problem.prefix;
+  const int n = points.front().size();
+  for (const auto& p : points)
+    if (p.size() != n)
+      throw NumericalError(fmt::format("{} modes: {} roots at V = {} m/s but {} at V = {} m/s; "
+                                       "a tracked model keeps its number of roots",
+                                       axis_name(problem.axis), p.size(), p.V, n, points.front().V));
 
-  // Names at the first speed: the roots with Im >= 0 in the report's order, then partners.
-  const auto& first = sweep.points.front().eigen.roots;
-  std::array<int, 6> b0;
-  b0.fill(-1);
+  // Names at the first speed: the roots with Im >= 0 in the model's order, then partners.
+  const Eigen::VectorXcd& first = points.front().roots;
+  std::vector<int> b0(static_cast<std::size_t>(n), -1);
   int k = 0;
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < n; ++i)
     if (first[i].imag() >= 0.0) {
-      b0[i] = static_cast<int>(t.names.size());
+      b0[static_cast<std::size_t>(i)] = static_cast<int>(t.names.size());
       t.names.push_back(fmt::format("{}-{}", prefix, ++k));
     }
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < n; ++i)
     if (first[i].imag() > 0.0) {
       int partner = -1;
-      for (int j = 0; j < 6; ++j)
-        if (b0[j] < 0 && (partner < 0 || std::abs(first[j] - std::conj(first[i])) <
-                                             std::abs(first[partner] - std::conj(first[i]))))
+      for (int j = 0; j < n; ++j)
+        if (b0[static_cast<std::size_t>(j)] < 0 &&
+            (partner < 0 || std::abs(first[j] - std::conj(first[i])) <
+                                std::abs(first[partner] - std::conj(first[i]))))
           partner = j;
-      b0[partner] = static_cast<int>(t.names.size());
-      t.names.push_back(t.names[b0[i]] + "c");
+      b0[static_cast<std::size_t>(partner)] = static_cast<int>(t.names.size());
+      t.names.push_back(t.names[static_cast<std::size_t>(b0[static_cast<std::size_t>(i)])] + "c");
     }
   t.branch_of.push_back(b0);
 
-  Solved prev = solved_from(sweep.points.front(), problem.weights);
-  for (std::size_t s = 1; s < sweep.points.size(); ++s) {
-    const Solved next = solved_from(sweep.points[s], problem.weights);
+  for (std::size_t s = 1; s < points.size(); ++s) {
+    const Solved& prev = points[s - 1];
+    const Solved& next = points[s];
     const double step = std::abs(next.V - prev.V);
     int budget = kMaxRefinementsPerStep;
     bool unresolved = false;
     const std::vector<int> to = tracker.link(prev, next, step / 1024.0, budget, unresolved);
     if (unresolved)
       t.diagnostics.push_back(
-          {"tracking-ambiguous", std::string(axis_name(sweep.axis)), next.V,
+          {"tracking-ambiguous", std::string(axis_name(problem.axis)), next.V,
            fmt::format("{} modes between V = {} and {} m/s: the pairing of the roots stayed "
                        "ambiguous after {} re-solved speeds; the branches may swap names there",
-                       axis_name(sweep.axis), prev.V, next.V,
+                       axis_name(problem.axis), prev.V, next.V,
                        kMaxRefinementsPerStep - budget)});
-    std::array<int, 6> b;
-    for (int i = 0; i < 6; ++i) b[to[i]] = t.branch_of.back()[i];
+    std::vector<int> b(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      b[static_cast<std::size_t>(to[static_cast<std::size_t>(i)])] = t.branch_of.back()[static_cast<std::size_t>(i)];
     t.branch_of.push_back(b);
-    prev = next;
   }
   t.refinements = tracker.refinements;
   return t;
 }
 
-std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const ModeTracking& t,
+std::vector<ModeCrossing> find_mode_crossings(const std::vector<ModeSet>& pts,
+                                              const ModeTracking& t,
                                               const TrackingProblem& problem) {
   std::vector<ModeCrossing> out;
   Tracker tracker{problem};
-  const auto& pts = sweep.points;
   for (std::size_t s = 0; s + 1 < pts.size(); ++s) {
-    std::optional<Solved> left_cache;
-    for (int i = 0; i < 6; ++i) {
-      const int branch = t.branch_of[s][i];
+    const Solved& left = pts[s];
+    const int n = left.size();
+    for (int i = 0; i < n; ++i) {
+      const int branch = t.branch_of[s][static_cast<std::size_t>(i)];
       int j = 0;
-      while (t.branch_of[s + 1][j] != branch) ++j;
-      const Complex r0 = pts[s].eigen.roots[i], r1 = pts[s + 1].eigen.roots[j];
+      while (t.branch_of[s + 1][static_cast<std::size_t>(j)] != branch) ++j;
+      const Complex r0 = pts[s].roots[i], r1 = pts[s + 1].roots[j];
       if ((r0.real() < 0.0) == (r1.real() < 0.0)) continue;
       if (r0.imag() < 0.0 && r1.imag() < 0.0) continue;  // its partner with Im > 0 reports it
-      if (!left_cache) left_cache = solved_from(pts[s], problem.weights);
-      const Solved& left = *left_cache;
       // The branch's root at V: the root of V that continues root i of the left speed best.
       auto root_at = [&](double V) {
         const Solved here = tracker.solve(V);
         const Eigen::MatrixXd c = pairing_cost(left, here);
         int best = 0;
-        for (int m = 1; m < 6; ++m)
+        for (int m = 1; m < here.size(); ++m)
           if (c(i, m) < c(i, best)) best = m;
         return here.roots[best];
       };
@@ -316,12 +338,12 @@ std::vector<ModeCrossing> find_mode_crossings(const AxisSweep& sweep, const Mode
               "critical speed of mode {} ({}) gave up after {} solves: Re(lambda) changes sign "
               "between V = {} and {} m/s but the bracket [{}, {}] m/s did not shrink to {} m/s "
               "(the branch's root is not continuous there)",
-              t.names[branch], axis_name(sweep.axis), iterations, pts[s].V, pts[s + 1].V,
-              bracket.first, bracket.second, kCrossingTolerance));
+              t.names[static_cast<std::size_t>(branch)], axis_name(problem.axis), iterations,
+              pts[s].V, pts[s + 1].V, bracket.first, bracket.second, kCrossingTolerance));
         V = 0.5 * (bracket.first + bracket.second);
       }
       ModeCrossing c;
-      c.mode = t.names[branch];
+      c.mode = t.names[static_cast<std::size_t>(branch)];
       c.V = V;
       c.root = root_at(V);
       c.root = {c.root.real(), std::abs(c.root.imag())};

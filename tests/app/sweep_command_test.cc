@@ -72,11 +72,12 @@ TEST_F(SweepCommand, DefaultScenarioWritesTheOutputContract) {
                           "uncoupled.csv", "summary.json"})
       EXPECT_TRUE(fs::exists(out / axis / f)) << axis << "/" << f;
   const auto roots = testing::read_reference_table((out / "longitudinal/roots.csv").string());
-  EXPECT_EQ(roots.columns, (std::vector<std::string>{"V", "re", "im", "mode"}));
+  EXPECT_EQ(roots.columns, (std::vector<std::string>{"V", "re", "im", "mode", "name"}));
   EXPECT_EQ(roots.rows.size(), 51u * 6u);  // all 2n roots at every speed
   const auto modes = testing::read_reference_table((out / "lateral/modes.csv").string());
   EXPECT_EQ(modes.columns,
-            (std::vector<std::string>{"V", "re", "im", "y_re", "y_im", "phi_re", "phi_im", "mode"}));
+            (std::vector<std::string>{"V", "re", "im", "y_re", "y_im", "phi_re", "phi_im", "mode",
+                                      "name", "share_sway", "share_roll", "share_yaw"}));
   const auto tether = testing::read_reference_table((out / "lateral/tether.csv").string());
   EXPECT_EQ(tether.columns, (std::vector<std::string>{"V", "x1", "z1", "gamma0_deg", "T0",
                                                       "gamma1_deg", "T1", "cable_drag"}));

@@ -31,6 +31,16 @@ const SweepResult& sample() {
   return r;
 }
 
+// Tracking and critical speeds of a solved sweep, its vectors weighted by `w`.
+ModeTracking track(const AxisSweep& ax, const TrackingProblem& problem, const Eigen::Vector3d& w) {
+  return track_modes(sweep_modes(ax, {}, w), problem);
+}
+std::vector<ModeCrossing> crossings_of(const AxisSweep& ax, const ModeTracking& t,
+                                       const TrackingProblem& problem, const Eigen::Vector3d& w) {
+  return find_mode_crossings(sweep_modes(ax, {}, w), t, problem);
+}
+Eigen::Vector3d weights(Axis axis) { return balloon_mode_weights(axis, kParams); }
+
 // The root of branch `name` at speed index s.
 Complex root_of(const AxisSweep& ax, const ModeTracking& t, const std::string& name, std::size_t s) {
   for (int k = 0; k < 6; ++k)
@@ -66,14 +76,14 @@ TEST(Mac, IsOneForParallelAndZeroForOrthogonalVectors) {
 
 TEST(ModeTracking, LrcLongitudinalBranchesAreContinuous) {
   const auto& ax = sample().axes[0];
-  const auto t = track_modes(ax, balloon_tracking_problem(ax.axis, kParams, kAero, {}));
+  const auto t = track(ax, balloon_tracking_problem(ax.axis, kParams, kAero, {}), weights(ax.axis));
   EXPECT_EQ(t.names, (std::vector<std::string>{"long-1", "long-2", "long-3", "long-1c", "long-2c",
                                                "long-3c"}));
   // Continuity: the identities of the 1 m/s sweep are those of a sweep 20 times finer
   // (0.05 m/s, where the roots move little between speeds), at every common speed.
   const auto fine_sweep = run_sweep(kParams, kAero, range(1.0, 0.05, 1001), {Axis::longitudinal}, {});
   const auto& fine = fine_sweep.axes[0];
-  const auto tf = track_modes(fine, balloon_tracking_problem(ax.axis, kParams, kAero, {}));
+  const auto tf = track(fine, balloon_tracking_problem(ax.axis, kParams, kAero, {}), weights(ax.axis));
   ASSERT_EQ(tf.names, t.names);
   for (std::size_t s = 0; s < ax.points.size(); ++s)
     for (const auto& name : t.names)
@@ -113,8 +123,8 @@ TEST(ModeTracking, LrcLongitudinalBranchesAreContinuous) {
 TEST(ModeTracking, LongitudinalCriticalSpeedOfTheReport) {
   const auto& ax = sample().axes[0];
   const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
-  const auto t = track_modes(ax, problem);
-  const auto c = find_mode_crossings(ax, t, problem);
+  const auto t = track(ax, problem, weights(ax.axis));
+  const auto c = crossings_of(ax, t, problem, weights(ax.axis));
   ASSERT_EQ(c.size(), 1u);
   EXPECT_EQ(c[0].mode, "long-1");
   EXPECT_TRUE(c[0].oscillatory);
@@ -144,8 +154,8 @@ TEST(ModeTracking, LongitudinalCriticalSpeedOfTheReport) {
 TEST(ModeTracking, LrcLateralStaysStableAndSplitsAtLowSpeed) {
   const auto& ax = sample().axes[1];
   const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
-  const auto t = track_modes(ax, problem);
-  EXPECT_TRUE(find_mode_crossings(ax, t, problem).empty());
+  const auto t = track(ax, problem, weights(ax.axis));
+  EXPECT_TRUE(crossings_of(ax, t, problem, weights(ax.axis)).empty());
   // lat-1 (0.069 rad/s at V = 1) splits between 1 and 2 m/s into two real roots.
   EXPECT_GT(root_of(ax, t, "lat-1", 0).imag(), 0.0);
   EXPECT_EQ(root_of(ax, t, "lat-1", 1).imag(), 0.0);
@@ -181,7 +191,10 @@ struct Synthetic {
   static TrackingProblem problem() {
     TrackingProblem p;
     p.prefix = "syn";
-    p.system_at = &Synthetic::at;
+    p.solve = [](double V) {
+      const SecondOrderSystem s = at(V);
+      return second_order_modes(V, s, solve_quadratic_eigen(s).roots, Eigen::Vector3d::Ones());
+    };
     return p;
   }
 };
@@ -227,7 +240,7 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
   // Steps of 0.7 so that no speed falls on an event.
   const auto ax = Synthetic::sweep(range(0.35, 0.7, 10));
   const auto problem = Synthetic::problem();
-  const auto t = track_modes(ax, problem);
+  const auto t = track(ax, problem, Eigen::Vector3d::Ones());
   // Every branch stays on one coordinate over the whole sweep, through the frequency
   // crossing of x and y at V = 2 and the split of z's pair at V = 3.
   expect_branches_keep_their_coordinate(ax, t);
@@ -236,7 +249,7 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
   std::vector<double> down = range(0.35, 0.7, 10);
   std::reverse(down.begin(), down.end());
   const auto rev = Synthetic::sweep(down);
-  const auto tr = track_modes(rev, problem);
+  const auto tr = track(rev, problem, Eigen::Vector3d::Ones());
   expect_branches_keep_their_coordinate(rev, tr);
   // At the first (highest) speed z's real roots are branches of their own: the larger one
   // continues as the root with Im > 0 below V = 3.
@@ -254,7 +267,7 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
       EXPECT_GT(rev.points[last].eigen.roots[k].imag(), 0.0);
     }
 
-  const auto crossings = find_mode_crossings(ax, t, problem);
+  const auto crossings = crossings_of(ax, t, problem, Eigen::Vector3d::Ones());
   ASSERT_EQ(crossings.size(), 2u);
   // x: Hopf at V = 2 exactly, Im = 1 (c = 1, b = 0).
   EXPECT_NEAR(crossings[0].V, 2.0, 1e-6);
@@ -301,8 +314,11 @@ TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
   solves = 0;
   TrackingProblem problem;
   problem.prefix = "t";
-  problem.system_at = system_at;
-  const ModeTracking t = track_modes(sweep, problem);
+  problem.solve = [&system_at](double V) {
+    const SecondOrderSystem s = system_at(V);
+    return second_order_modes(V, s, solve_quadratic_eigen(s).roots, Eigen::Vector3d::Ones());
+  };
+  const ModeTracking t = track(sweep, problem, Eigen::Vector3d::Ones());
   EXPECT_LE(solves, 5 * kMaxRefinementsPerStep);
   EXPECT_EQ(t.refinements, solves);
   EXPECT_FALSE(t.diagnostics.empty());
@@ -312,7 +328,7 @@ TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
   }
   // Every root still belongs to exactly one branch at every speed.
   for (const auto& b : t.branch_of) {
-    std::array<int, 6> sorted = b;
+    std::vector<int> sorted = b;
     std::sort(sorted.begin(), sorted.end());
     for (int k = 0; k < 6; ++k) EXPECT_EQ(sorted[k], k);
   }

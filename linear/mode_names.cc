@@ -1,0 +1,95 @@
+#include "linear/mode_names.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+#include <numeric>
+
+namespace kytoon::linear {
+
+const std::array<std::string_view, 3>& shape_components(Axis axis) {
+  static const std::array<std::string_view, 3> longitudinal{"swing", "heave", "pitch"},
+      lateral{"sway", "roll", "yaw"};
+  return axis == Axis::longitudinal ? longitudinal : lateral;
+}
+
+ModeShares mode_shares(Axis axis, const ModeSet& m, int k) {
+  const auto v = m.vectors.col(k);
+  ModeShares s;
+  double total = v.squaredNorm();
+  if (!(total > 0.0)) return s;
+  if (axis == Axis::longitudinal) {
+    // The tether leaves the balloon towards the winch, forward (into the wind) and down
+    // (+z) at gamma above the horizontal: along it (cos g, sin g), across it (sin g, -cos g).
+    const double c = std::cos(m.tether_elevation), sn = std::sin(m.tether_elevation);
+    s.balloon[0] = std::norm(v(0) * sn - v(1) * c);  // swing: across the tether
+    s.balloon[1] = std::norm(v(0) * c + v(1) * sn);  // heave: along the tether
+    s.balloon[2] = std::norm(v(2));                  // pitch
+  } else {
+    for (int i = 0; i < 3; ++i) s.balloon[static_cast<std::size_t>(i)] = std::norm(v(i));
+  }
+  s.tether = v.size() > 3 ? v.tail(v.size() - 3).squaredNorm() : 0.0;
+  for (double& b : s.balloon) b /= total;
+  s.tether /= total;
+  return s;
+}
+
+std::vector<std::string> physical_names(Axis axis, const ModeSet& m) {
+  const int n = m.size();
+  std::vector<std::string> names(static_cast<std::size_t>(n));
+  // One entry per mode: a root with Im >= 0 (its conjugate is named after it below).
+  struct Entry {
+    int k;
+    std::string base;
+    bool tether;
+  };
+  std::vector<Entry> entries;
+  for (int k = 0; k < n; ++k) {
+    if (m.roots[k].imag() < 0.0) continue;
+    const ModeShares s = mode_shares(axis, m, k);
+    const bool tether = s.tether > 0.5;
+    const auto top = std::max_element(s.balloon.begin(), s.balloon.end()) - s.balloon.begin();
+    std::string base = tether ? "tether" : std::string(shape_components(axis)[static_cast<std::size_t>(top)]);
+    if (m.roots[k].imag() == 0.0) base += "-aperiodic";
+    entries.push_back({k, std::move(base), tether});
+  }
+  // Ascending |lambda| (then frequency): the order in which equal names are numbered.
+  std::stable_sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
+    const double ma = std::abs(m.roots[a.k]), mb = std::abs(m.roots[b.k]);
+    return ma != mb ? ma < mb : m.roots[a.k].imag() < m.roots[b.k].imag();
+  });
+  std::map<std::string, int> seen;
+  for (const Entry& e : entries) {
+    const int count = ++seen[e.base];
+    names[static_cast<std::size_t>(e.k)] =
+        e.tether ? fmt::format("{}-{}", e.base, count)
+                 : (count == 1 ? e.base : fmt::format("{}-{}", e.base, count));
+  }
+  // A root with Im < 0: its partner's name (the root with Im > 0 nearest its conjugate).
+  for (int k = 0; k < n; ++k) {
+    if (m.roots[k].imag() >= 0.0) continue;
+    int partner = -1;
+    for (int j = 0; j < n; ++j)
+      if (m.roots[j].imag() > 0.0 &&
+          (partner < 0 || std::abs(m.roots[j] - std::conj(m.roots[k])) <
+                              std::abs(m.roots[partner] - std::conj(m.roots[k]))))
+        partner = j;
+    names[static_cast<std::size_t>(k)] = partner >= 0 ? names[static_cast<std::size_t>(partner)] : "";
+  }
+  return names;
+}
+
+std::vector<std::vector<std::string>> physical_names(Axis axis,
+                                                     const std::vector<ModeSet>& points) {
+  std::vector<std::vector<std::string>> out;
+  out.reserve(points.size());
+  for (const auto& m : points) out.push_back(physical_names(axis, m));
+  return out;
+}
+
+std::string describe_mode(const std::string& name, const std::string& branch) {
+  return name.empty() || name == branch ? branch : fmt::format("{} ({})", name, branch);
+}
+
+}  // namespace kytoon::linear
