@@ -451,12 +451,22 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
                              std::optional<ModeAxis> axis) {
   const std::string name = lower(mode);
   if (!axis) {
-    if (name.rfind("long-", 0) == 0) axis = ModeAxis::longitudinal;
-    else if (name.rfind("lat-", 0) == 0) axis = ModeAxis::lateral;
+    // A tracked alias (long-1, lat-2c) or a physical name (swing, pitch-aperiodic, sway-2;
+    // docs/modes.md) says its axis; a tether mode does not.
+    const std::string base = name.substr(0, name.find('-'));
+    const auto names_axis = [&](linear::Axis a) {
+      const auto& parts = linear::shape_components(a);
+      return std::find(parts.begin(), parts.end(), base) != parts.end();
+    };
+    if (name.rfind("long-", 0) == 0 || names_axis(linear::Axis::longitudinal))
+      axis = ModeAxis::longitudinal;
+    else if (name.rfind("lat-", 0) == 0 || names_axis(linear::Axis::lateral))
+      axis = ModeAxis::lateral;
     else
       throw InputError("--mode", 0, "--mode",
-                       fmt::format("'{}' does not start with long- or lat-: pass --axis "
-                                   "longitudinal or lateral",
+                       fmt::format("'{}' is neither a tracked mode (long-k, lat-k) nor a "
+                                   "physical name (swing, heave, pitch; sway, roll, yaw): pass "
+                                   "--axis longitudinal or lateral",
                                    mode));
   }
   const fs::path folder = case_dir / std::string(axis_word(*axis));
@@ -480,6 +490,9 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
   for (const auto& n : need) cols.push_back(require_column(modes, n, ""));
   const std::size_t mode_col = require_column(
       modes, "mode", " (mode names); it is written by newer `kytoon sweep` runs: sweep again");
+  // The physical names (docs/modes.md), in results that have them.
+  const bool has_names = modes.has("name");
+  const std::size_t name_col = modes.column("name");
 
   std::vector<std::string> names;
   std::vector<double> speeds;
@@ -487,7 +500,10 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
   for (std::size_t i = 0; i < modes.rows.size(); ++i) {
     const std::string& n = modes.rows[i][mode_col];
     if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
-    if (lower(n) != name) continue;
+    const bool named_so = has_names && lower(modes.rows[i][name_col]) == name;
+    if (has_names && std::find(names.begin(), names.end(), modes.rows[i][name_col]) == names.end())
+      names.push_back(modes.rows[i][name_col]);
+    if (lower(n) != name && !named_so) continue;
     const double v = csv_number(modes, i, cols[0]);
     speeds.push_back(v);
     if (std::abs(v - speed) <= kSpeedTolerance && !row) row = i;
@@ -517,7 +533,9 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
   const auto num = [&](std::size_t k) { return csv_number(modes, *row, cols[k]); };
   c.mode.root = {num(1), num(2)};
   c.mode.ratios = {std::complex<double>{num(3), num(4)}, {num(5), num(6)}, {1.0, 0.0}};
-  const std::string mode_name = modes.rows[*row][mode_col];
+  const std::string mode_name =
+      has_names ? linear::describe_mode(modes.rows[*row][name_col], modes.rows[*row][mode_col])
+               : modes.rows[*row][mode_col];
   const double V = num(0);
 
   const CsvFile aero = read_csv(folder / "aero.csv", "--case", kSweepCaseFolder);

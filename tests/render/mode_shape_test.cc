@@ -536,6 +536,32 @@ TEST(ModeplotCommand, ModeOfASweep) {
   EXPECT_FALSE(fs::exists(dir.path() / "lateral" / "modeplot-lat-3-V20.png"));
 }
 
+// A mode is found by its physical name as well as by its tracked alias; its axis follows
+// from the name (docs/modes.md).
+TEST(ModeplotCommand, ModeOfASweepByItsPhysicalName) {
+  TempDir dir("sweep-named");
+  fs::create_directories(dir.path() / "lateral");
+  std::ofstream(dir.path() / "lateral" / "modes.csv")
+      << "V,re,im,y_re,y_im,phi_re,phi_im,mode,name,share_sway,share_roll,share_yaw\n"
+         "20,-1.2318,0,-0.6449,0,-0.5326,0,lat-1,sway-aperiodic,0.99,0,0.01\n"
+         "20,-0.0889,0.4073,-0.2344,-0.8049,0.2138,-0.9162,lat-2,sway,0.99,0.01,0\n";
+  std::ofstream(dir.path() / "lateral" / "aero.csv") << "V,alpha_deg,CD\n20,5.981,0.06\n";
+  std::ofstream(dir.path() / "summary.json") << R"({"case": {"title": "LRC test case"}})";
+  const auto c = app::read_sweep_mode(dir.path(), "Sway", 20.0, std::nullopt);
+  EXPECT_EQ(c.mode.axis, ModeAxis::lateral);
+  EXPECT_EQ(c.line, 3);
+  EXPECT_NE(c.title.find("sway (lat-2)"), std::string::npos) << c.title;
+  EXPECT_EQ(app::read_sweep_mode(dir.path(), "sway-aperiodic", 20.0, std::nullopt).line, 2);
+  EXPECT_EQ(app::read_sweep_mode(dir.path(), "lat-2", 20.0, std::nullopt).line, 3);
+  try {
+    app::read_sweep_mode(dir.path(), "roll", 20.0, std::nullopt);
+    ADD_FAILURE() << "no roll mode in the table";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sway-aperiodic"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(app::read_sweep_mode(dir.path(), "tether-1", 20.0, std::nullopt), InputError);
+}
+
 TEST(ModeplotCommand, SweepErrorsNameWhatIsAvailable) {
   TempDir dir("sweep-errors");
   write_case(dir.path());
