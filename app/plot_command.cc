@@ -31,8 +31,10 @@ constexpr const char* kSweepFolder = "a table of a `kytoon sweep` result";
 std::vector<render::RootBranch> read_roots(const fs::path& file, bool& has_mode) {
   const CsvFile csv = read_csv(file, "", kSweepFolder);
   const std::size_t cv = require_column(csv, "V"), cre = require_column(csv, "re"),
-                    cim = require_column(csv, "im"), cmode = csv.column("mode");
+                    cim = require_column(csv, "im"), cmode = csv.column("mode"),
+                    cname = csv.column("name");
   has_mode = csv.has("mode");
+  const bool has_name = csv.has("name");
   if (csv.rows.empty()) throw InputError(file.string(), 0, "", "expected rows of roots, found none");
   std::vector<render::RootBranch> branches;
   std::map<std::string, std::size_t> index;
@@ -48,18 +50,25 @@ std::vector<render::RootBranch> read_roots(const fs::path& file, bool& has_mode)
       auto it = index.find(mode);
       if (it == index.end()) {
         it = index.emplace(mode, branches.size()).first;
-        branches.push_back({mode, {}, {}, {}});
+        branches.push_back({mode, {}, {}, {}, {}});
       }
       b = it->second;
     } else {
       k = v == speed ? k + 1 : 0;
       speed = v;
-      if (k == branches.size()) branches.push_back({fmt::format("root {}", k + 1), {}, {}, {}});
+      if (k == branches.size()) branches.push_back({fmt::format("root {}", k + 1), {}, {}, {}, {}});
       b = k;
     }
     branches[b].V.push_back(v);
     branches[b].re.push_back(re);
     branches[b].im.push_back(im);
+    // The names along the branch, where it is drawn (Im >= 0), each once, in order.
+    if (has_name && render::is_drawn_root(re, im)) {
+      auto& names = branches[b].names;
+      const std::string& name = csv.rows[i][cname];
+      if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end())
+        names.push_back(name);
+    }
   }
   return branches;
 }

@@ -124,13 +124,25 @@ std::size_t sweep_index(const std::vector<double>& speeds, double v) {
 // IK1 = IV/10, IK2 = 1 + MOD(IK1 - 1, 10) if IV = 10 IK1, else 11 (plus).
 int symbol_number(std::size_t iv) { return iv > 0 && iv % 10 == 0 ? static_cast<int>(iv / 10) : 0; }
 
+}  // namespace
+
+std::string branch_label(const RootBranch& b) {
+  constexpr std::size_t kMaxNames = 3;
+  std::string s = b.mode;
+  for (std::size_t i = 0; i < b.names.size() && i <= kMaxNames; ++i)
+    s += i == kMaxNames ? ", ..." : (i == 0 ? ": " : ", ") + b.names[i];
+  return s;
+}
+
+namespace {
+
 std::vector<LegendEntry> legend_for(const RootPlotData& data, const std::vector<BranchStyle>& st,
                                     const RootPlotOptions& o, const std::vector<double>& speeds,
                                     const std::vector<bool>& shown) {
   std::vector<LegendEntry> out;
   for (std::size_t i : display_order(data)) {
     if (!shown[i]) continue;
-    out.push_back({data.branches[i].mode, st[i].colour, 2.0, st[i].dash,
+    out.push_back({branch_label(data.branches[i]), st[i].colour, 2.0, st[i].dash,
                    o.symbol_cycling ? Marker::none : Marker::dot, 5, true});
   }
   bool osc = false, div = false;

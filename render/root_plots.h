@@ -25,7 +25,14 @@ struct RootBranch {
                                   // conjugate partner of "long-1" (same colour, dashed)
   std::vector<double> V;          // wind speed, m/s
   std::vector<double> re, im;     // lambda, 1/s and rad/s
+  // Physical names the branch carries along the sweep, in order (docs/modes.md); the
+  // legend shows them after the identity. Empty: the identity alone.
+  std::vector<std::string> names;
 };
+
+// The legend text of a branch: "long-2: pitch, swing-aperiodic" (at most three names, then
+// "...").
+std::string branch_label(const RootBranch& b);
 
 // A critical speed: where a root crosses Re(lambda) = 0.
 struct CriticalMark {

@@ -103,8 +103,8 @@ RootPlotData synthetic() {
   RootPlotData d;
   d.title = "Synthetic balloon";
   d.axis = "longitudinal";
-  RootBranch b1{"long-1", {}, {}, {}}, b1c{"long-1c", {}, {}, {}}, b2{"long-2", {}, {}, {}},
-      b3{"long-3", {}, {}, {}};
+  RootBranch b1{"long-1", {}, {}, {}, {}}, b1c{"long-1c", {}, {}, {}, {}}, b2{"long-2", {}, {}, {}, {}},
+      b3{"long-3", {}, {}, {}, {}};
   for (int i = 1; i <= 51; ++i) {
     const double V = i;
     const bool split = i >= 13;
@@ -248,6 +248,17 @@ TEST(Chart, UnreadableFileIsAnError) {
 // ---------------------------------------------------------------------------------------
 // Root plots
 
+// The legend names a branch by its identity and the physical names it carries along the
+// sweep, at most three.
+TEST(RootPlots, BranchLabelsCarryThePhysicalNames) {
+  RootBranch b{"long-2", {}, {}, {}, {}};
+  EXPECT_EQ(branch_label(b), "long-2");
+  b.names = {"pitch", "swing-aperiodic"};
+  EXPECT_EQ(branch_label(b), "long-2: pitch, swing-aperiodic");
+  b.names = {"a", "b", "c", "d", "e"};
+  EXPECT_EQ(branch_label(b), "long-2: a, b, c, ...");
+}
+
 TEST(RootPlots, BulkRangeLeavesOutIsolatedExtremesOnly) {
   std::vector<double> im;
   for (const auto& b : synthetic().branches)
@@ -292,7 +303,7 @@ int runs(const std::vector<double>& y) {
 TEST(RootPlots, BranchLeavingNonNegativeFrequencyBreaksTheLine) {
   RootPlotData d = synthetic();
   // A branch that dips below Im = 0 between 20 and 30 m/s (where its partner takes over).
-  RootBranch dip{"long-4", {}, {}, {}};
+  RootBranch dip{"long-4", {}, {}, {}, {}};
   for (int i = 1; i <= 51; ++i) {
     dip.V.push_back(i);
     dip.re.push_back(-1);
@@ -449,7 +460,7 @@ TEST(RootPlots, EmptyDataStillGivesFramedPlots) {
   TempDir tmp;
   RootPlotData d;
   d.title = "nothing";
-  d.branches.push_back({"all-negative", {1, 2}, {-1, -1}, {-2, -3}});  // no root with Im >= 0
+  d.branches.push_back({"all-negative", {1, 2}, {-1, -1}, {-2, -3}, {}});  // no root with Im >= 0
   const PlotReport s = write_speed_plot(d, {}, tmp.path() / "speed");
   const PlotReport l = write_root_locus(RootPlotData{}, {}, tmp.path() / "locus");
   EXPECT_EQ(s.off_scale, 0);
