@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "app/case_selection.h"
 #include "app/csv_file.h"
 #include "app/input_text.h"
 #include "app/namelist_deck.h"
@@ -463,9 +464,13 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
     std::string hint;
-    if (fs::is_directory(case_dir / "case-1", ec))
-      hint = fmt::format("; {} holds several cases: pass {}", case_dir.string(),
-                         (case_dir / "case-N").string());
+    try {
+      if (const auto cases = result_cases(case_dir); !cases.front().folder.empty())
+        hint = fmt::format("; {} holds several cases: pass {}", case_dir.string(),
+                           (case_dir / cases.front().folder).string());
+    } catch (const InputError&) {
+      // Not a sweep result's index: no hint.
+    }
     throw InputError(case_dir.string(), 0, "--case",
                      fmt::format("has no {} folder{}; expected a case folder of a `kytoon "
                                  "sweep` result",

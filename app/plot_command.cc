@@ -1,6 +1,7 @@
 // `kytoon plot DIR`: reading the sweep tables into plain plot data, and writing the plots.
 #include "app/plot_command.h"
 
+#include "app/case_selection.h"
 #include "app/csv_file.h"
 #include "app/output_files.h"
 
@@ -238,12 +239,9 @@ void run_plot_command(const PlotRequest& request, std::ostream& out) {
     std::vector<std::pair<long, fs::path>> cases;
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
-      if (!e.is_directory() || name.rfind("case-", 0) != 0) continue;
-      const std::string digits = name.substr(5);
-      if (digits.empty() || digits.size() > 9 ||
-          !std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; }))
-        continue;
-      cases.emplace_back(std::stol(digits), e.path());
+      const auto number = case_folder_number(name);  // case-N-<slug>, or case-N
+      if (!e.is_directory() || !number) continue;
+      cases.emplace_back(static_cast<long>(*number), e.path());
     }
     std::sort(cases.begin(), cases.end());
     for (const auto& c : cases) add_axes(c.second);
@@ -251,7 +249,7 @@ void run_plot_command(const PlotRequest& request, std::ostream& out) {
   if (axis_dirs.empty())
     throw InputError(request.dir, 0, "DIR",
                      "holds no sweep result: expected roots.csv in longitudinal/ or lateral/ "
-                     "(or case-N/<axis>/); run kytoon sweep first");
+                     "(or case-N-<slug>/<axis>/); run kytoon sweep first");
   const fs::path root = sweep_root(dir);
   const fs::path plots = request.out ? fs::path(*request.out) : fs::path(root.string() + "-plots");
   StagedDirectory staged(plots, ResultKind::plot, request.force, WriteMode::merge);

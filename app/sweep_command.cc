@@ -5,6 +5,7 @@
 #include <sstream>
 #include <fmt/format.h>
 
+#include "app/case_selection.h"
 #include "app/namelist_deck.h"
 #include "app/output_files.h"
 #include "app/plot_command.h"
@@ -98,7 +99,8 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   nlohmann::json index = nlohmann::json::array();
   std::vector<fs::path> case_dirs;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const fs::path rel = runs.size() == 1 ? fs::path() : fs::path(fmt::format("case-{}", i + 1));
+    const fs::path rel =
+        runs.size() == 1 ? fs::path() : fs::path(case_folder_name(i + 1, runs[i].config.title));
     fs::create_directories(staged.path() / rel);
     write_case(runs[i], staged.path() / rel, request.classic);
     if (request.plots)

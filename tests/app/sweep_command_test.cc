@@ -148,13 +148,16 @@ parameters = { CLC = 120.0 }
 )");
   const fs::path out = dir_ / "res";
   run({in.string(), {}, out.string(), {}, false});
-  EXPECT_TRUE(fs::exists(out / "case-1/longitudinal/roots.csv"));
-  EXPECT_TRUE(fs::exists(out / "case-2/longitudinal/roots.csv"));
+  // The folders are named after the cases' titles: case-N-<slug>.
+  EXPECT_TRUE(fs::exists(out / "case-1-short-cable/longitudinal/roots.csv"));
+  EXPECT_TRUE(fs::exists(out / "case-2-lrc-case-2/longitudinal/roots.csv"));
   const auto index = read_json(out / "summary.json");
   EXPECT_EQ(index["cases"][0]["title"], "short cable");
+  EXPECT_EQ(index["cases"][0]["folder"], "case-1-short-cable");
   EXPECT_EQ(index["cases"][1]["title"], "LRC - case 2");
-  const auto t1 = testing::read_reference_table((out / "case-1/longitudinal/tether.csv").string());
-  const auto t2 = testing::read_reference_table((out / "case-2/longitudinal/tether.csv").string());
+  EXPECT_EQ(index["cases"][1]["folder"], "case-2-lrc-case-2");
+  const auto t1 = testing::read_reference_table((out / "case-1-short-cable/longitudinal/tether.csv").string());
+  const auto t2 = testing::read_reference_table((out / "case-2-lrc-case-2/longitudinal/tether.csv").string());
   EXPECT_LT(t1.rows[0][2], 30.0);   // z1 below the cable length
   EXPECT_GT(t2.rows[0][2], 60.0);
 }
