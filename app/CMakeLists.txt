@@ -3,6 +3,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h 
 add_library(kytoon_app
   case_config.cc
   case_selection.cc
+  parameter_use.cc
   input_text.cc
   fortran_text.cc
   namelist_deck.cc

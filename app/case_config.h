@@ -39,6 +39,10 @@ struct CaseConfig {
   models::AeroModel aero = models::AeroModel::lrc_reference();
   std::optional<std::vector<double>> speed_list;            // explicit speeds, m/s
   std::vector<linear::Axis> axes;                           // axes the input asks for
+  // Where the axes come from, for messages: a deck's group (its line) or a scenario's
+  // `axes` key (its line; 0: not given, both axes by default).
+  bool from_deck = false;
+  int axes_line = 0;
   linear::LinearOptions options;
   // Where each parameter given by the input was set: NAMELIST name -> line (for messages).
   std::map<std::string, int> set_at;

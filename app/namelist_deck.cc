@@ -86,6 +86,8 @@ class DeckReader {
       c.params = state.params;
       c.set_at = state.set_at;
       c.axes = {g.axis};
+      c.from_deck = true;
+      c.axes_line = group_line_;
       cases.push_back(std::move(c));
     }
     if (cases.empty())

@@ -269,6 +269,7 @@ struct Reader {
       names.push_back(string(n, key));
     }
     c.axes.clear();
+    c.axes_line = line_of(n);
     for (const auto& s : names) {
       if (s == "longitudinal")
         c.axes.push_back(linear::Axis::longitudinal);

@@ -8,6 +8,7 @@
 #include "app/case_selection.h"
 #include "app/namelist_deck.h"
 #include "app/output_files.h"
+#include "app/parameter_use.h"
 #include "app/plot_command.h"
 #include "app/scenario_file.h"
 #include "app/sweep_report.h"
@@ -41,14 +42,6 @@ void apply_parameter_override(const std::string& assignment, CaseConfig& c) {
 }
 
 namespace {
-
-std::vector<linear::Axis> parse_axis(const std::string& s) {
-  if (s == "longitudinal") return {linear::Axis::longitudinal};
-  if (s == "lateral") return {linear::Axis::lateral};
-  if (s == "both") return {linear::Axis::longitudinal, linear::Axis::lateral};
-  throw InputError("--axis", 0, "--axis",
-                   fmt::format("expected longitudinal, lateral or both, got '{}'", s));
-}
 
 CaseRun run_case(CaseConfig config) {
   CaseRun run;
@@ -86,7 +79,11 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   std::vector<CaseConfig> cases = load_input(request.input);
   for (auto& c : cases) {
     for (const auto& s : request.sets) apply_parameter_override(s, c);
-    if (request.axis) c.axes = parse_axis(*request.axis);
+    // An explicit --axis only among the axes the input has data for; a --set only of a
+    // variable the sweep of those axes reads.
+    c.axes = run_axes(c, request.axis);
+    check_overrides_used(request.sets, ParameterUse{c.axes, {}, sim::AddedMass::report, true},
+                         request.input);
     validate_case(c);
   }
   const fs::path dir = request.out ? fs::path(*request.out)

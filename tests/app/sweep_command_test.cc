@@ -201,6 +201,38 @@ TEST_F(SweepCommand, SetAndAxisOverrideTheInput) {
   EXPECT_EQ(s["inputs"]["speeds"].size(), 3u);
 }
 
+// --axis chooses among the axes the input has data for: a $LONGDTA deck has no lateral
+// data (its lateral variables would be the report's defaults, not the deck's).
+TEST_F(SweepCommand, AxisOnlyAmongTheInputsAxes) {
+  const std::string out = (dir_ / "res").string();
+  const std::string deck = kScenarios + "lrc-longitudinal.deck";
+  for (const char* axis : {"lateral", "both"}) {
+    const std::string msg = bad_input({deck, axis, out, {}, false});
+    EXPECT_NE(msg.find("lrc-longitudinal.deck:1: --axis"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("no lateral data ($LATDATA)"), std::string::npos) << msg;
+  }
+  run({deck, "longitudinal", out, {"NVEL=2"}, false});
+  EXPECT_TRUE(fs::exists(dir_ / "res/longitudinal/roots.csv"));
+}
+
+// A --set of a variable that no axis of the sweep reads is refused, naming it.
+TEST_F(SweepCommand, SetOfAVariableTheSweepDoesNotUse) {
+  const std::string out = (dir_ / "res").string();
+  std::string msg = bad_input({kScenarios + "lrc-longitudinal.deck", {}, out, {"XXOI=20"}, false});
+  EXPECT_NE(msg.find("--set: XXOI: a lateral ($LATDATA) variable; this run "
+                     "(lrc-longitudinal.deck, longitudinal) does not use it"),
+            std::string::npos)
+      << msg;
+  msg = bad_input({kScenarios + "lrc-lateral.deck", {}, out, {"CLC=70", "CMQR=-0.2"}, false});
+  EXPECT_NE(msg.find("--set: CMQR: a longitudinal ($LONGDTA) variable"), std::string::npos) << msg;
+  msg = bad_input({kScenarios + "lrc-reference.toml", "longitudinal", out, {"RATIOKY=2"}, false});
+  EXPECT_NE(msg.find("RATIOKY"), std::string::npos) << msg;
+  // With both axes of the scenario the lateral variable is used.
+  run({kScenarios + "lrc-reference.toml", "both", out, {"XXOI=20", "NVEL=2"}, false});
+  const auto s = read_json(dir_ / "res/lateral/summary.json");
+  EXPECT_EQ(s["inputs"]["parameters"]["XXOI"]["value"].get<double>(), 20.0);
+}
+
 TEST_F(SweepCommand, LowSpeedAndCableOnTheGroundAreDiagnostics) {
   const fs::path out = dir_ / "res";
   run({kScenarios + "lrc-reference.toml", "longitudinal", out.string(),
