@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -11,7 +12,9 @@
 #include <optional>
 #include <sstream>
 
+#include "app/case_selection.h"
 #include "app/output_files.h"
+#include "app/parameter_use.h"
 #include "app/render_motion.h"
 #include "app/scenario_file.h"
 #include "app/simulate_command.h"
@@ -31,13 +34,6 @@ using linear::Axis;
 using sim::Complex;
 
 namespace {
-
-Axis parse_axis(const std::string& s) {
-  if (s == "longitudinal") return Axis::longitudinal;
-  if (s == "lateral") return Axis::lateral;
-  throw InputError("command line", 0, "--axis",
-                   fmt::format("expected longitudinal or lateral, got '{}'", s));
-}
 
 // The checked speeds: --speed V ... or --speed-range VMIN VMAX DV.
 std::vector<double> requested_speeds(const CrosscheckRequest& r) {
@@ -68,12 +64,10 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
 }
 
 // Tracked mode names at each checked speed: a linear sweep of the axis over the case's speeds
-// and the checked ones (names are those of the case's own sweep from its first speed on),
-// and the name of the least-stable mode (largest Re) there.
+// and the checked ones (names are those of the case's own sweep from its first speed on).
 struct SpeedModes {
   std::vector<std::string> names;  // of the roots with Im >= 0, linear::SpeedPoint::modes order
   std::vector<Complex> roots;      // parallel to names
-  std::string least_stable;
   linear::SpeedPoint point;        // the linear module's solution there
 };
 
@@ -106,13 +100,11 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
     const auto s = static_cast<std::size_t>(it - speeds.begin());
     SpeedModes m;
     m.point = ax.points[s];
-    double largest = -std::numeric_limits<double>::infinity();
     for (int k = 0; k < 6; ++k) {
       const Complex r = ax.points[s].eigen.roots[static_cast<std::size_t>(k)];
       if (r.imag() < 0.0) continue;
       m.names.push_back(tracking.names[static_cast<std::size_t>(tracking.branch_of[s][k])]);
       m.roots.push_back(r);
-      if (r.real() > largest) largest = r.real(), m.least_stable = m.names.back();
     }
     out.push_back(std::move(m));
   }
@@ -146,19 +138,46 @@ InputError model_input_error(const InputError& e, const CaseConfig& c) {
       {"segments", "--nodes"},           {"amplitude", "--amplitude"},
       {"amplitude_deg", "--amplitude"},  {"max_amplitude", "--max-amplitude"},
       {"max_amplitude_deg", "--max-amplitude"}, {"wind_speed", "--speed"},
-      {"speed", "--speed"}};
+      {"speed", "--speed"},              {"mode", "--mode"}};
   if (const auto it = options.find(e.key()); it != options.end())
     return InputError("command line", 0, it->second, e.detail());
   const auto it = c.set_at.find(e.key());
   return InputError(c.source, it == c.set_at.end() ? c.line : it->second, e.key(), e.detail());
 }
 
-CaseConfig load_case(const CrosscheckRequest& r) {
-  std::vector<CaseConfig> cases = load_input(r.input);
-  CaseConfig c = cases.front();
-  for (const auto& s : r.sets) apply_parameter_override(s, c);
-  validate_case(c);
-  return c;
+// The chosen cases of the input, each after --set, with the axes the run takes.
+struct CheckCase {
+  CaseConfig c;
+  std::vector<Axis> axes;  // crosscheck: the checked axes; linearize: the matched ones
+};
+
+struct CheckCases {
+  CaseChoice choice;
+  std::vector<CheckCase> cases;
+};
+
+// The axes are the input's, or --axis where the input has data for it. A --set of a
+// variable that the run does not use is refused: crosscheck's results of an axis come from
+// the linear module and the nonlinear model of that axis alone (the two axes are uncoupled
+// at the symmetric equilibrium); linearize writes the nonlinear model's eigenvalues of both
+// axes (`nonlinear_both`). The case's speeds name the modes (the tracked sweep).
+CheckCases load_cases(const CrosscheckRequest& r, bool nonlinear_both) {
+  const std::vector<CaseConfig> all = load_input(r.input);
+  CheckCases out;
+  out.choice = choose_cases(case_labels(all), r.case_choice, r.input);
+  const sim::AddedMass added_mass =
+      r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
+  for (const std::size_t i : out.choice.indices) {
+    CheckCase k{all[i], {}};
+    for (const auto& s : r.sets) apply_parameter_override(s, k.c);
+    k.axes = run_axes(k.c, r.axis);
+    const std::vector<Axis> nonlinear =
+        nonlinear_both ? std::vector<Axis>{Axis::longitudinal, Axis::lateral} : k.axes;
+    check_overrides_used(r.sets, ParameterUse{k.axes, nonlinear, added_mass, true}, r.input);
+    validate_case(k.c);
+    out.cases.push_back(std::move(k));
+  }
+  return out;
 }
 
 // The axes of the nonlinear model's force coefficients: --aero-axes, else the scenario's
@@ -173,68 +192,113 @@ std::string verdict(bool applicable, bool pass) {
   return !applicable ? "n/a" : pass ? "pass" : "fail";
 }
 
-}  // namespace
+bool weak(double mac) { return !(mac >= sim::kWeakMac); }
 
-void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
-                            bool show_progress) {
-  const CaseConfig c = load_case(request);
-  const Axis axis = parse_axis(request.axis);
-  const std::vector<double> speeds = requested_speeds(request);
-  sim::CrosscheckSettings settings = settings_of(request);
-  settings.aero_axes = nonlinear_aero_axes(request, c);
-  if (request.render) {
-    if (!settings.fit)
-      throw InputError("command line", 0, "--render", "a movie needs the simulation: drop --no-fit");
-    validate(request.movie);
-    settings.keep_response = true;
+std::string root_text(Complex z) { return fmt::format("{:.5f}{:+.5f}i", z.real(), z.imag()); }
+
+// The modes to check at speed i, per checked axis: the names (empty: every mode of the axis)
+// or nothing (that axis has none of the wanted modes). --mode least-stable and RE+IMi pick
+// one mode over all checked axes; a tracked name belongs to the axis that has it.
+std::vector<std::optional<std::vector<std::string>>> wanted_modes(
+    const std::string& mode, const std::vector<Axis>& axes,
+    const std::vector<std::vector<SpeedModes>>& modes, std::size_t i) {
+  std::vector<std::optional<std::vector<std::string>>> out(axes.size());
+  if (mode == "all") {
+    for (auto& w : out) w.emplace();
+    return out;
   }
-  const fs::path dir = request.out ? fs::path(*request.out)
-                                   : fs::path("kytoon-results") /
-                                         (fs::path(request.input).stem().string() + "-crosscheck");
-  check_output_folder(dir, ResultKind::crosscheck, request.force);
-  const auto modes = mode_names(c, axis, speeds);
-
-  std::vector<sim::CrosscheckPoint> points;
-  for (std::size_t i = 0; i < speeds.size(); ++i) {
-    if (show_progress)
-      std::cerr << fmt::format("\r  cross-checking V = {:g} m/s ({} of {})", speeds[i], i + 1,
-                               speeds.size())
-                << std::flush;
-    try {
-      std::vector<std::string> wanted;
-      if (request.mode == "least-stable") {
-        wanted.push_back(modes[i].least_stable);
-      } else if (const auto root = parse_root(request.mode)) {
-        // The mode whose linear root is nearest (conjugates count as the same mode).
-        const Complex z(root->real(), std::abs(root->imag()));
-        std::size_t best = 0;
-        for (std::size_t k = 1; k < modes[i].roots.size(); ++k)
-          if (std::abs(modes[i].roots[k] - z) < std::abs(modes[i].roots[best] - z)) best = k;
-        wanted.push_back(modes[i].names[best]);
-      } else if (request.mode != "all") {
-        wanted.push_back(request.mode);
+  const std::optional<Complex> root = parse_root(mode);
+  if (mode == "least-stable" || root) {
+    // The largest Re, or the linear root nearest the given one (conjugates count as the
+    // same mode).
+    const Complex z = root ? Complex(root->real(), std::abs(root->imag())) : Complex();
+    std::size_t best_axis = 0, best_mode = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      for (std::size_t k = 0; k < modes[a][i].roots.size(); ++k) {
+        const Complex r = modes[a][i].roots[k];
+        const double score = root ? std::abs(r - z) : -r.real();
+        if (score < best) best = score, best_axis = a, best_mode = k;
       }
-      points.push_back(sim::crosscheck_point(c.params, c.aero, axis, speeds[i], c.options,
-                                             modes[i].names, wanted, settings));
-    } catch (const InputError& e) {
-      throw model_input_error(e, c);
+    out[best_axis] = std::vector<std::string>{modes[best_axis][i].names[best_mode]};
+    return out;
+  }
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const auto& names = modes[a][i].names;
+    if (std::find(names.begin(), names.end(), mode) != names.end()) {
+      out[a] = std::vector<std::string>{mode};
+      return out;
     }
   }
-  if (show_progress) std::cerr << "\n";
+  // Not a mode at this speed: the axis its name says (sim::crosscheck_point then lists the
+  // modes there), or the first.
+  std::optional<Axis> named;
+  if (mode.rfind("long-", 0) == 0) named = Axis::longitudinal;
+  if (mode.rfind("lat-", 0) == 0) named = Axis::lateral;
+  const auto it = named ? std::find(axes.begin(), axes.end(), *named) : axes.begin();
+  if (it == axes.end())
+    throw InputError("command line", 0, "--mode",
+                     fmt::format("{} is a {} mode; this run checks the {} axis (give --axis "
+                                 "{} or both)",
+                                 mode, linear::axis_name(*named), axes_text(axes),
+                                 linear::axis_name(*named)));
+  out[static_cast<std::size_t>(it - axes.begin())] = std::vector<std::string>{mode};
+  return out;
+}
 
-  StagedDirectory staged(dir, ResultKind::crosscheck, request.force);
-  CsvTable csv(staged.path() / "crosscheck.csv",
-               {"V", "mode", "report_re", "report_im", "consistent_re", "consistent_im",
+struct CheckedPoint {
+  Axis axis;
+  sim::CrosscheckPoint point;
+};
+
+std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const CheckCase& k,
+                                     const std::vector<double>& speeds,
+                                     const sim::CrosscheckSettings& settings, bool show_progress) {
+  const CaseConfig& c = k.c;
+  std::vector<CheckedPoint> points;
+  try {
+    std::vector<std::vector<SpeedModes>> modes;
+    for (const Axis a : k.axes) modes.push_back(mode_names(c, a, speeds));
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      if (show_progress)
+        std::cerr << fmt::format("\r  cross-checking V = {:g} m/s ({} of {})", speeds[i], i + 1,
+                                 speeds.size())
+                  << std::flush;
+      const auto wanted = wanted_modes(request.mode, k.axes, modes, i);
+      for (std::size_t a = 0; a < k.axes.size(); ++a)
+        if (wanted[a])
+          points.push_back({k.axes[a], sim::crosscheck_point(c.params, c.aero, k.axes[a], speeds[i],
+                                                             c.options, modes[a][i].names,
+                                                             *wanted[a], settings)});
+    }
+  } catch (const InputError& e) {
+    throw model_input_error(e, c);
+  }
+  if (show_progress) std::cerr << "\n";
+  return points;
+}
+
+// Writes one case's cross-check into `folder` (existing), shown to the user as `shown`;
+// returns the text to print once the result is in place.
+std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
+                        const std::vector<CheckedPoint>& points,
+                        const sim::CrosscheckSettings& settings, const fs::path& folder,
+                        const fs::path& shown, bool show_progress) {
+  const CaseConfig& c = k.c;
+  CsvTable csv(folder / "crosscheck.csv",
+               {"V", "mode", "axis", "report_re", "report_im", "consistent_re", "consistent_im",
                 "linearized_re", "linearized_im", "fitted_re", "fitted_im", "fitted_re_spread",
                 "fitted_im_spread", "window_begin", "window_end", "amplitude_deg",
-                "peak_amplitude_deg", "mac", "rel_linearized_consistent", "rel_linearized_report",
-                "rel_fitted_linearized", "level1", "level2"});
+                "peak_amplitude_deg", "mac", "weak_mac", "rel_linearized_consistent",
+                "rel_linearized_report", "rel_fitted_linearized", "level1", "level2"});
   json rows = json::array();
-  std::string table;
-  for (const auto& pt : points)
+  std::string table, weak_lines;
+  const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
+  for (const auto& [axis, pt] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
-      csv.number(m.V).text(m.mode);
-      for (Complex z : {m.report, m.consistent, m.linearized}) csv.number(z.real()).number(z.imag());
+      const bool weak_mac = weak(m.mac);
+      csv.number(m.V).text(m.mode).text(linear::axis_name(axis));
+      for (Complex r : {m.report, m.consistent, m.linearized}) csv.number(r.real()).number(r.imag());
       json fitted = nullptr;
       if (m.fitted_ok) {
         csv.number(m.fit.root.real()).number(m.fit.root.imag());
@@ -251,9 +315,10 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                   {"residual_rms", m.fit.residual_rms},
                   {"samples", m.fit.samples}};
       } else {
-        for (int k = 0; k < 8; ++k) csv.text("");
+        for (int i = 0; i < 8; ++i) csv.text("");
       }
-      csv.number(m.mac).number(m.rel_linearized_consistent).number(m.rel_linearized_report);
+      csv.number(m.mac).text(weak_mac ? "true" : "false");
+      csv.number(m.rel_linearized_consistent).number(m.rel_linearized_report);
       if (m.fitted_ok) csv.number(m.rel_fitted_linearized);
       else csv.text("");
       const std::string l1 = verdict(m.level1_applicable, m.level1_pass);
@@ -262,11 +327,13 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       csv.end_row();
       json row = {{"V", m.V},
                   {"mode", m.mode},
+                  {"axis", linear::axis_name(axis)},
                   {"report", complex_json(m.report)},
                   {"consistent", complex_json(m.consistent)},
                   {"linearized", complex_json(m.linearized)},
                   {"fitted", fitted},
                   {"mac", m.mac},
+                  {"weak_mac", weak_mac},
                   {"relative_difference",
                    {{"linearized_vs_consistent", m.rel_linearized_consistent},
                     {"linearized_vs_report", m.rel_linearized_report},
@@ -275,14 +342,19 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                   {"level2", l2}};
       if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
       rows.push_back(row);
-      const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
-      table += fmt::format("  {:5g}  {:8s} {}  {}  {}   {:>4s} {:>4s}\n", m.V, m.mode, z(m.report),
-                           z(m.linearized), m.fitted_ok ? z(m.fit.root) : std::string(20, '-') + " ",
-                           l1, l2);
+      table += fmt::format("  {:5g}  {:8s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
+                           m.mode, z(m.report), z(m.consistent), z(m.linearized), m.mac,
+                           weak_mac ? "!" : " ",
+                           m.fitted_ok ? z(m.fit.root) : std::string(19, '-'), l1, l2);
+      if (weak_mac)
+        weak_lines += fmt::format(
+            "  ! weak match: {} at {:g} m/s, MAC {:.4f} < {:g}: the linearized mode {} has "
+            "another shape than the linear module's {} (read its row with care)\n",
+            m.mode, m.V, m.mac, sim::kWeakMac, root_text(m.linearized), root_text(m.report));
     }
   csv.write();
   std::vector<render::CrosscheckPlotRow> plot_rows;
-  for (const auto& pt : points)
+  for (const auto& [axis, pt] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
       render::CrosscheckPlotRow row{m.V, m.mode, m.report, m.linearized, std::nullopt,
                                     std::nullopt, std::nullopt};
@@ -294,16 +366,18 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       plot_rows.push_back(row);
     }
   render::CrosscheckPlotOptions po;
-  po.title = fmt::format("{}, {}", c.title, linear::axis_name(axis));
+  po.title = fmt::format("{}, {}", c.title, axes_text(k.axes));
   po.subtitle = fmt::format("linear module against the nonlinear model: {} tether ({} segments), "
                             "{} added mass, {}-axis aerodynamics, {} deg perturbation",
                             request.tether, settings.segments, request.added_mass,
                             linear::option_name(settings.aero_axes), settings.amplitude_deg);
-  render::write_crosscheck_plot(plot_rows, po, staged.path() / "crosscheck");
+  render::write_crosscheck_plot(plot_rows, po, folder / "crosscheck");
+  json axes = json::array();
+  for (const Axis a : k.axes) axes.push_back(linear::axis_name(a));
   json j = {
       {"kytoon", {{"version", kVersion}}},
-      {"case", {{"title", c.title}, {"source", c.source}}},
-      {"axis", linear::axis_name(axis)},
+      {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
+      {"axes", axes},
       {"options", options_json(c.options)},
       {"model",
        {{"tether", request.tether},
@@ -319,13 +393,15 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
       {"tolerances",
        {{"level1", sim::kLevel1Tolerance},
         {"level2", sim::kLevel2Tolerance},
+        {"weak_mac", sim::kWeakMac},
         {"meaning", "relative to |lambda|: level 1 linearized vs consistent (quasi-static "
-                    "tether, report added mass only), level 2 fitted vs linearized"}}},
+                    "tether, report added mass only), level 2 fitted vs linearized; a match "
+                    "with a MAC below weak_mac is flagged weak_mac"}}},
       {"modes", rows}};
-  write_text_file(staged.path() / "crosscheck.json", j.dump(2) + "\n");
+  write_text_file(folder / "crosscheck.json", j.dump(2) + "\n");
   std::string movies;
   if (request.render)
-    for (const auto& pt : points)
+    for (const auto& [axis, pt] : points)
       for (const sim::CrosscheckMode& m : pt.modes) {
         if (m.response.size() < 2) {
           movies += fmt::format("  no movie of {} at {:g} m/s: {}\n", m.mode, m.V, m.fit_failure);
@@ -333,43 +409,98 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
         }
         const double T = m.response.back().t;
         std::vector<double> times;
-        for (int k = 0; k / request.movie.fps <= T + 1e-9; ++k) times.push_back(k / request.movie.fps);
+        for (int i = 0; i / request.movie.fps <= T + 1e-9; ++i) times.push_back(i / request.movie.fps);
         const auto [solid, ghost] = crosscheck_motions(m, pt.linearization.equilibrium, times);
-        const fs::path movie = staged.path() / fmt::format("movie-{}-V{:g}", m.mode, m.V);
+        const fs::path movie = folder / fmt::format("movie-{}-V{:g}", m.mode, m.V);
         fs::create_directories(movie);
         movies += fmt::format("  movie of {} at {:g} m/s: {}\n", m.mode, m.V,
                               write_movie(movie, c.params, solid, &ghost, request.movie, {},
                                           show_progress));
       }
-  staged.commit();
-  out << fmt::format(
-      "{}\n  cross-check, {} axis, {} tether ({} segments), {} added mass, {}-axis "
-      "aerodynamics, {} deg perturbation; results in {}/\n"
-      "      V  mode          report (1/s)          linearized (1/s)        fitted (1/s)"
-      "         L1   L2\n{}"
+  const std::string header =
+      fmt::format("  {:>5}  {:8s} {:^19}  {:^19}  {:^19}  {:^7}  {:^19}   {:>4} {:>4}\n", "V", "mode",
+                  "report (1/s)", "consistent (1/s)", "linearized (1/s)", "MAC", "fitted (1/s)",
+                  "L1", "L2");
+  return fmt::format(
+      "{}\n  cross-check, {} {}, {} tether ({} segments), {} added mass, {}-axis "
+      "aerodynamics, {} deg perturbation; results in {}/\n{}{}{}"
       "  report: the linear module with the case's options ({}-axis aerodynamics, {} "
-      "pitch-rate drag);\n  L1: linearized vs the linear module in the same axes with the "
-      "pitch rate's drag (consistent) within {:g} %,\n  L2: fitted vs linearized within {:g} % "
-      "(docs/validation.md)\n{}",
-      c.title, linear::axis_name(axis), request.tether, settings.segments, request.added_mass,
-      linear::option_name(settings.aero_axes), settings.amplitude_deg, dir.string(), table,
+      "pitch-rate drag);\n  consistent: the same in the nonlinear model's aerodynamic axes, "
+      "with the pitch rate's drag;\n  MAC: of the linearized and the linear mode vectors (! "
+      "below {:g}: a weak match);\n  L1: linearized vs consistent within {:g} %, L2: fitted vs "
+      "linearized within {:g} % (docs/validation.md)\n{}",
+      c.title, axes_text(k.axes), k.axes.size() > 1 ? "axes" : "axis", request.tether,
+      settings.segments, request.added_mass, linear::option_name(settings.aero_axes),
+      settings.amplitude_deg, shown.string(), header, table, weak_lines,
       linear::option_name(c.options.aero_axes), linear::option_name(c.options.pitch_rate_drag),
-      100 * sim::kLevel1Tolerance,
-      100 * sim::kLevel2Tolerance, movies);
+      sim::kWeakMac, 100 * sim::kLevel1Tolerance, 100 * sim::kLevel2Tolerance, movies);
 }
 
-void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) {
-  const CaseConfig c = load_case(request);
+// Where a command writes each chosen case: the result folder itself for one case, its case
+// folder with --case all.
+std::string case_folder(const CheckCases& cases, std::size_t k) {
+  return cases.choice.all ? case_folder_name(cases.choice.indices[k] + 1, cases.cases[k].c.title)
+                          : std::string();
+}
+
+json case_entry(const CheckCases& cases, std::size_t k) {
+  const CaseConfig& c = cases.cases[k].c;
+  const std::string rel = case_folder(cases, k);
+  return case_index_entry(rel, {c.title, c.source, c.line, rel});
+}
+
+}  // namespace
+
+void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
+                            bool show_progress) {
+  const CheckCases cases = load_cases(request, false);
+  if (!cases.choice.note.empty()) out << cases.choice.note << "\n";
   const std::vector<double> speeds = requested_speeds(request);
-  if (speeds.size() != 1)
-    throw InputError("command line", 0, "--speed", "linearize takes one speed");
-  const double V = speeds.front();
-  sim::CrosscheckSettings settings = settings_of(request);
-  settings.aero_axes = nonlinear_aero_axes(request, c);
+  const sim::CrosscheckSettings common = settings_of(request);
+  if (request.render) {
+    if (!common.fit)
+      throw InputError("command line", 0, "--render", "a movie needs the simulation: drop --no-fit");
+    validate(request.movie);
+  }
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") /
-                                         (fs::path(request.input).stem().string() + "-linearization");
-  StagedDirectory staged(dir, ResultKind::linearize, request.force);
+                                         (fs::path(request.input).stem().string() + "-crosscheck");
+  check_output_folder(dir, ResultKind::crosscheck, request.force);
+
+  std::vector<sim::CrosscheckSettings> settings;
+  std::vector<std::vector<CheckedPoint>> points;
+  for (const CheckCase& k : cases.cases) {
+    sim::CrosscheckSettings s = common;
+    s.aero_axes = nonlinear_aero_axes(request, k.c);
+    s.keep_response = request.render;
+    points.push_back(check_case(request, k, speeds, s, show_progress));
+    settings.push_back(s);
+  }
+
+  StagedDirectory staged(dir, ResultKind::crosscheck, request.force);
+  std::string printed;
+  json index = json::array();
+  for (std::size_t k = 0; k < cases.cases.size(); ++k) {
+    const std::string rel = case_folder(cases, k);
+    fs::create_directories(staged.path() / rel);
+    printed += write_check(request, cases.cases[k], points[k], settings[k], staged.path() / rel,
+                           rel.empty() ? dir : dir / rel, show_progress);
+    index.push_back(case_entry(cases, k));
+  }
+  if (cases.choice.all) write_case_index(staged.path(), index);
+  staged.commit();
+  out << printed;
+}
+
+namespace {
+
+// Linearizes one case at V into `folder` (existing), shown as `shown`; returns the text to
+// print once the result is in place.
+std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k, double V,
+                           const fs::path& folder, const fs::path& shown) {
+  const CaseConfig& c = k.c;
+  sim::CrosscheckSettings settings = settings_of(request);
+  settings.aero_axes = nonlinear_aero_axes(request, c);
   sim::SystemConfig sc;
   sc.wind_speed = V;
   sc.tether = settings.tether;
@@ -388,7 +519,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   const sim::Linearization& lin = *lin_holder;
   const double length = c.params.CBAR / 2.0;
 
-  // The linear module's modes of both axes, matched.
+  // The linear module's modes of the run's axes, matched.
   struct Match {
     std::string mode;
     Complex report;
@@ -396,7 +527,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
     Eigen::Vector3cd ratio;
   };
   std::vector<std::optional<Match>> match(static_cast<std::size_t>(lin.size()));
-  for (Axis axis : {Axis::longitudinal, Axis::lateral}) {
+  for (const Axis axis : k.axes) {
     const SpeedModes modes = mode_names(c, axis, {V}).front();
     const auto& names = modes.names;
     const auto mm = sim::match_modes(lin, axis, modes.point.model.system, modes.roots, length);
@@ -412,47 +543,52 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   {
     std::vector<std::string> cols = {"row"};
     cols.insert(cols.end(), state_names.begin(), state_names.end());
-    CsvTable m(staged.path() / "state_matrix.csv", cols);
+    CsvTable m(folder / "state_matrix.csv", cols);
     for (int i = 0; i < lin.size(); ++i) {
       m.text(state_names[static_cast<std::size_t>(i)]);
-      for (int k = 0; k < lin.size(); ++k) m.number(lin.state_matrix(i, k));
+      for (int j = 0; j < lin.size(); ++j) m.number(lin.state_matrix(i, j));
       m.end_row();
     }
     m.write();
   }
-  std::vector<std::string> cols = {"index", "re", "im", "axis", "mode", "report_re", "report_im", "mac"};
+  std::vector<std::string> cols = {"index", "re",        "im",  "axis",    "mode",
+                                   "report_re", "report_im", "mac", "weak_mac"};
   for (const auto& n : q) {
     cols.push_back(n + "_re");
     cols.push_back(n + "_im");
   }
-  CsvTable ev(staged.path() / "eigenvalues.csv", cols);
+  CsvTable ev(folder / "eigenvalues.csv", cols);
   json modes = json::array();
-  for (int k = 0; k < lin.size(); ++k) {
-    const Complex l = lin.eigenvalues(k);
-    const double lon = lin.axis_fraction(k, Axis::longitudinal, length);
+  for (int i = 0; i < lin.size(); ++i) {
+    const Complex l = lin.eigenvalues(i);
+    const double lon = lin.axis_fraction(i, Axis::longitudinal, length);
     const std::string ax = lon > 0.5 ? "longitudinal" : "lateral";
     // The balloon's six coordinates, scaled so the largest weighted one is 1.
-    Eigen::Matrix<Complex, 6, 1> v = lin.eigenvectors.col(k).head<6>();
+    Eigen::Matrix<Complex, 6, 1> v = lin.eigenvectors.col(i).head<6>();
     int big = 0;
     Eigen::Matrix<double, 6, 1> w;
-    for (int i = 0; i < 6; ++i) w(i) = std::abs(v(i)) * (i >= 3 ? length : 1.0);
+    for (int j = 0; j < 6; ++j) w(j) = std::abs(v(j)) * (j >= 3 ? length : 1.0);
     w.maxCoeff(&big);
     if (std::abs(v(big)) > 0.0) v /= v(big);
-    ev.number(k).number(l.real()).number(l.imag()).text(ax);
-    const auto& m = match[static_cast<std::size_t>(k)];
-    if (m) ev.text(m->mode).number(m->report.real()).number(m->report.imag()).number(m->mac);
-    else ev.text("").text("").text("").text("");
+    ev.number(i).number(l.real()).number(l.imag()).text(ax);
+    const auto& m = match[static_cast<std::size_t>(i)];
+    if (m)
+      ev.text(m->mode).number(m->report.real()).number(m->report.imag()).number(m->mac)
+          .text(weak(m->mac) ? "true" : "false");
+    else
+      ev.text("").text("").text("").text("").text("");
     json vec = json::object();
-    for (int i = 0; i < 6; ++i) {
-      ev.number(v(i).real()).number(v(i).imag());
-      vec[q[static_cast<std::size_t>(i)]] = complex_json(v(i));
+    for (int j = 0; j < 6; ++j) {
+      ev.number(v(j).real()).number(v(j).imag());
+      vec[q[static_cast<std::size_t>(j)]] = complex_json(v(j));
     }
     ev.end_row();
-    json row = {{"index", k}, {"lambda", complex_json(l)}, {"axis", ax}, {"vector", vec}};
+    json row = {{"index", i}, {"lambda", complex_json(l)}, {"axis", ax}, {"vector", vec}};
     if (m) {
       row["mode"] = m->mode;
       row["report"] = complex_json(m->report);
       row["mac"] = m->mac;
+      row["weak_mac"] = weak(m->mac);
       row["tape8_ratios"] = {complex_json(m->ratio(0)), complex_json(m->ratio(1)),
                              complex_json(m->ratio(2))};
     }
@@ -460,8 +596,10 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
   }
   ev.write();
   const auto& eq = lin.equilibrium;
+  json matched_axes = json::array();
+  for (const Axis a : k.axes) matched_axes.push_back(linear::axis_name(a));
   json j = {{"kytoon", {{"version", kVersion}}},
-            {"case", {{"title", c.title}, {"source", c.source}}},
+            {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
             {"V", V},
             {"options", options_json(c.options)},
             {"model",
@@ -469,6 +607,7 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
               {"segments", settings.segments},
               {"added_mass", request.added_mass},
               {"aero_axes", linear::option_name(settings.aero_axes)}}},
+            {"matching", {{"axes", matched_axes}, {"weak_mac", sim::kWeakMac}}},
             {"equilibrium",
              {{"trim_pitch_deg", eq.pitch * 180.0 / M_PI},
               {"cm", {eq.cm_E.x(), eq.cm_E.y(), eq.cm_E.z()}},
@@ -476,35 +615,80 @@ void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) 
               {"residual_bound", sim::kEquilibriumResidualBound}}},
             {"state", state_names},
             {"eigenvalues", modes}};
-  write_text_file(staged.path() / "linearization.json", j.dump(2) + "\n");
-  staged.commit();
+  write_text_file(folder / "linearization.json", j.dump(2) + "\n");
   // The matched modes by name (longitudinal first), then the others.
   std::vector<int> order;
-  for (int k = 0; k < lin.size(); ++k)
-    if (match[static_cast<std::size_t>(k)]) order.push_back(k);
+  for (int i = 0; i < lin.size(); ++i)
+    if (match[static_cast<std::size_t>(i)]) order.push_back(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     const std::string &x = match[static_cast<std::size_t>(a)]->mode,
                       &y = match[static_cast<std::size_t>(b)]->mode;
     return std::pair(x.rfind("long", 0) != 0, x) < std::pair(y.rfind("long", 0) != 0, y);
   });
-  std::string table;
-  int shown = 0;  // the matched eigenvalues and their conjugates
-  for (int k : order) {
-    shown += lin.eigenvalues(k).imag() == 0.0 ? 1 : 2;
-    const auto& m = match[static_cast<std::size_t>(k)];
-    const Complex l = lin.eigenvalues(k);
-    table += fmt::format("  {:8s} {:10.5f}{:+10.5f}i   report {:10.5f}{:+10.5f}i   MAC {:.4f}\n",
-                         m->mode, l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac);
+  std::string table, weak_lines;
+  int shown_count = 0;  // the matched eigenvalues and their conjugates
+  for (const int i : order) {
+    shown_count += lin.eigenvalues(i).imag() == 0.0 ? 1 : 2;
+    const auto& m = match[static_cast<std::size_t>(i)];
+    const Complex l = lin.eigenvalues(i);
+    const bool w = weak(m->mac);
+    table += fmt::format("  {:8s} {:10.5f}{:+10.5f}i   report {:10.5f}{:+10.5f}i   MAC {:.4f}{}\n",
+                         m->mode, l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac,
+                         w ? " !" : "");
+    if (w)
+      weak_lines += fmt::format(
+          "  ! weak match: {}, MAC {:.4f} < {:g}: the linearized mode {} has another shape than "
+          "the linear module's {} (read it with care)\n",
+          m->mode, m->mac, sim::kWeakMac, root_text(l), root_text(m->report));
   }
-  out << fmt::format(
+  // The others: the tether's (its node states beyond the balloon's 12) and, when one axis is
+  // matched, the other axis's.
+  std::string rest;
+  if (shown_count < lin.size()) {
+    const int tether = lin.size() - 12;
+    std::vector<std::string> whose;
+    if (k.axes.size() == 1)
+      whose.push_back(fmt::format("the {} axis's (not matched: give --axis both)",
+                                  axes_text({k.axes.front() == Axis::longitudinal ? Axis::lateral
+                                                                                  : Axis::longitudinal})));
+    if (tether > 0) whose.push_back("the tether's");
+    rest = fmt::format("  ({} further eigenvalues{}{})\n", lin.size() - shown_count,
+                       whose.empty() ? "" : ": ", fmt::join(whose, " and "));
+  }
+  return fmt::format(
       "{}\n  linearized at V = {:g} m/s ({} tether, {} segments, {} added mass, {}-axis "
-      "aerodynamics): {} states, equilibrium residual {:.2g}; results in {}/\n{}{}",
+      "aerodynamics): {} states, equilibrium residual {:.2g}; matched to the linear module's "
+      "{} modes; results in {}/\n{}{}{}",
       c.title, V, request.tether, settings.segments, request.added_mass,
-      linear::option_name(settings.aero_axes), lin.size(),
-      lin.residual, dir.string(), table,
-      shown < lin.size()
-          ? fmt::format("  ({} further eigenvalues: the tether's)\n", lin.size() - shown)
-          : std::string());
+      linear::option_name(settings.aero_axes), lin.size(), lin.residual, axes_text(k.axes),
+      shown.string(), table, weak_lines, rest);
+}
+
+}  // namespace
+
+void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) {
+  const CheckCases cases = load_cases(request, true);
+  if (!cases.choice.note.empty()) out << cases.choice.note << "\n";
+  const std::vector<double> speeds = requested_speeds(request);
+  if (speeds.size() != 1)
+    throw InputError("command line", 0, "--speed", "linearize takes one speed");
+  settings_of(request);  // checks the options before any work
+  const fs::path dir = request.out ? fs::path(*request.out)
+                                   : fs::path("kytoon-results") /
+                                         (fs::path(request.input).stem().string() + "-linearization");
+  StagedDirectory staged(dir, ResultKind::linearize, request.force);
+  std::string printed;
+  json index = json::array();
+  for (std::size_t k = 0; k < cases.cases.size(); ++k) {
+    const std::string rel = case_folder(cases, k);
+    fs::create_directories(staged.path() / rel);
+    printed += linearize_case(request, cases.cases[k], speeds.front(), staged.path() / rel,
+                              rel.empty() ? dir : dir / rel);
+    index.push_back(case_entry(cases, k));
+  }
+  if (cases.choice.all) write_case_index(staged.path(), index);
+  staged.commit();
+  out << printed;
 }
 
 }  // namespace kytoon::app

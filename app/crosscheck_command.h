@@ -16,7 +16,9 @@ namespace kytoon::app {
 
 struct CrosscheckRequest {
   std::string input;                    // scenario (.toml) or card deck
-  std::string axis = "longitudinal";    // or "lateral"
+  // "longitudinal", "lateral" or "both" (of the input's axes); default: the input's axes
+  // (a $LONGDTA deck longitudinal, a $LATDATA deck lateral, a scenario its `axes`).
+  std::optional<std::string> axis;
   std::vector<double> speeds;           // --speed V [V ...]
   std::vector<double> speed_range;      // --speed-range VMIN VMAX DV (instead of --speed)
   std::string mode = "all";             // a tracked name (long-3, lat-1, ...), a root
@@ -32,6 +34,9 @@ struct CrosscheckRequest {
   bool render = false;                  // a movie per mode: response solid, prediction ghost
   MovieSettings movie;                  // its frames (render_command.h)
   bool force = false;                   // may replace a kytoon result of another kind in `out`
+  // --case N|TITLE|all (app/case_selection.h); default: case 1, with a note when the input
+  // has several. `all`: each case into `out`/case-N-<slug>/ and an index summary.json.
+  std::optional<std::string> case_choice;
 };
 
 // Bound of the command line (docs/outputs.md): the speeds of one run (the tether's segments:
@@ -39,15 +44,18 @@ struct CrosscheckRequest {
 inline constexpr std::size_t kMaxCrosscheckSpeeds = 1000;
 
 // Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
-// into the out folder, with `render` a movie per mode in movie-<mode>-V<speed>/, (staged: nothing is left
-// half-written) and prints a table. Throws InputError (exit 2) or NumericalError (exit 1).
+// of every checked axis into the out folder, with `render` a movie per mode in
+// movie-<mode>-V<speed>/, (staged: nothing is left half-written) and prints a table with the
+// report, consistent and linearized roots and the MAC (a match below sim::kWeakMac flagged).
+// A --set of a variable the checked axes do not use is refused (app/parameter_use.h).
+// Throws InputError (exit 2) or NumericalError (exit 1).
 void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                             bool show_progress);
 
 // `kytoon linearize`: state matrix, eigenvalues and eigenvectors in report coordinates,
-// matched to the linear module's modes of both axes, into linearization.json,
-// eigenvalues.csv and state_matrix.csv. `request.speeds` holds one speed; the fit settings
-// are not used.
+// matched to the linear module's modes of the run's axes (the input's, or --axis), into
+// linearization.json, eigenvalues.csv and state_matrix.csv; a match below sim::kWeakMac is
+// flagged. `request.speeds` holds one speed; the fit settings are not used.
 void run_linearize_command(const CrosscheckRequest& request, std::ostream& out);
 
 }  // namespace kytoon::app

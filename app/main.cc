@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   const char* force_help =
       "replace a kytoon result of another kind in the output folder (never files kytoon did\n"
       "not write)";
+  const char* case_help =
+      "N|TITLE|all: the case of an input with several ([[case]] tables, stacked deck cases):\n"
+      "its number (1 ..), title (any letter case) or slug; all runs each into DIR/case-N-<slug>/\n"
+      "with an index DIR/summary.json (default: case 1, and the run says so)";
 
   kytoon::app::SweepRequest sweep;
   std::string axis;
@@ -51,8 +55,9 @@ int main(int argc, char** argv) {
                   "(identification card + $LONGDTA/$LATDATA NAMELIST, any other extension)")
       ->required();
   cmd->add_option("--axis", axis,
-                  "longitudinal, lateral or both (default: what the input asks; a $LONGDTA\n"
-                  "deck is longitudinal, a $LATDATA deck lateral, a scenario both)")
+                  "longitudinal, lateral or both, of the axes the input has data for (default:\n"
+                  "the input's: a $LONGDTA deck is longitudinal, a $LATDATA deck lateral, a\n"
+                  "scenario its axes)")
       ->check(CLI::IsMember({"longitudinal", "lateral", "both"}));
   cmd->add_option("--out", sweep.out,
                   "result folder (default kytoon-results/<input name>); replaced only if it\n"
@@ -60,7 +65,8 @@ int main(int argc, char** argv) {
   cmd->add_flag("--force", sweep.force, force_help);
   cmd->add_option("--set", sweep.sets,
                   "NAME=VALUE: override a NAMELIST variable of the report for every case,\n"
-                  "e.g. --set CLC=100. --set SHR=.36 (repeatable)")
+                  "e.g. --set CLC=100. --set SHR=.36 (repeatable); a variable of an axis the\n"
+                  "sweep does not run (XXOI on a longitudinal sweep) is refused")
       ->allow_extra_args(false);
   cmd->add_flag("--classic", sweep.classic,
                 "also write the report's tape-style listings (tape11.txt, tape8.txt,\n"
@@ -71,7 +77,9 @@ int main(int argc, char** argv) {
   cmd->footer(
       "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
       "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
-      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
+      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).\n"
+      "Several cases: DIR/case-N-<slug>/ each (slug: the case's title) and an index\n"
+      "DIR/summary.json.");
 
   kytoon::app::PlotRequest plot;
   std::vector<double> v_range, re_range, im_range;
@@ -96,7 +104,8 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--out", plot.out,
                        "plot folder (default <sweep folder>-plots, beside the sweep: its next\n"
                        "run replaces the sweep folder whole); the sweep's layout is kept\n"
-                       "(longitudinal/, case-N/lateral/, ...) and earlier plots there are kept");
+                       "(longitudinal/, case-N-<slug>/lateral/, ...) and earlier plots there are\n"
+                       "kept");
   plot_cmd->add_flag("--force", plot.force, force_help);
 
   kytoon::app::ModeplotRequest modeplot;
@@ -195,8 +204,11 @@ int main(int argc, char** argv) {
                       "automatic (automatic differentiation, default) or difference-quotient\n"
                       "(grouped by the tether's sparsity): the integrator's Newton matrix")
       ->check(CLI::IsMember({"automatic", "difference-quotient"}));
-  sim_cmd->add_option("--set", simulate.sets, "NAME=VALUE: override a NAMELIST variable")
+  sim_cmd->add_option("--set", simulate.sets,
+                      "NAME=VALUE: override a NAMELIST variable that the nonlinear model reads\n"
+                      "(not DELCDA, DELCLA, DELCMA, CLU, RATIOKY, VMIN, DELV, NVEL)")
       ->allow_extra_args(false);
+  sim_cmd->add_option("--case", simulate.case_choice, case_help);
 
   // Options shared by crosscheck and linearize.
   kytoon::app::CrosscheckRequest check;
@@ -213,8 +225,11 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"report", "body"}));
     c->add_option("--aero-axes", check.aero_axes, aero_axes_help)
         ->check(CLI::IsMember({"stability", "wind"}));
-    c->add_option("--set", check.sets, "NAME=VALUE: override a NAMELIST variable")
+    c->add_option("--set", check.sets,
+                  "NAME=VALUE: override a NAMELIST variable; one that the run does not use (a\n"
+                  "$LATDATA variable on a longitudinal run, docs/parameters.md) is refused")
         ->allow_extra_args(false);
+    c->add_option("--case", check.case_choice, case_help);
   };
   auto* check_cmd = app.add_subcommand(
       "crosscheck",
@@ -222,10 +237,14 @@ int main(int argc, char** argv) {
       "(report), the nonlinear model's eigenvalue at its equilibrium (linearized), and the growth\n"
       "rate and frequency fitted to its response to a perturbation along the eigenvector\n"
       "(fitted). Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg\n"
-      "(docs/validation.md, docs/outputs.md).");
+      "(docs/validation.md, docs/outputs.md). The table shows report, consistent (what Level 1\n"
+      "compares with), linearized and the MAC; a MAC below 0.9 is flagged as a weak match.");
   model_options(check_cmd);
-  check_cmd->add_option("--axis", check.axis, "longitudinal (default) or lateral")
-      ->check(CLI::IsMember({"longitudinal", "lateral"}));
+  check_cmd->add_option("--axis", check.axis,
+                        "longitudinal, lateral or both, of the axes the input has data for\n"
+                        "(default: the input's: a $LONGDTA deck longitudinal, a $LATDATA deck\n"
+                        "lateral, a scenario its axes; both are checked into one table)")
+      ->check(CLI::IsMember({"longitudinal", "lateral", "both"}));
   check_cmd->add_option("--speed", check.speeds, "wind speed(s) V, m/s")->expected(1, 1000);
   check_cmd->add_option("--speed-range", check.speed_range, "VMIN VMAX DV: a sweep of speeds, m/s")
       ->expected(3);
@@ -253,20 +272,34 @@ int main(int argc, char** argv) {
       "linearize",
       "The nonlinear model's state matrix at its static equilibrium (automatic differentiation of\n"
       "the integrator's right-hand side), its eigenvalues and eigenvectors in the report's\n"
-      "coordinates (x, z, theta; y, phi, psi), matched to the linear module's modes. Writes\n"
-      "linearization.json, eigenvalues.csv, state_matrix.csv.");
+      "coordinates (x, z, theta; y, phi, psi), matched to the linear module's modes of the\n"
+      "input's axes (a MAC below 0.9 flagged as a weak match). Writes linearization.json,\n"
+      "eigenvalues.csv, state_matrix.csv.");
   model_options(lin_cmd);
   lin_cmd->add_option("--speed", check.speeds, "wind speed V, m/s")->required()->expected(1);
+  lin_cmd->add_option("--axis", check.axis,
+                      "the linear module's axes the eigenvalues are matched to: longitudinal,\n"
+                      "lateral or both, of the input's (default: the input's axes; the\n"
+                      "eigenvalues of both axes are written)")
+      ->check(CLI::IsMember({"longitudinal", "lateral", "both"}));
   lin_cmd->add_option("--out", check.out,
                       "result folder (default kytoon-results/<input name>-linearization)");
 
   kytoon::app::RenderRequest render;
   auto* render_cmd = app.add_subcommand(
       "render",
-      "Movies of the motion, off screen (OSMesa): a linear mode of a sweep result (--case DIR\n"
-      "--mode NAME --speed V) or a nonlinear trajectory of `kytoon simulate` (--trajectory DIR).\n"
+      "Movies of the motion, off screen (OSMesa): a linear mode of a sweep result (--sweep DIR\n"
+      "[--case N|TITLE|all] --mode NAME --speed V, or --case DIR of one case folder) or a\n"
+      "nonlinear trajectory of `kytoon simulate` (--trajectory DIR [--case N|TITLE|all]).\n"
       "Writes frame_00000.png ..., manifest.json and, with --mp4, movie.mp4 (docs/render.md).");
-  render_cmd->add_option("--case", render.case_dir, "a case folder of a `kytoon sweep` result");
+  std::optional<std::string> render_case;
+  render_cmd->add_option("--sweep", render.sweep_dir,
+                         "a `kytoon sweep` result folder: one case, or several in\n"
+                         "case-N-<slug>/ folders (choose with --case)");
+  render_cmd->add_option("--case", render_case,
+                         "with --sweep or --trajectory: the case of a result with several,\n"
+                         "N|TITLE|all (number, title or slug; default 1; all: a movie per case in\n"
+                         "DIR/case-N-<slug>/); alone: a case folder of a sweep result (DIR)");
   render_cmd->add_option("--mode", render.mode,
                          "mode name of its modes.csv (long-1, lat-2, ...) or least-stable");
   render_cmd->add_option("--speed", render.speed, "wind speed of the mode, m/s");
@@ -368,6 +401,9 @@ int main(int argc, char** argv) {
     if (*dyn_cmd) kytoon::app::run_dynalist_command(dynalist, std::cout);
     if (*render_cmd) {
       render.movie.trace = !no_trace;
+      // --case chooses a case of --sweep or --trajectory; alone it names a case folder.
+      if (render_case && (render.sweep_dir || render.trajectory)) render.case_choice = render_case;
+      else if (render_case) render.case_dir = render_case;
       kytoon::app::run_render_command(render, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     return 0;

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "app/case_selection.h"
 #include "app/output_files.h"
 #include "app/sweep_report.h"
 #include "models/errors.h"
@@ -209,70 +210,131 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
                      s.width, s.height, static_cast<double>(n) / std::max(seconds, 1e-9), mp4);
 }
 
-void run_render_command(const RenderRequest& r, std::ostream& out, bool show_progress) {
-  validate(r.movie);
-  const bool linear = r.case_dir.has_value();
-  if (linear == r.trajectory.has_value())
-    throw InputError("command line", 0, "render",
-                     "give either --case DIR --mode NAME --speed V (a linear mode) or "
-                     "--trajectory DIR (a `kytoon simulate` result)");
+namespace {
+
+// One movie to write: the case it shows, the balloon and the motion.
+struct RenderJob {
+  std::size_t number = 1;  // of the case in its result
+  CaseLabel label;
   models::BalloonParameters p;
   Motion motion;
-  std::string stem;
+  std::string stem;  // of the default result folder
+};
+
+// A linear mode of the case folder `case_dir` of a sweep result.
+RenderJob linear_job(const RenderRequest& r, const fs::path& case_dir) {
+  RenderJob job;
+  const std::string name = *r.mode == "least-stable" ? least_stable_mode(case_dir, *r.speed) : *r.mode;
+  const LinearModeInput m = read_case_mode(case_dir, name, *r.speed, job.p);
+  const double w = std::abs(m.root.imag()), sigma = m.root.real();
+  if (r.periods && !(*r.periods > 0.0))
+    throw InputError("command line", 0, "--periods", fmt::format("must be positive, got {}", *r.periods));
+  double natural = 10.0;  // s, for a real root: up to 3 time constants, at most 20 s
+  if (w > 1e-9) natural = (r.periods ? *r.periods : 2.0) * 2.0 * std::numbers::pi / w;
+  else if (sigma != 0.0) natural = std::min(20.0, 3.0 / std::abs(sigma));
+  if (r.periods && w <= 1e-9)
+    throw InputError("command line", 0, "--periods",
+                     fmt::format("mode {} at {} m/s is not oscillatory (lambda = {}): give "
+                                 "--duration or --frames", name, *r.speed, complex_text(m.root)));
+  const auto times = frame_times(frames_for(r, natural), r.movie.fps);  // natural has --periods
+  // Amplitude: 5 deg by default, reduced so that a growing mode stays under 20 deg.
+  double amplitude = r.amplitude_deg.value_or(5.0);
+  if (!(amplitude > 0.0) || !(amplitude <= 45.0))
+    throw InputError("command line", 0, "--amplitude",
+                     fmt::format("expected 0 < amplitude <= 45 deg, got {}", amplitude));
+  const double growth = r.steady ? 1.0 : std::exp(std::max(0.0, sigma) * times.back());
+  std::vector<std::string> extra;
+  if (!r.amplitude_deg && amplitude * growth > 20.0) {
+    amplitude = 20.0 / growth;
+    extra.push_back(fmt::format("amplitude reduced to {:.3g} deg so that the growing mode stays "
+                                "under 20 deg", amplitude));
+  }
+  job.motion = linear_mode_motion(job.p, m, name, amplitude, r.steady, times);
+  job.motion.notes.insert(job.motion.notes.end(), extra.begin(), extra.end());
+  job.stem = fmt::format("render-{}-V{:g}", name, m.V);
+  return job;
+}
+
+// The trajectory of the `kytoon simulate` result (or case folder of one) `dir`; `shown` names
+// the result in the default folder's name.
+RenderJob trajectory_job(const RenderRequest& r, const fs::path& dir, const fs::path& shown) {
+  RenderJob job;
+  const double T = trajectory_duration(dir);
+  if (r.periods)
+    throw InputError("command line", 0, "--periods",
+                     "a trajectory has no period: give --duration or --frames");
+  job.motion = trajectory_motion(dir, frame_times(frames_for(r, T), r.movie.fps), job.p);
+  job.stem = "render-" + shown.lexically_normal().filename().string();
+  if (job.stem == "render-") job.stem += shown.lexically_normal().parent_path().filename().string();
+  return job;
+}
+
+}  // namespace
+
+void run_render_command(const RenderRequest& r, std::ostream& out, bool show_progress) {
+  validate(r.movie);
+  const int sources = (r.case_dir ? 1 : 0) + (r.sweep_dir ? 1 : 0) + (r.trajectory ? 1 : 0);
+  if (sources != 1)
+    throw InputError("command line", 0, "render",
+                     "give one of --sweep DIR [--case N|TITLE|all] --mode NAME --speed V (a linear "
+                     "mode of a `kytoon sweep` result), --case DIR --mode NAME --speed V (one "
+                     "case folder of it) or --trajectory DIR [--case N|TITLE|all] (a `kytoon "
+                     "simulate` result)");
+  const bool linear = !r.trajectory;
   if (linear) {
     if (!r.mode || !r.speed)
-      throw InputError("command line", 0, "--case", "needs --mode NAME and --speed V as well");
+      throw InputError("command line", 0, r.sweep_dir ? "--sweep" : "--case",
+                       "needs --mode NAME and --speed V as well");
     if (!std::isfinite(*r.speed) || !(*r.speed > 0.0))
       throw InputError("command line", 0, "--speed",
                        fmt::format("expected a finite wind speed > 0 m/s, got {}", *r.speed));
-    const std::string name = *r.mode == "least-stable" ? least_stable_mode(*r.case_dir, *r.speed) : *r.mode;
-    const LinearModeInput m = read_case_mode(*r.case_dir, name, *r.speed, p);
-    const double w = std::abs(m.root.imag()), sigma = m.root.real();
-    if (r.periods && !(*r.periods > 0.0))
-      throw InputError("command line", 0, "--periods", fmt::format("must be positive, got {}", *r.periods));
-    double natural = 10.0;  // s, for a real root: up to 3 time constants, at most 20 s
-    if (w > 1e-9) natural = (r.periods ? *r.periods : 2.0) * 2.0 * std::numbers::pi / w;
-    else if (sigma != 0.0) natural = std::min(20.0, 3.0 / std::abs(sigma));
-    if (r.periods && w <= 1e-9)
-      throw InputError("command line", 0, "--periods",
-                       fmt::format("mode {} at {} m/s is not oscillatory (lambda = {}): give "
-                                   "--duration or --frames", name, *r.speed, complex_text(m.root)));
-    const auto times = frame_times(frames_for(r, natural), r.movie.fps);  // natural has --periods
-    // Amplitude: 5 deg by default, reduced so that a growing mode stays under 20 deg.
-    double amplitude = r.amplitude_deg.value_or(5.0);
-    if (!(amplitude > 0.0) || !(amplitude <= 45.0))
-      throw InputError("command line", 0, "--amplitude",
-                       fmt::format("expected 0 < amplitude <= 45 deg, got {}", amplitude));
-    const double growth = r.steady ? 1.0 : std::exp(std::max(0.0, sigma) * times.back());
-    std::vector<std::string> extra;
-    if (!r.amplitude_deg && amplitude * growth > 20.0) {
-      amplitude = 20.0 / growth;
-      extra.push_back(fmt::format("amplitude reduced to {:.3g} deg so that the growing mode stays "
-                                  "under 20 deg", amplitude));
-    }
-    motion = linear_mode_motion(p, m, name, amplitude, r.steady, times);
-    motion.notes.insert(motion.notes.end(), extra.begin(), extra.end());
-    stem = fmt::format("render-{}-V{:g}", name, m.V);
-  } else {
-    const fs::path dir(*r.trajectory);
-    const double T = trajectory_duration(dir);
-    if (r.periods)
-      throw InputError("command line", 0, "--periods",
-                       "a trajectory has no period: give --duration or --frames");
-    motion = trajectory_motion(dir, frame_times(frames_for(r, T), r.movie.fps), p);
-    stem = "render-" + fs::path(*r.trajectory).filename().string();
   }
-  const fs::path dir = r.out ? fs::path(*r.out) : fs::path("kytoon-results") / stem;
+  // The result and its cases: one, or several in case folders listed by its summary.json.
+  const fs::path root(r.trajectory ? *r.trajectory : r.sweep_dir ? *r.sweep_dir : *r.case_dir);
+  const std::vector<CaseLabel> labels = result_cases(root);
+  if (r.case_dir && labels.size() > 1)
+    throw InputError(root.string(), 0, "--case",
+                     fmt::format("holds {} cases, each in its own folder: choose one with "
+                                 "--sweep {} --case N|TITLE|all (the cases, number, slug and "
+                                 "title:{})",
+                                 labels.size(), root.string(), case_listing(labels)));
+  const CaseChoice choice = choose_cases(labels, r.case_choice, root.string());
+  if (!choice.note.empty()) out << choice.note << "\n";
+  std::vector<RenderJob> jobs;
+  for (const std::size_t i : choice.indices) {
+    const fs::path folder = root / labels[i].folder;
+    RenderJob job = linear ? linear_job(r, folder) : trajectory_job(r, folder, root);
+    job.number = i + 1;
+    job.label = labels[i];
+    jobs.push_back(std::move(job));
+  }
+  const fs::path dir = r.out ? fs::path(*r.out) : fs::path("kytoon-results") / jobs.front().stem;
   StagedDirectory staged(dir, ResultKind::render, r.force);
-  const std::string what = write_movie(staged.path(), p, motion, nullptr, r.movie, {}, show_progress);
+  std::string printed;
+  nlohmann::json index = nlohmann::json::array();
+  for (const RenderJob& job : jobs) {
+    const std::string rel =
+        !choice.all ? std::string()
+        : job.label.folder.empty() ? case_folder_name(job.number, job.label.title)
+                                   : job.label.folder;
+    fs::create_directories(staged.path() / rel);
+    const std::string what =
+        write_movie(staged.path() / rel, job.p, job.motion, nullptr, r.movie, {}, show_progress);
+    const Motion& motion = job.motion;
+    if (labels.size() > 1)
+      printed += fmt::format("case {} '{}' of {}\n", job.number, job.label.title, root.string());
+    printed += fmt::format("{}{}{}\n  {}; results in {}/\n", motion.source,
+                           motion.mode.empty() ? "" : " " + motion.mode,
+                           motion.lambda ? fmt::format(" at V = {:g} m/s, lambda = {} 1/s", motion.V,
+                                                       complex_text(*motion.lambda))
+                                         : std::string(),
+                           what, (rel.empty() ? dir : dir / rel).string());
+    for (const auto& n : motion.notes) printed += "  " + n + "\n";
+    index.push_back(case_index_entry(rel, job.label));
+  }
+  if (choice.all) write_case_index(staged.path(), index);
   staged.commit();
-  out << fmt::format("{}{}{}\n  {}; results in {}/\n", motion.source,
-                     motion.mode.empty() ? "" : " " + motion.mode,
-                     motion.lambda ? fmt::format(" at V = {:g} m/s, lambda = {} 1/s", motion.V,
-                                                 complex_text(*motion.lambda))
-                                   : std::string(),
-                     what, dir.string());
-  for (const auto& n : motion.notes) out << "  " << n << "\n";
+  out << printed;
 }
 
 }  // namespace kytoon::app

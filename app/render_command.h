@@ -1,6 +1,7 @@
 // `kytoon render`: movies of the motion, off screen (OSMesa): a linear mode of a sweep result
-// (--case DIR --mode NAME --speed V), a nonlinear trajectory of `kytoon simulate`
-// (--trajectory DIR), or, through `kytoon crosscheck --render`, the nonlinear response with
+// (--sweep DIR [--case N|TITLE|all] --mode NAME --speed V, or --case DIR of one case folder),
+// a nonlinear trajectory of `kytoon simulate` (--trajectory DIR [--case N|TITLE|all]), or,
+// through `kytoon crosscheck --render`, the nonlinear response with
 // the linear prediction as a translucent ghost. Composition only: render/balloon_scene.h
 // builds the scene, render/gl_renderer.h draws it, render/png_writer.h writes the frames on
 // worker threads, ffmpeg (when present) encodes the MP4.
@@ -28,7 +29,8 @@ struct MovieSettings {
 };
 
 struct RenderRequest {
-  std::optional<std::string> case_dir;    // a `kytoon sweep` case folder ...
+  std::optional<std::string> sweep_dir;   // a `kytoon sweep` result (one case or several) ...
+  std::optional<std::string> case_dir;    // or one case folder of it ...
   std::optional<std::string> mode;        // ... its mode name (or least-stable) ...
   std::optional<double> speed;            // ... at this speed, m/s
   std::optional<std::string> trajectory;  // or a `kytoon simulate` result folder
@@ -40,6 +42,10 @@ struct RenderRequest {
   std::optional<std::string> out;         // default kytoon-results/render-<mode or trajectory>
   MovieSettings movie;
   bool force = false;                     // may replace a kytoon result of another kind in `out`
+  // With sweep_dir or trajectory: the case of a result with several (case-N-<slug>/
+  // folders), N|TITLE|all (app/case_selection.h); default case 1, with a note. `all`: a
+  // movie per case, each in its case folder under `out`, and an index summary.json.
+  std::optional<std::string> case_choice;
 };
 
 // Bounds of a movie: frames, periods.

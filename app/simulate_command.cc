@@ -7,7 +7,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/case_selection.h"
 #include "app/output_files.h"
+#include "app/parameter_use.h"
 #include "app/scenario_file.h"
 #include "app/sweep_command.h"
 #include "app/sweep_report.h"
@@ -18,10 +20,24 @@ namespace kytoon::app {
 
 namespace fs = std::filesystem;
 
-void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress) {
-  std::vector<CaseConfig> cases = load_input(request.input);
-  CaseConfig c = cases.front();
+namespace {
+
+// One case ready to run: its parameters after --set, and the settings of the run, each
+// checked.
+struct SimulateCase {
+  CaseConfig c;
+  sim::SimulationConfig config;
+  std::string tether, added_mass;
+  double tether_interval = 1.0;  // s
+};
+
+SimulateCase prepare_case(const SimulateRequest& request, CaseConfig c) {
   for (const auto& s : request.sets) apply_parameter_override(s, c);
+  // The 6-DOF model runs both axes whatever the input's are; the speed is the run's own.
+  check_overrides_used(request.sets,
+                       ParameterUse{{}, {linear::Axis::longitudinal, linear::Axis::lateral},
+                                    sim::AddedMass::report, false},
+                       request.input);
   validate_case(c);
   // Defaults, then the scenario's [simulation] table, then the command line. Each value is
   // checked where it is read and named by its source.
@@ -131,12 +147,26 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
   config.dynamics.cm_alphadot = c.options.cm_alphadot;
   config.jacobian = request.jacobian == "difference-quotient" ? sim::JacobianKind::difference_quotient
                                                              : sim::JacobianKind::automatic;
+  return SimulateCase{std::move(c), config, tether, added_mass, tether_interval};
+}
 
-  const fs::path dir = request.out ? fs::path(*request.out)
-                                   : fs::path("kytoon-results") /
-                                         (fs::path(request.input).stem().string() + "-simulation");
-  StagedDirectory staged(dir, ResultKind::simulate, request.force);
-
+// Runs one case into `folder` (existing), shown to the user as `shown`; returns what to
+// print once the result is in place.
+std::string run_case(const SimulateRequest& request, const SimulateCase& run, const fs::path& folder,
+                     const fs::path& shown, bool show_progress) {
+  const CaseConfig& c = run.c;
+  const sim::SimulationConfig& config = run.config;
+  const SimulationSettings& ss = c.simulation;
+  const std::string& tether = run.tether;
+  const std::string& added_mass = run.added_mass;
+  const double tether_interval = run.tether_interval;
+  const auto given = [&](const std::string& option) { return request.given.count(option) > 0; };
+  const auto bad = [&](const std::string& option, const char* key, const std::string& what) {
+    if (given(option)) throw InputError("command line", 0, option, what);
+    const auto it = ss.set_at.find(key);
+    throw InputError(c.source, it == ss.set_at.end() ? 0 : it->second,
+                     std::string("simulation.") + key, what);
+  };
   sim::SimulationResult r;
   try {
     r = sim::simulate(c.params, c.aero, config, [&](double t, double T) {
@@ -155,11 +185,11 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
     throw InputError(c.source, it == c.set_at.end() ? c.line : it->second, e.key(), e.detail());
   }
   if (show_progress) std::cerr << "\n";
-  CsvTable traj(staged.path() / "trajectory.csv",
+  CsvTable traj(folder / "trajectory.csv",
                 {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "p", "q", "r",
                  "airspeed", "alpha_deg", "beta_deg", "tension_top", "tension_winch",
                  "contact_force"});
-  CsvTable nodes(staged.path() / "tether.csv", {"t", "node", "x", "y", "z"});
+  CsvTable nodes(folder / "tether.csv", {"t", "node", "x", "y", "z"});
   double next_tether = 0.0;
   for (const auto& s : r.samples) {
     traj.number(s.t).number(s.cm_E.x()).number(s.cm_E.y()).number(s.cm_E.z());
@@ -218,13 +248,40 @@ void run_simulate_command(const SimulateRequest& request, std::ostream& out, boo
         {"nonlinear_iterations", st.nonlinear_iterations},
         {"error_test_failures", st.error_test_failures},
         {"last_step", st.last_step}}}};
-  write_text_file(staged.path() / "summary.json", j.dump(2) + "\n");
-  staged.commit();
-  out << fmt::format(
+  write_text_file(folder / "summary.json", j.dump(2) + "\n");
+  return fmt::format(
       "{}\n  simulated {:g} s at V = {:g} m/s ({} tether, {} segments, {} added mass); "
       "results in {}/\n  trim pitch {:.4f} deg; {} steps, {} right-hand-side evaluations\n",
       c.title, config.duration, config.wind_speed, tether, config.segments, added_mass,
-      dir.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations);
+      shown.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations);
+}
+
+}  // namespace
+
+void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress) {
+  const std::vector<CaseConfig> cases = load_input(request.input);
+  const CaseChoice choice = choose_cases(case_labels(cases), request.case_choice, request.input);
+  if (!choice.note.empty()) out << choice.note << "\n";
+  // Every chosen case checked before any work.
+  std::vector<SimulateCase> runs;
+  for (const std::size_t i : choice.indices) runs.push_back(prepare_case(request, cases[i]));
+  const fs::path dir = request.out ? fs::path(*request.out)
+                                   : fs::path("kytoon-results") /
+                                         (fs::path(request.input).stem().string() + "-simulation");
+  StagedDirectory staged(dir, ResultKind::simulate, request.force);
+  std::string printed;
+  nlohmann::json index = nlohmann::json::array();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const std::size_t number = choice.indices[k] + 1;
+    const std::string rel = choice.all ? case_folder_name(number, runs[k].c.title) : "";
+    fs::create_directories(staged.path() / rel);
+    printed += run_case(request, runs[k], staged.path() / rel, rel.empty() ? dir : dir / rel,
+                        show_progress);
+    index.push_back(case_index_entry(rel, {runs[k].c.title, runs[k].c.source, runs[k].c.line, rel}));
+  }
+  if (choice.all) write_case_index(staged.path(), index);
+  staged.commit();
+  out << printed;
 }
 
 }  // namespace kytoon::app

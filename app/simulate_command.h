@@ -26,6 +26,9 @@ struct SimulateRequest {
   // scenario's [simulation] table, which overrides the defaults.
   std::set<std::string> given;
   bool force = false;  // may replace a kytoon result of another kind in `out`
+  // --case N|TITLE|all (app/case_selection.h); default: case 1, with a note when the input
+  // has several. `all`: each case into `out`/case-N-<slug>/ and an index summary.json.
+  std::optional<std::string> case_choice;
 };
 
 // Upper bounds of the settings (docs/simulation.md), besides the simulator's own
@@ -36,7 +39,8 @@ inline constexpr double kMaxTetherRows = 2e7;
 inline constexpr int kMaxTetherSegments = 200;
 
 // Every setting is checked finite and in range where it is read; a bad value is an InputError
-// naming the command-line option, or the scenario file, line and key it came from.
+// naming the command-line option, or the scenario file, line and key it came from. A --set of
+// a variable the nonlinear model does not read is an InputError (app/parameter_use.h).
 // Throws InputError (exit 2) or NumericalError (exit 1); writes nothing unless the run
 // completed (the result folder is staged from the start). Progress goes to `progress` when it is a terminal.
 void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress);

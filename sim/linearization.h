@@ -83,6 +83,15 @@ std::vector<double> state_from_coordinates(const TetheredSystem& system,
 Eigen::Matrix<double, 6, 1> report_coordinates(const StaticEquilibrium& eq, const Vec3& cm_E,
                                                const Quat& attitude);
 
+// A match whose MAC is below this is weak: the two mode vectors are more than 18.4 deg apart
+// (MAC = cos^2 of the angle between them), and the linearized mode may be another mode, or
+// one mixed with the dynamic tether's, with a root near the linear one. 0.9 is the usual
+// bound of test-analysis correlation (a MAC above 0.9 for modes taken to correspond:
+// R. J. Allemang, "The modal assurance criterion - twenty years of use and abuse", Sound and
+// Vibration 37(8), 2003). In the report-consistent configuration every matched pair has a
+// MAC above 0.999 (docs/validation.md), so the bound flags only real mismatches.
+inline constexpr double kWeakMac = 0.9;
+
 // A linear-module mode matched to a mode of the linearization.
 struct MatchedMode {
   Complex report;                 // the linear module's root, 1/s (Im >= 0)
