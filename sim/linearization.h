@@ -88,8 +88,10 @@ Eigen::Matrix<double, 6, 1> report_coordinates(const StaticEquilibrium& eq, cons
 // one mixed with the dynamic tether's, with a root near the linear one. 0.9 is the usual
 // bound of test-analysis correlation (a MAC above 0.9 for modes taken to correspond:
 // R. J. Allemang, "The modal assurance criterion - twenty years of use and abuse", Sound and
-// Vibration 37(8), 2003). In the report-consistent configuration every matched pair has a
-// MAC above 0.999 (docs/validation.md), so the bound flags only real mismatches.
+// Vibration 37(8), 2003). In the report-consistent configuration (quasi-static tether,
+// report added mass) every matched pair of the reference balloon has a MAC of at least
+// 0.9988 from 1 to 51 m/s, so the bound never flags it; with the dynamic tether it flags the
+// pairs whose linearized mode is mixed with the tether's (docs/validation.md, "Matching").
 inline constexpr double kWeakMac = 0.9;
 
 // A linear-module mode matched to a mode of the linearization.
