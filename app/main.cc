@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
       "replace a kytoon result of another kind in the output folder (never files kytoon did\n"
       "not write)";
   const char* case_help =
-      "N|TITLE|all: the case of an input with several ([[case]] tables, stacked deck cases):\n"
-      "its number (1 ..), title (any letter case) or slug; all runs each into DIR/case-N-<slug>/\n"
-      "with an index DIR/summary.json (default: case 1, and the run says so)";
+      "N|TITLE|all: the case of an input with several ([[case]] tables, stacked\n"
+      "deck cases): its number (1 ..), title (any letter case) or slug; all: each\n"
+      "into DIR/case-N-<slug>/ with an index DIR/summary.json (default: case 1,\n"
+      "and the run says so)";
 
   kytoon::app::SweepRequest sweep;
   std::string axis;
@@ -298,8 +299,9 @@ int main(int argc, char** argv) {
                          "case-N-<slug>/ folders (choose with --case)");
   render_cmd->add_option("--case", render_case,
                          "with --sweep or --trajectory: the case of a result with several,\n"
-                         "N|TITLE|all (number, title or slug; default 1; all: a movie per case in\n"
-                         "DIR/case-N-<slug>/); alone: a case folder of a sweep result (DIR)");
+                         "N|TITLE|all (number, title or slug; default 1; all: a movie per\n"
+                         "case in DIR/case-N-<slug>/); alone: a case folder of a sweep\n"
+                         "result (DIR)");
   render_cmd->add_option("--mode", render.mode,
                          "mode name of its modes.csv (long-1, lat-2, ...) or least-stable");
   render_cmd->add_option("--speed", render.speed, "wind speed of the mode, m/s");

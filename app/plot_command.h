@@ -13,7 +13,7 @@
 //   summary.json  case.title: the case identification written in the plot titles.
 // Outputs: speed_plot.png, speed_plot.svg, root_locus.png, root_locus.svg per axis folder,
 // beside the sweep, not inside it (its next run replaces it whole): in `--out` (default
-// `<sweep folder>-plots`), with the sweep's layout (longitudinal/, case-N/lateral/, ...).
+// `<sweep folder>-plots`), with the sweep's layout (longitudinal/, case-N-<slug>/lateral/, ...).
 #pragma once
 
 #include <filesystem>
@@ -40,7 +40,7 @@ struct PlotRequest {
 inline constexpr double kMaxPlotRange = 1e6;
 
 // Draws speed_plot.{png,svg} and root_locus.{png,svg} of every axis folder (longitudinal/,
-// lateral/) found in DIR, also DIR/case-N/<axis>/, or of DIR itself if it is an axis folder,
+// lateral/) found in DIR, also DIR/case-N-<slug>/<axis>/, or of DIR itself if it is an axis folder,
 // into the plot folder (above); every plot is staged and the folder written only when all
 // succeeded. Prints what it wrote to `out`. Throws kytoon::InputError if DIR holds no sweep
 // result, a table is malformed, a range is not finite with lo < hi within kMaxPlotRange, or

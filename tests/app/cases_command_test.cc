@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/command_run.h"
@@ -313,6 +314,19 @@ TEST_F(CasesCommand, AWeakMacIsFlagged) {
   const auto j = read_json(at("cc") / "crosscheck.json");
   for (const auto& m : j["modes"])
     EXPECT_EQ(m["weak_mac"].get<bool>(), m["mode"] == "long-3") << m.dump();
+}
+
+TEST_F(CasesCommand, HelpNamesTheOptions) {
+  for (const auto& [cmd, words] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"simulate", {"--case", "N|TITLE|all", "case-N-<slug>"}},
+           {"linearize", {"--case", "--axis", "0.9"}},
+           {"crosscheck", {"--case", "--axis", "both", "consistent", "MAC"}},
+           {"render", {"--sweep", "--case", "N|TITLE|all", "alone: a case folder"}},
+           {"sweep", {"case-N-<slug>", "--set"}}}) {
+    ASSERT_EQ(status(cmd + " --help"), 0) << cmd;
+    for (const auto& w : words) EXPECT_NE(out().find(w), std::string::npos) << cmd << ": " << w;
+  }
 }
 
 }  // namespace
