@@ -238,10 +238,9 @@ std::vector<std::optional<std::vector<std::string>>> wanted_modes(
   const auto it = named ? std::find(axes.begin(), axes.end(), *named) : axes.begin();
   if (it == axes.end())
     throw InputError("command line", 0, "--mode",
-                     fmt::format("{} is a {} mode; this run checks the {} axis (give --axis "
-                                 "{} or both)",
-                                 mode, linear::axis_name(*named), axes_text(axes),
-                                 linear::axis_name(*named)));
+                     fmt::format("{} is a {} mode; this run checks the {} axis only (--axis, "
+                                 "by default the input's axes)",
+                                 mode, linear::axis_name(*named), axes_text(axes)));
   out[static_cast<std::size_t>(it - axes.begin())] = std::vector<std::string>{mode};
   return out;
 }

@@ -122,6 +122,50 @@ TEST(CrosscheckCommand, ModeByNearestRoot) {
   }
 }
 
+// A scenario of both axes is checked on both by default, into one table; a name picks its
+// own axis, least-stable the largest Re over both.
+TEST(CrosscheckCommand, BothAxesOfAScenarioByDefault) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.speeds = {30.0};
+  r.settings.fit = false;
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  EXPECT_EQ(j["axes"], nlohmann::json({"longitudinal", "lateral"}));
+  ASSERT_EQ(j["modes"].size(), 8u);
+  for (const auto& m : j["modes"]) {
+    const std::string mode = m["mode"];
+    EXPECT_EQ(m["axis"], mode.rfind("long-", 0) == 0 ? "longitudinal" : "lateral") << mode;
+    EXPECT_FALSE(m["weak_mac"].get<bool>()) << mode;  // MAC > 0.998 quasi-static
+    EXPECT_EQ(m["level1"], "pass") << mode;
+  }
+  r.mode = "lat-3";
+  run_crosscheck_command(r, out, false);
+  j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 1u);
+  EXPECT_EQ(j["modes"][0]["axis"], "lateral");
+  r.mode = "least-stable";  // long-1, unstable at 30 m/s (+0.106)
+  run_crosscheck_command(r, out, false);
+  j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 1u);
+  EXPECT_EQ(j["modes"][0]["mode"], "long-1");
+  // A lateral mode on a longitudinal check.
+  r.axis = "longitudinal";
+  r.mode = "lat-3";
+  r.out = (tmp.path() / "cc2").string();
+  try {
+    run_crosscheck_command(r, out, false);
+    FAIL() << "lat-3 accepted on the longitudinal axis";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--mode");
+    EXPECT_NE(std::string(e.what()).find("lat-3 is a lateral mode"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "cc2"));
+}
+
 TEST(CrosscheckCommand, BadInputWritesNothing) {
   testing::TempDir tmp;
   CrosscheckRequest r;
