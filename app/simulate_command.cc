@@ -212,7 +212,7 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
   const auto& st = r.stats;
   nlohmann::json j = {
       {"kytoon", {{"version", kVersion}}},
-      {"case", {{"title", c.title}, {"source", c.source}}},
+      {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
       {"parameters", parameters_json(c)},
       {"simulation",
        {{"wind_speed", config.wind_speed},
