@@ -167,16 +167,18 @@ CheckCases load_cases(const CrosscheckRequest& r, bool nonlinear_both) {
   out.choice = choose_cases(case_labels(all), r.case_choice, r.input);
   const sim::AddedMass added_mass =
       r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
+  ParameterUse use;
   for (const std::size_t i : out.choice.indices) {
     CheckCase k{all[i], {}};
     for (const auto& s : r.sets) apply_parameter_override(s, k.c);
     k.axes = run_axes(k.c, r.axis);
     const std::vector<Axis> nonlinear =
         nonlinear_both ? std::vector<Axis>{Axis::longitudinal, Axis::lateral} : k.axes;
-    check_overrides_used(r.sets, ParameterUse{k.axes, nonlinear, added_mass, true}, r.input);
-    validate_case(k.c);
+    add_use(use, ParameterUse{k.axes, nonlinear, added_mass, true});
     out.cases.push_back(std::move(k));
   }
+  check_overrides_used(r.sets, use, r.input);
+  for (const CheckCase& k : out.cases) validate_case(k.c);
   return out;
 }
 

@@ -63,6 +63,15 @@ std::vector<Axis> run_axes(const CaseConfig& c, const std::optional<std::string>
   return asked;
 }
 
+void add_use(ParameterUse& run, const ParameterUse& one_case) {
+  for (const Axis a : one_case.linear)
+    if (!has(run.linear, a)) run.linear.push_back(a);
+  for (const Axis a : one_case.nonlinear)
+    if (!has(run.nonlinear, a)) run.nonlinear.push_back(a);
+  run.added_mass = one_case.added_mass;
+  run.speeds = run.speeds || one_case.speeds;
+}
+
 bool nonlinear_model_reads(const models::ParameterInfo& info, Axis axis, sim::AddedMass added_mass) {
   // Read by the linear module only: the increments of the alpha-derivatives (the nonlinear
   // model differentiates its coefficient functions itself), C_L,u, the factor on the linear

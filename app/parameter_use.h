@@ -47,6 +47,10 @@ struct ParameterUse {
   bool speeds = false;  // the case's wind speeds (VMIN, DELV, NVEL) make or name the results
 };
 
+// The use of a run of several cases (a --set applies to each): what any of them uses. The
+// cases share the nonlinear model's added mass (a command-line option).
+void add_use(ParameterUse& run, const ParameterUse& one_case);
+
 // Whether the nonlinear model's results of `axis` depend on variable `info`.
 bool nonlinear_model_reads(const models::ParameterInfo& info, linear::Axis axis,
                            sim::AddedMass added_mass);

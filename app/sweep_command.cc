@@ -77,15 +77,16 @@ CaseRun run_case(CaseConfig config) {
 
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   std::vector<CaseConfig> cases = load_input(request.input);
+  // An explicit --axis only among the axes the input has data for; a --set only of a
+  // variable that the sweep of some case's axes reads.
+  ParameterUse use;
   for (auto& c : cases) {
     for (const auto& s : request.sets) apply_parameter_override(s, c);
-    // An explicit --axis only among the axes the input has data for; a --set only of a
-    // variable the sweep of those axes reads.
     c.axes = run_axes(c, request.axis);
-    check_overrides_used(request.sets, ParameterUse{c.axes, {}, sim::AddedMass::report, true},
-                         request.input);
-    validate_case(c);
+    add_use(use, ParameterUse{c.axes, {}, sim::AddedMass::report, true});
   }
+  check_overrides_used(request.sets, use, request.input);
+  for (const auto& c : cases) validate_case(c);
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") / fs::path(request.input).stem();
   // Before any work: a bad --out is bad input.

@@ -231,6 +231,16 @@ TEST_F(SweepCommand, SetOfAVariableTheSweepDoesNotUse) {
   run({kScenarios + "lrc-reference.toml", "both", out, {"XXOI=20", "NVEL=2"}, false});
   const auto s = read_json(dir_ / "res/lateral/summary.json");
   EXPECT_EQ(s["inputs"]["parameters"]["XXOI"]["value"].get<double>(), 20.0);
+  // A deck of a longitudinal and a lateral case: the --set applies to both, and the lateral
+  // case uses it.
+  const fs::path deck = write("both.deck", "LONGITUDINAL\n $LONGDTA VMIN=1., NVEL=2, DELV=1.$\n"
+                                           "LATERAL\n $LATDATA VMIN=1., NVEL=2, DELV=1.$\n");
+  fs::remove_all(out);
+  run({deck.string(), {}, out, {"XXOI=20"}, false});
+  EXPECT_EQ(read_json(dir_ / "res/case-2-lateral/lateral/summary.json")["inputs"]["parameters"]
+                     ["XXOI"]["value"]
+                .get<double>(),
+            20.0);
 }
 
 TEST_F(SweepCommand, LowSpeedAndCableOnTheGroundAreDiagnostics) {
