@@ -5,8 +5,10 @@
 #include <sstream>
 #include <fmt/format.h>
 
+#include "app/case_selection.h"
 #include "app/namelist_deck.h"
 #include "app/output_files.h"
+#include "app/parameter_use.h"
 #include "app/plot_command.h"
 #include "app/scenario_file.h"
 #include "app/sweep_report.h"
@@ -40,14 +42,6 @@ void apply_parameter_override(const std::string& assignment, CaseConfig& c) {
 }
 
 namespace {
-
-std::vector<linear::Axis> parse_axis(const std::string& s) {
-  if (s == "longitudinal") return {linear::Axis::longitudinal};
-  if (s == "lateral") return {linear::Axis::lateral};
-  if (s == "both") return {linear::Axis::longitudinal, linear::Axis::lateral};
-  throw InputError("--axis", 0, "--axis",
-                   fmt::format("expected longitudinal, lateral or both, got '{}'", s));
-}
 
 CaseRun run_case(CaseConfig config) {
   CaseRun run;
@@ -83,11 +77,16 @@ CaseRun run_case(CaseConfig config) {
 
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   std::vector<CaseConfig> cases = load_input(request.input);
+  // An explicit --axis only among the axes the input has data for; a --set only of a
+  // variable that the sweep of some case's axes reads.
+  ParameterUse use;
   for (auto& c : cases) {
     for (const auto& s : request.sets) apply_parameter_override(s, c);
-    if (request.axis) c.axes = parse_axis(*request.axis);
-    validate_case(c);
+    c.axes = run_axes(c, request.axis);
+    add_use(use, ParameterUse{c.axes, {}, sim::AddedMass::report, true});
   }
+  check_overrides_used(request.sets, use, request.input);
+  for (const auto& c : cases) validate_case(c);
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") / fs::path(request.input).stem();
   // Before any work: a bad --out is bad input.
@@ -98,7 +97,8 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   nlohmann::json index = nlohmann::json::array();
   std::vector<fs::path> case_dirs;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const fs::path rel = runs.size() == 1 ? fs::path() : fs::path(fmt::format("case-{}", i + 1));
+    const fs::path rel =
+        runs.size() == 1 ? fs::path() : fs::path(case_folder_name(i + 1, runs[i].config.title));
     fs::create_directories(staged.path() / rel);
     write_case(runs[i], staged.path() / rel, request.classic);
     if (request.plots)

@@ -148,13 +148,16 @@ parameters = { CLC = 120.0 }
 )");
   const fs::path out = dir_ / "res";
   run({in.string(), {}, out.string(), {}, false});
-  EXPECT_TRUE(fs::exists(out / "case-1/longitudinal/roots.csv"));
-  EXPECT_TRUE(fs::exists(out / "case-2/longitudinal/roots.csv"));
+  // The folders are named after the cases' titles: case-N-<slug>.
+  EXPECT_TRUE(fs::exists(out / "case-1-short-cable/longitudinal/roots.csv"));
+  EXPECT_TRUE(fs::exists(out / "case-2-lrc-case-2/longitudinal/roots.csv"));
   const auto index = read_json(out / "summary.json");
   EXPECT_EQ(index["cases"][0]["title"], "short cable");
+  EXPECT_EQ(index["cases"][0]["folder"], "case-1-short-cable");
   EXPECT_EQ(index["cases"][1]["title"], "LRC - case 2");
-  const auto t1 = testing::read_reference_table((out / "case-1/longitudinal/tether.csv").string());
-  const auto t2 = testing::read_reference_table((out / "case-2/longitudinal/tether.csv").string());
+  EXPECT_EQ(index["cases"][1]["folder"], "case-2-lrc-case-2");
+  const auto t1 = testing::read_reference_table((out / "case-1-short-cable/longitudinal/tether.csv").string());
+  const auto t2 = testing::read_reference_table((out / "case-2-lrc-case-2/longitudinal/tether.csv").string());
   EXPECT_LT(t1.rows[0][2], 30.0);   // z1 below the cable length
   EXPECT_GT(t2.rows[0][2], 60.0);
 }
@@ -196,6 +199,48 @@ TEST_F(SweepCommand, SetAndAxisOverrideTheInput) {
   const auto s = read_json(out / "lateral/summary.json");
   EXPECT_EQ(s["inputs"]["parameters"]["CLC"]["value"].get<double>(), 100.0);
   EXPECT_EQ(s["inputs"]["speeds"].size(), 3u);
+}
+
+// --axis chooses among the axes the input has data for: a $LONGDTA deck has no lateral
+// data (its lateral variables would be the report's defaults, not the deck's).
+TEST_F(SweepCommand, AxisOnlyAmongTheInputsAxes) {
+  const std::string out = (dir_ / "res").string();
+  const std::string deck = kScenarios + "lrc-longitudinal.deck";
+  for (const char* axis : {"lateral", "both"}) {
+    const std::string msg = bad_input({deck, axis, out, {}, false});
+    EXPECT_NE(msg.find("lrc-longitudinal.deck:1: --axis"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("no lateral data ($LATDATA)"), std::string::npos) << msg;
+  }
+  run({deck, "longitudinal", out, {"NVEL=2"}, false});
+  EXPECT_TRUE(fs::exists(dir_ / "res/longitudinal/roots.csv"));
+}
+
+// A --set of a variable that no axis of the sweep reads is refused, naming it.
+TEST_F(SweepCommand, SetOfAVariableTheSweepDoesNotUse) {
+  const std::string out = (dir_ / "res").string();
+  std::string msg = bad_input({kScenarios + "lrc-longitudinal.deck", {}, out, {"XXOI=20"}, false});
+  EXPECT_NE(msg.find("--set: XXOI: a lateral ($LATDATA) variable; this run "
+                     "(lrc-longitudinal.deck, longitudinal) does not use it"),
+            std::string::npos)
+      << msg;
+  msg = bad_input({kScenarios + "lrc-lateral.deck", {}, out, {"CLC=70", "CMQR=-0.2"}, false});
+  EXPECT_NE(msg.find("--set: CMQR: a longitudinal ($LONGDTA) variable"), std::string::npos) << msg;
+  msg = bad_input({kScenarios + "lrc-reference.toml", "longitudinal", out, {"RATIOKY=2"}, false});
+  EXPECT_NE(msg.find("RATIOKY"), std::string::npos) << msg;
+  // With both axes of the scenario the lateral variable is used.
+  run({kScenarios + "lrc-reference.toml", "both", out, {"XXOI=20", "NVEL=2"}, false});
+  const auto s = read_json(dir_ / "res/lateral/summary.json");
+  EXPECT_EQ(s["inputs"]["parameters"]["XXOI"]["value"].get<double>(), 20.0);
+  // A deck of a longitudinal and a lateral case: the --set applies to both, and the lateral
+  // case uses it.
+  const fs::path deck = write("both.deck", "LONGITUDINAL\n $LONGDTA VMIN=1., NVEL=2, DELV=1.$\n"
+                                           "LATERAL\n $LATDATA VMIN=1., NVEL=2, DELV=1.$\n");
+  fs::remove_all(out);
+  run({deck.string(), {}, out, {"XXOI=20"}, false});
+  EXPECT_EQ(read_json(dir_ / "res/case-2-lateral/lateral/summary.json")["inputs"]["parameters"]
+                     ["XXOI"]["value"]
+                .get<double>(),
+            20.0);
 }
 
 TEST_F(SweepCommand, LowSpeedAndCableOnTheGroundAreDiagnostics) {
