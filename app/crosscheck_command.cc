@@ -21,6 +21,7 @@
 #include "app/sweep_command.h"
 #include "app/sweep_report.h"
 #include "app/version.h"
+#include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 #include "models/errors.h"
@@ -67,6 +68,7 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
 // and the checked ones (names are those of the case's own sweep from its first speed on).
 struct SpeedModes {
   std::vector<std::string> names;  // of the roots with Im >= 0, linear::SpeedPoint::modes order
+  std::vector<std::string> physical;  // their physical names (linear/mode_names.h)
   std::vector<Complex> roots;      // parallel to names
   linear::SpeedPoint point;        // the linear module's solution there
 };
@@ -90,9 +92,10 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
                speeds.end());
   const auto sweep = linear::run_sweep(c.params, c.aero, speeds, {axis}, c.options);
   const auto& ax = sweep.axes.front();
+  const auto sets =
+      linear::sweep_modes(ax, sweep.equilibria, linear::balloon_mode_weights(axis, c.params));
   const auto tracking =
-      linear::track_modes(linear::sweep_modes(ax, sweep.equilibria, linear::balloon_mode_weights(axis, c.params)),
-                          linear::balloon_tracking_problem(axis, c.params, c.aero, c.options));
+      linear::track_modes(sets, linear::balloon_tracking_problem(axis, c.params, c.aero, c.options));
   std::vector<SpeedModes> out;
   for (double V : checked) {
     const auto it = std::find_if(speeds.begin(), speeds.end(),
@@ -100,10 +103,12 @@ std::vector<SpeedModes> mode_names(const CaseConfig& c, Axis axis,
     const auto s = static_cast<std::size_t>(it - speeds.begin());
     SpeedModes m;
     m.point = ax.points[s];
+    const std::vector<std::string> physical = linear::physical_names(axis, sets[s]);
     for (int k = 0; k < 6; ++k) {
       const Complex r = ax.points[s].eigen.roots[static_cast<std::size_t>(k)];
       if (r.imag() < 0.0) continue;
       m.names.push_back(tracking.names[static_cast<std::size_t>(tracking.branch_of[s][k])]);
+      m.physical.push_back(physical[static_cast<std::size_t>(k)]);
       m.roots.push_back(r);
     }
     out.push_back(std::move(m));
@@ -231,10 +236,22 @@ std::vector<std::optional<std::vector<std::string>>> wanted_modes(
       out[a] = std::vector<std::string>{mode};
       return out;
     }
+    // A physical name (swing, pitch-aperiodic, ...) is the mode so named at this speed.
+    const auto& physical = modes[a][i].physical;
+    const auto it = std::find(physical.begin(), physical.end(), mode);
+    if (it != physical.end()) {
+      out[a] = std::vector<std::string>{names[static_cast<std::size_t>(it - physical.begin())]};
+      return out;
+    }
   }
   // Not a mode at this speed: the axis its name says (sim::crosscheck_point then lists the
   // modes there), or the first.
   std::optional<Axis> named;
+  const std::string base = mode.substr(0, mode.find('-'));
+  for (const Axis a : {Axis::longitudinal, Axis::lateral}) {
+    const auto& parts = linear::shape_components(a);
+    if (std::find(parts.begin(), parts.end(), base) != parts.end()) named = a;
+  }
   if (mode.rfind("long-", 0) == 0) named = Axis::longitudinal;
   if (mode.rfind("lat-", 0) == 0) named = Axis::lateral;
   const auto it = named ? std::find(axes.begin(), axes.end(), *named) : axes.begin();
@@ -250,6 +267,7 @@ std::vector<std::optional<std::vector<std::string>>> wanted_modes(
 struct CheckedPoint {
   Axis axis;
   sim::CrosscheckPoint point;
+  std::map<std::string, std::string> physical;  // tracked name -> physical name at this speed
 };
 
 std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const CheckCase& k,
@@ -267,10 +285,16 @@ std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const Che
                   << std::flush;
       const auto wanted = wanted_modes(request.mode, k.axes, modes, i);
       for (std::size_t a = 0; a < k.axes.size(); ++a)
-        if (wanted[a])
-          points.push_back({k.axes[a], sim::crosscheck_point(c.params, c.aero, k.axes[a], speeds[i],
-                                                             c.options, modes[a][i].names,
-                                                             *wanted[a], settings)});
+        if (wanted[a]) {
+          std::map<std::string, std::string> physical;
+          for (std::size_t m = 0; m < modes[a][i].names.size(); ++m)
+            physical[modes[a][i].names[m]] = modes[a][i].physical[m];
+          points.push_back({k.axes[a],
+                            sim::crosscheck_point(c.params, c.aero, k.axes[a], speeds[i],
+                                                  c.options, modes[a][i].names, *wanted[a],
+                                                  settings),
+                            std::move(physical)});
+        }
     }
   } catch (const InputError& e) {
     throw model_input_error(e, c);
@@ -287,7 +311,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                         const fs::path& shown, bool show_progress) {
   const CaseConfig& c = k.c;
   CsvTable csv(folder / "crosscheck.csv",
-               {"V", "mode", "axis", "report_re", "report_im", "consistent_re", "consistent_im",
+               {"V", "mode", "name", "axis", "report_re", "report_im", "consistent_re", "consistent_im",
                 "linearized_re", "linearized_im", "fitted_re", "fitted_im", "fitted_re_spread",
                 "fitted_im_spread", "window_begin", "window_end", "amplitude_deg",
                 "peak_amplitude_deg", "mac", "weak_mac", "rel_linearized_consistent",
@@ -295,10 +319,12 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
   json rows = json::array();
   std::string table, weak_lines;
   const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
-  for (const auto& [axis, pt] : points)
+  for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
       const bool weak_mac = weak(m.mac);
-      csv.number(m.V).text(m.mode).text(linear::axis_name(axis));
+      const auto found = physical.find(m.mode);
+      const std::string name = found == physical.end() ? std::string() : found->second;
+      csv.number(m.V).text(m.mode).text(name).text(linear::axis_name(axis));
       for (Complex r : {m.report, m.consistent, m.linearized}) csv.number(r.real()).number(r.imag());
       json fitted = nullptr;
       if (m.fitted_ok) {
@@ -328,6 +354,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
       csv.end_row();
       json row = {{"V", m.V},
                   {"mode", m.mode},
+                  {"name", name},
                   {"axis", linear::axis_name(axis)},
                   {"report", complex_json(m.report)},
                   {"consistent", complex_json(m.consistent)},
@@ -343,19 +370,20 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"level2", l2}};
       if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
       rows.push_back(row);
-      table += fmt::format("  {:5g}  {:8s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
-                           m.mode, z(m.report), z(m.consistent), z(m.linearized), m.mac,
+      table += fmt::format("  {:5g}  {:24s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
+                           linear::describe_mode(name, m.mode), z(m.report), z(m.consistent), z(m.linearized), m.mac,
                            weak_mac ? "!" : " ",
                            m.fitted_ok ? z(m.fit.root) : std::string(19, '-'), l1, l2);
       if (weak_mac)
         weak_lines += fmt::format(
             "  ! weak match: {} at {:g} m/s, MAC {:.4f} < {:g}: the linearized mode {} has "
             "another shape than the linear module's {} (read its row with care)\n",
-            m.mode, m.V, m.mac, sim::kWeakMac, root_text(m.linearized), root_text(m.report));
+            linear::describe_mode(name, m.mode), m.V, m.mac, sim::kWeakMac,
+            root_text(m.linearized), root_text(m.report));
     }
   csv.write();
   std::vector<render::CrosscheckPlotRow> plot_rows;
-  for (const auto& [axis, pt] : points)
+  for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
       render::CrosscheckPlotRow row{m.V, m.mode, m.report, m.linearized, std::nullopt,
                                     std::nullopt, std::nullopt};
@@ -402,7 +430,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
   write_text_file(folder / "crosscheck.json", j.dump(2) + "\n");
   std::string movies;
   if (request.render)
-    for (const auto& [axis, pt] : points)
+    for (const auto& [axis, pt, physical] : points)
       for (const sim::CrosscheckMode& m : pt.modes) {
         if (m.response.size() < 2) {
           movies += fmt::format("  no movie of {} at {:g} m/s: {}\n", m.mode, m.V, m.fit_failure);
@@ -419,7 +447,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                                           show_progress));
       }
   const std::string header =
-      fmt::format("  {:>5}  {:8s} {:^19}  {:^19}  {:^19}  {:^7}  {:^19}   {:>4} {:>4}\n", "V", "mode",
+      fmt::format("  {:>5}  {:24s} {:^19}  {:^19}  {:^19}  {:^7}  {:^19}   {:>4} {:>4}\n", "V", "mode",
                   "report (1/s)", "consistent (1/s)", "linearized (1/s)", "MAC", "fitted (1/s)",
                   "L1", "L2");
   return fmt::format(
@@ -523,6 +551,7 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
   // The linear module's modes of the run's axes, matched.
   struct Match {
     std::string mode;
+    std::string name;  // physical
     Complex report;
     double mac;
     Eigen::Vector3cd ratio;
@@ -534,7 +563,7 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     const auto mm = sim::match_modes(lin, axis, modes.point.model.system, modes.roots, length);
     for (std::size_t i = 0; i < mm.size(); ++i)
       match[static_cast<std::size_t>(mm[i].index)] =
-          Match{names[i], mm[i].report, mm[i].mac, mm[i].linearized_ratio};
+          Match{names[i], modes.physical[i], mm[i].report, mm[i].mac, mm[i].linearized_ratio};
   }
 
   const std::vector<std::string> q = {"x", "y", "z", "phi", "theta", "psi"};
@@ -552,7 +581,7 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     }
     m.write();
   }
-  std::vector<std::string> cols = {"index", "re",        "im",  "axis",    "mode",
+  std::vector<std::string> cols = {"index",     "re",        "im",  "axis",    "mode", "name",
                                    "report_re", "report_im", "mac", "weak_mac"};
   for (const auto& n : q) {
     cols.push_back(n + "_re");
@@ -574,10 +603,10 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     ev.number(i).number(l.real()).number(l.imag()).text(ax);
     const auto& m = match[static_cast<std::size_t>(i)];
     if (m)
-      ev.text(m->mode).number(m->report.real()).number(m->report.imag()).number(m->mac)
+      ev.text(m->mode).text(m->name).number(m->report.real()).number(m->report.imag()).number(m->mac)
           .text(weak(m->mac) ? "true" : "false");
     else
-      ev.text("").text("").text("").text("").text("");
+      ev.text("").text("").text("").text("").text("").text("");
     json vec = json::object();
     for (int j = 0; j < 6; ++j) {
       ev.number(v(j).real()).number(v(j).imag());
@@ -587,6 +616,7 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     json row = {{"index", i}, {"lambda", complex_json(l)}, {"axis", ax}, {"vector", vec}};
     if (m) {
       row["mode"] = m->mode;
+      row["name"] = m->name;
       row["report"] = complex_json(m->report);
       row["mac"] = m->mac;
       row["weak_mac"] = weak(m->mac);
@@ -633,14 +663,15 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     const auto& m = match[static_cast<std::size_t>(i)];
     const Complex l = lin.eigenvalues(i);
     const bool w = weak(m->mac);
-    table += fmt::format("  {:8s} {:10.5f}{:+10.5f}i   report {:10.5f}{:+10.5f}i   MAC {:.4f}{}\n",
-                         m->mode, l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac,
+    table += fmt::format("  {:24s} {:10.5f}{:+10.5f}i   report {:10.5f}{:+10.5f}i   MAC {:.4f}{}\n",
+                         linear::describe_mode(m->name, m->mode), l.real(), l.imag(), m->report.real(), m->report.imag(), m->mac,
                          w ? " !" : "");
     if (w)
       weak_lines += fmt::format(
           "  ! weak match: {}, MAC {:.4f} < {:g}: the linearized mode {} has another shape than "
           "the linear module's {} (read it with care)\n",
-          m->mode, m->mac, sim::kWeakMac, root_text(l), root_text(m->report));
+          linear::describe_mode(m->name, m->mode), m->mac, sim::kWeakMac, root_text(l),
+          root_text(m->report));
   }
   // The others: the tether's (its node states beyond the balloon's 12) and, when one axis is
   // matched, the other axis's.

@@ -121,7 +121,9 @@ int main(int argc, char** argv) {
                            "report's samples)");
   modeplot_cmd->add_option("--case", modeplot.case_dir,
                            "instead of CARDS: a result folder of kytoon sweep");
-  modeplot_cmd->add_option("--mode", modeplot.mode, "with --case: the mode, e.g. long-1, lat-2");
+  modeplot_cmd->add_option("--mode", modeplot.mode,
+                           "with --case: the mode, a physical name (swing, pitch, sway, ...) or a\n"
+                           "tracked one (long-1, lat-2)");
   modeplot_cmd->add_option("--speed", modeplot.speed, "with --case: the wind speed, m/s");
   modeplot_cmd->add_option("--axis", modeplot.axis,
                            "longitudinal or lateral (default: from the mode name, or from a\n"
@@ -250,9 +252,11 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--speed-range", check.speed_range, "VMIN VMAX DV: a sweep of speeds, m/s")
       ->expected(3);
   check_cmd->add_option("--mode", check.mode,
-                        "a tracked mode name (long-1, lat-3, ... as in a sweep's modes.csv), a\n"
-                        "root RE+IMi (the mode nearest it, e.g. 0.1+1.4i), least-stable (the\n"
-                        "largest Re at each speed) or all (default)");
+                        "a physical name (swing, heave, pitch, sway, roll, yaw, pitch-aperiodic,\n"
+                        "...: the mode so named at each speed, docs/modes.md), a tracked name\n"
+                        "(long-1, lat-3, ... as in a sweep's modes.csv), a root RE+IMi (the mode\n"
+                        "nearest it, e.g. 0.1+1.4i), least-stable (the largest Re at each speed)\n"
+                        "or all (default)");
   check_cmd->add_option("--amplitude", check.settings.amplitude_deg,
                         "perturbation of the mode's normalising coordinate (theta or psi), deg\n"
                         "(default 0.5)");
@@ -303,7 +307,8 @@ int main(int argc, char** argv) {
                          "case in DIR/case-N-<slug>/); alone: a case folder of a sweep\n"
                          "result (DIR)");
   render_cmd->add_option("--mode", render.mode,
-                         "mode name of its modes.csv (long-1, lat-2, ...) or least-stable");
+                         "mode of its modes.csv: a physical name (swing, sway, ...), a tracked\n"
+                         "name (long-1, lat-2, ...) or least-stable");
   render_cmd->add_option("--speed", render.speed, "wind speed of the mode, m/s");
   render_cmd->add_option("--trajectory", render.trajectory, "a `kytoon simulate` result folder");
   render_cmd->add_option("--width", render.movie.width, "frame width, px (default 1280)");

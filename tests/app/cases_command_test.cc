@@ -282,7 +282,7 @@ TEST_F(CasesCommand, SetOfAVariableTheRunDoesNotUseIsRefused) {
 TEST_F(CasesCommand, AWeakMacIsFlagged) {
   const std::string input = kScenarios + "lrc-reference.toml --speed 5 --tether dynamic";
   ASSERT_EQ(status("linearize " + input + out_arg("lin")), 0) << err();
-  EXPECT_NE(out().find("! weak match: long-3, MAC 0.8"), std::string::npos) << out();
+  EXPECT_NE(out().find("! weak match: pitch-2 (long-3), MAC 0.8"), std::string::npos) << out();
   int weak = 0;
   const auto lin = read_json(at("lin") / "linearization.json");
   for (const auto& e : lin["eigenvalues"]) {
@@ -305,7 +305,7 @@ TEST_F(CasesCommand, AWeakMacIsFlagged) {
 
   ASSERT_EQ(status("crosscheck " + input + " --axis longitudinal --no-fit" + out_arg("cc")), 0)
       << err();
-  EXPECT_NE(out().find("! weak match: long-3 at 5 m/s, MAC 0.8"), std::string::npos) << out();
+  EXPECT_NE(out().find("! weak match: pitch-2 (long-3) at 5 m/s, MAC 0.8"), std::string::npos) << out();
   const auto cc = read_cells(at("cc") / "crosscheck.csv");
   const std::size_t mode = column(cc, "mode"), flag = column(cc, "weak_mac");
   ASSERT_EQ(cc.size(), 4u);  // 3 longitudinal modes at 5 m/s
@@ -314,6 +314,30 @@ TEST_F(CasesCommand, AWeakMacIsFlagged) {
   const auto j = read_json(at("cc") / "crosscheck.json");
   for (const auto& m : j["modes"])
     EXPECT_EQ(m["weak_mac"].get<bool>(), m["mode"] == "long-3") << m.dump();
+}
+
+// --mode takes a physical name (docs/modes.md) as well as a tracked alias: the swing of the
+// reference balloon at 30 m/s is long-1; the outputs carry both names.
+TEST_F(CasesCommand, AModeIsChosenByItsPhysicalName) {
+  ASSERT_EQ(status("crosscheck " + kScenarios +
+                   "lrc-reference.toml --axis longitudinal --speed 30 --mode swing --no-fit" +
+                   out_arg("cc")),
+            0)
+      << err();
+  EXPECT_NE(out().find("swing (long-1)"), std::string::npos) << out();
+  const auto cc = read_cells(at("cc") / "crosscheck.csv");
+  ASSERT_EQ(cc.size(), 2u);
+  EXPECT_EQ(cc[1][column(cc, "mode")], "long-1");
+  EXPECT_EQ(cc[1][column(cc, "name")], "swing");
+  // A lateral name picks the lateral axis of a run that checks both.
+  ASSERT_EQ(status("crosscheck " + kScenarios + "lrc-reference.toml --speed 30 --mode roll --no-fit" +
+                   out_arg("roll")),
+            0)
+      << err();
+  const auto roll = read_cells(at("roll") / "crosscheck.csv");
+  ASSERT_EQ(roll.size(), 2u);
+  EXPECT_EQ(roll[1][column(roll, "mode")], "lat-3");
+  EXPECT_EQ(roll[1][column(roll, "axis")], "lateral");
 }
 
 TEST_F(CasesCommand, HelpNamesTheOptions) {
