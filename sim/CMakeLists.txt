@@ -16,6 +16,7 @@ target_sources(kytoon_sim PRIVATE
   response_fit.cc
   tethered_system.cc
   linearization.cc
+  linearized_sweep.cc
   crosscheck.cc
   simulation.cc)
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -403,46 +403,105 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
     throw NumericalError(fmt::format("quasi-static tether: no static equilibrium at {}{}", where(),
                                      slack_note()));
 
-  Eigen::VectorXd X = (warm_start != nullptr && warm_start->unknowns.size() == sys.n)
-                          ? warm_start->unknowns
-                          : initial_guess(sys);
-  QuasiStaticSystem::Linearisation lin = sys.linearise(X);
-  double norm = sys.scaled_norm(lin.R);
+  Eigen::VectorXd X;
+  QuasiStaticSystem::Linearisation lin;
+  double norm = 0.0;
   int iteration = 0;
-  for (; norm > options.tolerance; ++iteration) {
-    if (iteration >= options.max_iterations)
-      throw NumericalError(fmt::format(
-          "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
-          "residual {:.3e} (tolerance {:.1e}){}",
-          options.max_iterations, where(), norm, options.tolerance, slack_note()));
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
-    const Eigen::VectorXd step = lu.solve(-lin.R);
-    if (!step.allFinite())
-      throw NumericalError(fmt::format(
-          "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}{}", where(),
-          norm, slack_note()));
-    const double merit = sys.merit(lin.R);
-    double alpha = 1.0;
-    Eigen::VectorXd trial;
-    bool accepted = false;
-    for (int k = 0; k < 30; ++k, alpha *= 0.5) {
-      trial = X + alpha * step;
-      const Eigen::VectorXd R = sys.residual(trial);
-      if (R.allFinite() && sys.merit(R) <= (1.0 - 1e-4 * alpha) * merit) {
-        accepted = true;
-        break;
+  // Damped Newton from X on `s`; throws NumericalError naming where it stopped.
+  auto newton = [&](const QuasiStaticSystem& s, auto&& at) {
+    lin = s.linearise(X);
+    norm = s.scaled_norm(lin.R);
+    for (iteration = 0; norm > options.tolerance; ++iteration) {
+      if (iteration >= options.max_iterations)
+        throw NumericalError(fmt::format(
+            "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
+            "residual {:.3e} (tolerance {:.1e}){}",
+            options.max_iterations, at(), norm, options.tolerance, slack_note()));
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
+      const Eigen::VectorXd step = lu.solve(-lin.R);
+      if (!step.allFinite())
+        throw NumericalError(fmt::format(
+            "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}{}", at(),
+            norm, slack_note()));
+      const double merit = s.merit(lin.R);
+      double alpha = 1.0;
+      Eigen::VectorXd trial;
+      bool accepted = false;
+      for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+        trial = X + alpha * step;
+        const Eigen::VectorXd R = s.residual(trial);
+        if (R.allFinite() && s.merit(R) <= (1.0 - 1e-4 * alpha) * merit) {
+          accepted = true;
+          break;
+        }
       }
+      if (!accepted) {
+        // No decrease along the Newton direction: at the rounding floor, accept; else fail.
+        if (norm < 1e3 * options.tolerance) break;
+        throw NumericalError(fmt::format(
+            "quasi-static tether: line search failed at {}: scaled residual {:.3e}{}", at(), norm,
+            slack_note()));
+      }
+      X = trial;
+      lin = s.linearise(X);
+      norm = s.scaled_norm(lin.R);
     }
-    if (!accepted) {
-      // No decrease along the Newton direction: at the rounding floor, accept; else fail.
-      if (norm < 1e3 * options.tolerance) break;
-      throw NumericalError(fmt::format(
-          "quasi-static tether: line search failed at {}: scaled residual {:.3e}{}", where(), norm,
-          slack_note()));
+  };
+  const bool warm = warm_start != nullptr && warm_start->unknowns.size() == sys.n;
+  try {
+    X = warm ? warm_start->unknowns : initial_guess(sys);
+    newton(sys, where);
+  } catch (const NumericalError&) {
+    // An elastic cable held nearly straight (a balloon at low wind): from the straight or
+    // inextensible guess, Newton can stall in a local minimum of its merit. Start again
+    // cold, then by continuation from the attachment pulled in along its chord to where the
+    // unstretched cable sags (by 1e-3 of its length, else 1e-2 or 1e-4: a start that stalls
+    // too is left for the next) out to the attachment, each step warm-started from the last:
+    // steps from 1/16 of the way, halved where Newton fails and grown by half where it
+    // succeeds, down to 1e-6 of the way.
+    auto solved = [&](auto&& attempt) {
+      try {
+        attempt();
+        return true;
+      } catch (const NumericalError&) {
+        return false;
+      }
+    };
+    const bool cold = warm && solved([&] {
+      X = initial_guess(sys);
+      newton(sys, where);
+    });
+    if (!cold) {
+      const double l = tether.parameters().length, chord = attachment.norm();
+      if (!std::isfinite(options.axial_stiffness) || !(chord > (1.0 - 1e-2) * l)) throw;
+      auto continuation = [&](double pull) {
+        const double pulled = (1.0 - pull) * l;
+        const QuasiStaticSystem first(tether, attachment * (pulled / chord), wind_speed,
+                                      options.axial_stiffness);
+        X = initial_guess(first);
+        newton(first, where);
+        double done = 0.0, step = 1.0 / 16.0;
+        Eigen::VectorXd last = X;
+        while (done < 1.0) {
+          const double next = std::min(1.0, done + step);
+          const QuasiStaticSystem mid(tether,
+                                      attachment * ((pulled + (chord - pulled) * next) / chord),
+                                      wind_speed, options.axial_stiffness);
+          try {
+            newton(next == 1.0 ? sys : mid, where);
+            done = next;
+            last = X;
+            step *= 1.5;
+          } catch (const NumericalError&) {
+            if (step < 1e-6) throw;
+            X = last;
+            step *= 0.5;
+          }
+        }
+      };
+      if (!solved([&] { continuation(1e-3); }) && !solved([&] { continuation(1e-2); }))
+        continuation(1e-4);
     }
-    X = trial;
-    lin = sys.linearise(X);
-    norm = sys.scaled_norm(lin.R);
   }
 
   QuasiStaticSolution sol;

@@ -75,7 +75,8 @@ TetheredSystem::TetheredSystem(const models::BalloonParameters& p, const models:
   try {
     equilibrium_ = solve_static_equilibrium(
         p, aero, V, [&](const Vec3& r) { return quasi_static(r, V).force_on_balloon; },
-        Vec3(report.tether.x1, 0.0, -report.tether.z1), report.trim.alpha, config.dynamics);
+        config.start ? config.start->confluence_E : Vec3(report.tether.x1, 0.0, -report.tether.z1),
+        config.start ? config.start->pitch : report.trim.alpha, config.dynamics);
   } catch (const NumericalError& e) {
     throw NumericalError(fmt::format("the static equilibrium at V = {} m/s: {}", V, e.what()));
   }

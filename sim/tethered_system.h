@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "models/aero_coefficients.h"
@@ -26,6 +27,13 @@ namespace kytoon::sim {
 
 enum class TetherKind { quasi_static, dynamic };
 
+// Where the static solve starts: the tether's attachment point (earth axes, m) and the pitch
+// (rad), e.g. the equilibrium of a neighbouring wind speed.
+struct StaticStart {
+  Vec3 confluence_E = Vec3::Zero();
+  double pitch = 0.0;
+};
+
 struct SystemConfig {
   double wind_speed = 20.0;        // V of the equilibrium, m/s (> 0)
   TetherKind tether = TetherKind::quasi_static;
@@ -34,6 +42,8 @@ struct SystemConfig {
   double axial_damping = 150.0;    // axial damping of the dynamic tether, N s
   DynamicsOptions dynamics;
   bool hull_contact = true;        // the hull (a capsule) collides with the ground
+  // Start of the static solve; default the report's (Neumark) equilibrium at wind_speed.
+  std::optional<StaticStart> start;
 };
 
 // What one evaluation of the right-hand side saw of the tether and the ground.
@@ -46,9 +56,10 @@ struct TetherSnapshot {
 
 class TetheredSystem {
  public:
-  // Solves the static equilibrium at config.wind_speed on this tether, started from the
-  // report's (Neumark) equilibrium. Throws InputError for a configuration out of range,
-  // NumericalError (naming the speed) if the equilibrium is not found.
+  // Solves the static equilibrium at config.wind_speed on this tether, started from
+  // config.start or else the report's (Neumark) equilibrium. Throws InputError for a
+  // configuration out of range, NumericalError (naming the speed) if the equilibrium is not
+  // found.
   TetheredSystem(const models::BalloonParameters& p, const models::AeroModel& aero,
                  const SystemConfig& config);
 

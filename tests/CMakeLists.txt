@@ -65,6 +65,7 @@ kytoon_test(sim_balloon_dynamics_test sim/balloon_dynamics_test.cc)
 kytoon_test(sim_simulation_test sim/simulation_test.cc)
 kytoon_test(sim_linearization_test sim/linearization_test.cc)
 kytoon_test(sim_crosscheck_test sim/crosscheck_test.cc)
+kytoon_test(sim_linearized_sweep_test sim/linearized_sweep_test.cc)
 kytoon_test(sim_response_fit_test sim/response_fit_test.cc)
 
 # The replay tests of the fuzz targets (fuzz/replay.cmake): corpus and fixed findings.
