@@ -68,10 +68,31 @@ int main(int argc, char** argv) {
   cmd->add_flag("--plots", sweep.plots,
                 "also write the root plots of `kytoon plot` (speed_plot, root_locus) in each\n"
                 "axis folder");
+  cmd->add_option("--model", sweep.model,
+                  "report (the 1973 equations with Neumark's cable, default) or linearized (the\n"
+                  "nonlinear model linearized about its static equilibrium at each speed, as\n"
+                  "kytoon linearize does; its modes tracked alike; no --classic)")
+      ->check(CLI::IsMember({"report", "linearized"}));
+  cmd->add_option("--tether", sweep.tether,
+                  "with --model linearized: quasi-static (default) or dynamic (node masses, EA,\n"
+                  "drag on the moving cable; its lowest tether modes are tracked too)")
+      ->check(CLI::IsMember({"quasi-static", "dynamic"}));
+  cmd->add_option("--nodes", sweep.nodes,
+                  "with --model linearized: tether segments N, 2 .. 200 (default 40)");
+  cmd->add_option("--added-mass", sweep.added_mass,
+                  "with --model linearized: report (eqs. 4-5, default) or body (body-axis\n"
+                  "tensor with Kirchhoff coupling)")
+      ->check(CLI::IsMember({"report", "body"}));
+  cmd->add_option("--aero-axes", sweep.aero_axes,
+                  "with --model linearized: axes of the nonlinear model's force coefficients,\n"
+                  "stability or wind (default: aero_axes of the scenario's [simulation], else of\n"
+                  "its [options])")
+      ->check(CLI::IsMember({"stability", "wind"}));
   cmd->footer(
       "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
-      "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
-      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
+      "tether.csv, summary.json, and for the 1973 model aero.csv, springs.csv, uncoupled.csv\n"
+      "(columns and units: docs/outputs.md). Modes are tracked across the sweep (names long-1,\n"
+      "long-1c, lat-2 ...).");
 
   kytoon::app::PlotRequest plot;
   std::vector<double> v_range, re_range, im_range;

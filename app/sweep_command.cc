@@ -9,9 +9,11 @@
 #include "app/output_files.h"
 #include "app/plot_command.h"
 #include "app/scenario_file.h"
+#include "app/simulate_command.h"
 #include "app/sweep_report.h"
 #include "linear/mode_tracking.h"
 #include "models/errors.h"
+#include "sim/linearized_sweep.h"
 
 namespace kytoon::app {
 
@@ -49,23 +51,130 @@ std::vector<linear::Axis> parse_axis(const std::string& s) {
                    fmt::format("expected longitudinal, lateral or both, got '{}'", s));
 }
 
-CaseRun run_case(CaseConfig config) {
+// The model of the sweep and its settings, checked before any work.
+struct ModelChoice {
+  bool linearized = false;
+  std::string tether = "quasi-static", added_mass = "report";
+  sim::LinearizedModel settings;             // aero_axes and cm_alphadot: per case
+  std::optional<linear::AeroAxes> aero_axes;  // --aero-axes
+};
+
+ModelChoice model_choice(const SweepRequest& r) {
+  const auto bad = [](const char* option, const std::string& what) {
+    throw InputError("command line", 0, option, what);
+  };
+  ModelChoice m;
+  if (r.model != "report" && r.model != "linearized")
+    bad("--model", fmt::format("expected report or linearized, got '{}'", r.model));
+  m.linearized = r.model == "linearized";
+  if (!m.linearized) {
+    for (const auto& [given, option] : {std::pair{r.tether.has_value(), "--tether"},
+                                        std::pair{r.added_mass.has_value(), "--added-mass"},
+                                        std::pair{r.nodes.has_value(), "--nodes"},
+                                        std::pair{r.aero_axes.has_value(), "--aero-axes"}})
+      if (given)
+        bad(option, "a setting of the nonlinear model: give it with --model linearized (the "
+                    "1973 model has Neumark's cable and the report's added masses)");
+    return m;
+  }
+  if (r.classic)
+    bad("--classic", "the tape-style listings are the 1973 program's (--model report); the "
+                     "linearized model writes the tables only");
+  if (r.tether) {
+    if (*r.tether != "quasi-static" && *r.tether != "dynamic")
+      bad("--tether", fmt::format("expected quasi-static or dynamic, got '{}'", *r.tether));
+    m.tether = *r.tether;
+  }
+  if (r.added_mass) {
+    if (*r.added_mass != "report" && *r.added_mass != "body")
+      bad("--added-mass", fmt::format("expected report or body, got '{}'", *r.added_mass));
+    m.added_mass = *r.added_mass;
+  }
+  if (r.aero_axes) {
+    if (*r.aero_axes != "stability" && *r.aero_axes != "wind")
+      bad("--aero-axes", fmt::format("expected stability or wind, got '{}'", *r.aero_axes));
+    m.aero_axes = *r.aero_axes == "wind" ? linear::AeroAxes::wind : linear::AeroAxes::stability;
+  }
+  if (r.nodes) {
+    if (*r.nodes < 2 || *r.nodes > kMaxTetherSegments)
+      bad("--nodes", fmt::format("expected 2 to {} tether segments, got {}", kMaxTetherSegments,
+                                 *r.nodes));
+    m.settings.segments = *r.nodes;
+  }
+  m.settings.tether = m.tether == "dynamic" ? sim::TetherKind::dynamic : sim::TetherKind::quasi_static;
+  m.settings.added_mass = m.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
+  return m;
+}
+
+// Tracking, physical names and critical speeds of every axis of `run` from its mode sets.
+void track(CaseRun& run, const std::vector<linear::TrackingProblem>& problems) {
+  for (std::size_t a = 0; a < problems.size(); ++a) {
+    run.tracking.push_back(linear::track_modes(run.modes[a], problems[a]));
+    run.names.push_back(linear::physical_names(problems[a].axis, run.modes[a]));
+    // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
+    const Diagnostics& td = run.tracking.back().diagnostics;
+    run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
+    run.crossings.push_back(linear::find_mode_crossings(run.modes[a], run.tracking.back(), problems[a]));
+  }
+}
+
+// The 1973 model: the linear module's sweep.
+void sweep_report_model(const CaseConfig& config, CaseRun& run) {
+  run.sweep = linear::run_sweep(config.params, config.aero, run.speeds, config.axes, config.options);
+  std::vector<linear::TrackingProblem> problems;
+  for (const auto& ax : run.sweep.axes) {
+    problems.push_back(
+        linear::balloon_tracking_problem(ax.axis, config.params, config.aero, config.options));
+    run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria,
+                                            linear::balloon_mode_weights(ax.axis, config.params)));
+  }
+  track(run, problems);
+}
+
+// The linearized nonlinear model: its equilibria and mode sets (no 1973 tables).
+void sweep_linearized_model(const CaseConfig& config, const ModelChoice& choice, CaseRun& run) {
+  sim::LinearizedModel model = choice.settings;
+  model.cm_alphadot = config.options.cm_alphadot;
+  // The axes of the nonlinear model's force coefficients, as `kytoon linearize` takes them.
+  model.aero_axes =
+      choice.aero_axes.value_or(config.simulation.aero_axes.value_or(config.options.aero_axes));
+  const bool dynamic = model.tether == sim::TetherKind::dynamic;
+  const int tracked = dynamic ? model.tether_modes : 0;
+  const std::string axes(linear::option_name(model.aero_axes));
+  run.model = {
+      {"name", "linearized"},
+      {"tether", choice.tether},
+      {"nodes", model.segments},
+      {"added_mass", choice.added_mass},
+      {"aero_axes", axes},
+      {"tracked_tether_modes", tracked},
+      {"description",
+       fmt::format("the nonlinear model linearized about its static equilibrium: {} tether "
+                   "({} segments{}), {} added mass, {}-axis aerodynamics",
+                   choice.tether, model.segments,
+                   dynamic ? fmt::format("; its {} lowest modes per axis tracked", tracked) : "",
+                   choice.added_mass, axes)}};
+  const sim::LinearizedSweep sweep =
+      sim::run_linearized_sweep(config.params, config.aero, run.speeds, config.axes, model);
+  for (const auto& pt : sweep.points) run.sweep.equilibria.push_back(pt.equilibrium);
+  run.sweep.diagnostics = sweep.diagnostics;
+  std::vector<linear::TrackingProblem> problems;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    run.sweep.axes.push_back({sweep.axes[a], {}});
+    run.modes.push_back(sweep.modes[a]);
+    problems.push_back(sim::tracking_problem(sweep, sweep.axes[a]));
+  }
+  track(run, problems);
+}
+
+CaseRun run_case(CaseConfig config, const ModelChoice& model) {
   CaseRun run;
   run.speeds = case_speeds(config);
   try {
-    run.sweep = linear::run_sweep(config.params, config.aero, run.speeds, config.axes,
-                                  config.options);
-    for (const auto& ax : run.sweep.axes) {
-      const auto problem = linear::balloon_tracking_problem(ax.axis, config.params, config.aero,
-                                                            config.options);
-      run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria, linear::balloon_mode_weights(ax.axis, config.params)));
-      run.tracking.push_back(linear::track_modes(run.modes.back(), problem));
-      run.names.push_back(linear::physical_names(ax.axis, run.modes.back()));
-      // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
-      const Diagnostics& td = run.tracking.back().diagnostics;
-      run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
-      run.crossings.push_back(linear::find_mode_crossings(run.modes.back(), run.tracking.back(), problem));
-    }
+    if (model.linearized)
+      sweep_linearized_model(config, model, run);
+    else
+      sweep_report_model(config, run);
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
     // A limitation met at some speed (drag or net lift): name the case's file and the key.
@@ -82,6 +191,7 @@ CaseRun run_case(CaseConfig config) {
 }  // namespace
 
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
+  const ModelChoice model = model_choice(request);
   std::vector<CaseConfig> cases = load_input(request.input);
   for (auto& c : cases) {
     for (const auto& s : request.sets) apply_parameter_override(s, c);
@@ -94,7 +204,7 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   StagedDirectory staged(dir, ResultKind::sweep, request.force);
 
   std::vector<CaseRun> runs;
-  for (auto& c : cases) runs.push_back(run_case(std::move(c)));
+  for (auto& c : cases) runs.push_back(run_case(std::move(c), model));
   nlohmann::json index = nlohmann::json::array();
   std::vector<fs::path> case_dirs;
   for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -1,4 +1,5 @@
-// `kytoon sweep INPUT`: composition of the readers, the linear sweep, the critical-speed
+// `kytoon sweep INPUT`: composition of the readers, the sweep of the chosen model (the 1973
+// linear module, or the linearized nonlinear model), the mode tracking and critical-speed
 // search and the writers. No physics here.
 #pragma once
 
@@ -19,6 +20,15 @@ struct SweepRequest {
   bool classic = false;             // also write the tape-style listings
   bool plots = false;               // also write the root plots (speed plot, root locus)
   bool force = false;               // may replace a kytoon result of another kind in `out`
+  // The model: "report" (the 1973 equations) or "linearized" (the nonlinear model linearized
+  // about its static equilibrium at each speed, sim/linearized_sweep.h), with its settings
+  // (linearized only; unset: quasi-static, 40 segments, report added mass, the scenario's
+  // [simulation] aero_axes or else its [options] aero_axes).
+  std::string model = "report";
+  std::optional<std::string> tether = std::nullopt;      // "quasi-static" | "dynamic"
+  std::optional<std::string> added_mass = std::nullopt;  // "report" | "body"
+  std::optional<int> nodes = std::nullopt;               // tether segments N
+  std::optional<std::string> aero_axes = std::nullopt;   // "stability" | "wind"
 };
 
 // Applies one --set NAME=VALUE to a case (InputError naming the key if NAME is unknown or

@@ -9,6 +9,7 @@
 #include "app/classic_listing.h"
 #include "app/output_files.h"
 #include "app/version.h"
+#include "sim/linearized_sweep.h"
 
 namespace kytoon::app {
 
@@ -76,11 +77,16 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   const double second_scale = ax.axis == Axis::lateral ? kDeg : 1.0;
 
   const auto& parts = linear::shape_components(ax.axis);
+  // The 1973 model's points carry its own tables; another model has its ModeSets only.
+  const bool report = run.model.value("name", std::string("report")) == "report";
+  const Eigen::Vector3d weights = linear::balloon_mode_weights(ax.axis, run.config.params);
+  std::vector<std::string> mode_columns = {
+      "V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode", "name",
+      "share_" + std::string(parts[0]), "share_" + std::string(parts[1]),
+      "share_" + std::string(parts[2])};
+  if (!report) mode_columns.push_back("share_tether");
   CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode", "name"});
-  CsvTable modes(dir / "modes.csv",
-                 {"V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode", "name",
-                  "share_" + std::string(parts[0]), "share_" + std::string(parts[1]),
-                  "share_" + std::string(parts[2])});
+  CsvTable modes(dir / "modes.csv", mode_columns);
   CsvTable table(dir / "mode_table.csv",
                  {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
                   "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
@@ -95,27 +101,43 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
   CsvTable tether(dir / "tether.csv",
                   {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
-  for (std::size_t i = 0; i < ax.points.size(); ++i) {
-    const auto& pt = ax.points[i];
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
+    const linear::ModeSet& set = run.modes[a][i];
+    const double V = set.V;
     const auto& eq = run.sweep.equilibria[i];
     std::size_t next_mode = 0;  // pt.modes holds the roots with Im >= 0, in root order
-    for (std::size_t k = 0; k < 6; ++k) {
-      const Complex r = pt.eigen.roots[k];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
+      const Complex r = set.roots(static_cast<Eigen::Index>(k));
       const std::string& branch = tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
       const std::string& name = run.names[a][i][k];
-      roots.number(pt.V).number(r.real()).number(r.imag()).text(branch).text(name);
+      roots.number(V).number(r.real()).number(r.imag()).text(branch).text(name);
       roots.end_row();
       if (r.imag() < 0.0) continue;
-      const auto& m = pt.modes.at(next_mode++);
-      modes.number(pt.V).number(m.root.real()).number(m.root.imag());
-      modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
-      modes.number(m.ratio(1).real() * second_scale).number(m.ratio(1).imag() * second_scale);
+      modes.number(V).number(r.real()).number(r.imag());
+      if (report) {
+        const auto& m = ax.points[i].modes.at(next_mode++);
+        modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
+        modes.number(m.ratio(1).real() * second_scale).number(m.ratio(1).imag() * second_scale);
+      } else if (const auto ratio = sim::tape8_ratios(set, static_cast<int>(k), ax.axis, weights);
+                 ratio && ratio->allFinite()) {
+        modes.number((*ratio)(0).real()).number((*ratio)(0).imag());
+        modes.number((*ratio)(1).real()).number((*ratio)(1).imag());
+      } else {  // the mode does not move theta (psi): no tape-8 ratios
+        for (int c = 0; c < 4; ++c) modes.text("");
+      }
       modes.text(branch).text(name);
-      const linear::ModeShares sh = linear::mode_shares(ax.axis, run.modes[a][i], static_cast<int>(k));
+      const linear::ModeShares sh = linear::mode_shares(ax.axis, set, static_cast<int>(k));
       for (const double v : sh.balloon) modes.number(v);
+      if (!report) modes.number(sh.tether);
       modes.end_row();
-      write_mode_table_row(table, pt.V, branch, name, r);
+      write_mode_table_row(table, V, branch, name, r);
     }
+    const auto& t = eq.tether;
+    tether.number(V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
+    tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
+    tether.end_row();
+    if (!report) continue;
+    const auto& pt = ax.points[i];
     aero.number(pt.V);
     for (double v : pt.model.aero) aero.number(v);
     aero.end_row();
@@ -127,13 +149,10 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
       uncoupled.number(pt.uncoupled[k].real()).number(pt.uncoupled[k].imag());
       uncoupled.end_row();
     }
-    const auto& t = eq.tether;
-    tether.number(pt.V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
-    tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
-    tether.end_row();
   }
-  for (const CsvTable* t : {&roots, &modes, &table, &critical, &aero, &springs, &uncoupled, &tether})
-    t->write();
+  for (const CsvTable* t : {&roots, &modes, &table, &critical, &tether}) t->write();
+  if (report)
+    for (const CsvTable* t : {&aero, &springs, &uncoupled}) t->write();
 }
 
 }  // namespace
@@ -162,6 +181,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
       {"aero_about_reference_point", aero},
       {"speeds", run.speeds},
       {"options", options_json(c.options)}};
+  j["model"] = run.model;
   json axes = json::array();
   for (const auto& a : run.sweep.axes)
     if (!axis || a.axis == *axis) axes.push_back(linear::axis_name(a.axis));
@@ -183,20 +203,21 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
     const auto& ax = run.sweep.axes[a];
     if (axis && ax.axis != *axis) continue;
     const auto& tr = run.tracking[a];
-    std::size_t best_s = 0, best_k = 6;
-    for (std::size_t s = 0; s < ax.points.size(); ++s)
-      for (std::size_t k = 0; k < 6; ++k) {
-        const Complex r = ax.points[s].eigen.roots[k];
-        if (r.imag() >= 0.0 &&
-            (best_k == 6 || r.real() > ax.points[best_s].eigen.roots[best_k].real()))
+    const auto& sets = run.modes[a];
+    std::size_t best_s = 0;
+    int best_k = -1;
+    for (std::size_t s = 0; s < sets.size(); ++s)
+      for (int k = 0; k < sets[s].size(); ++k) {
+        const Complex r = sets[s].roots(k);
+        if (r.imag() >= 0.0 && (best_k < 0 || r.real() > sets[best_s].roots(best_k).real()))
           best_s = s, best_k = k;
       }
-    if (best_k < 6)
+    if (best_k >= 0)
       least[std::string(linear::axis_name(ax.axis))] = {
-          {"V", ax.points[best_s].V},
-          {"mode", tr.names[static_cast<std::size_t>(tr.branch_of[best_s][best_k])]},
-          {"name", run.names[a][best_s][best_k]},
-          {"root", complex_json(ax.points[best_s].eigen.roots[best_k])}};
+          {"V", sets[best_s].V},
+          {"mode", tr.names[static_cast<std::size_t>(tr.branch_of[best_s][static_cast<std::size_t>(best_k)])]},
+          {"name", run.names[a][best_s][static_cast<std::size_t>(best_k)]},
+          {"root", complex_json(sets[best_s].roots(best_k))}};
   }
   j["least_stable_root"] = least;
 
@@ -241,6 +262,8 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
 std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
   std::string s = fmt::format("{}\n  input {}; results in {}/\n", run.config.title,
                               run.config.source, dir.string());
+  if (run.model.contains("description"))
+    s += fmt::format("  model: {}\n", run.model["description"].get<std::string>());
   const auto j = case_summary(run, nullptr);
   if (!run.speeds.empty())
     s += fmt::format("  {} wind speeds, {:g} .. {:g} m/s\n", run.speeds.size(), run.speeds.front(),

@@ -18,8 +18,17 @@ namespace kytoon::app {
 struct CaseRun {
   CaseConfig config;                              // as used (after --set)
   std::vector<double> speeds;                     // m/s
+  // The model swept (summary.json "model"): {"name": "report"}, the 1973 equations, or the
+  // linearized nonlinear model with its settings (sim/linearized_sweep.h).
+  nlohmann::json model = nlohmann::json::object({{"name", "report"}});
+  // What both models share: equilibria (trim and tether at each speed: tether.csv, the
+  // trim range), the axes computed, diagnostics. The axes' points, the 1973 model's own
+  // (aero.csv, springs.csv, uncoupled.csv, the tape listings), are empty for another model.
   linear::SweepResult sweep;
-  std::vector<std::vector<linear::ModeSet>> modes;  // parallel to sweep.axes: as tracked
+  // Each speed's roots and mode vectors as tracked: modes[axis][speed], parallel to
+  // sweep.axes (the roots written; modal ratios of a model without points from the vectors'
+  // balloon rows).
+  std::vector<std::vector<linear::ModeSet>> modes;
   std::vector<linear::ModeTracking> tracking;     // parallel to sweep.axes
   // Physical name of each root of each speed (linear/mode_names.h): names[axis][speed][k].
   std::vector<std::vector<std::vector<std::string>>> names;
@@ -27,9 +36,9 @@ struct CaseRun {
 };
 
 // Writes `dir`/longitudinal/ and `dir`/lateral/ (those computed), each with roots.csv,
-// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, critical.csv,
-// mode_table.csv, summary.json, and with
-// `classic` the tape-style listings (tape11.txt, tape8.txt, tape30.txt ... tape33.txt).
+// modes.csv, tether.csv, critical.csv, mode_table.csv, summary.json, and for the 1973 model
+// aero.csv, springs.csv, uncoupled.csv and with `classic` the tape-style listings
+// (tape11.txt, tape8.txt, tape30.txt ... tape33.txt).
 // `dir` exists. Throws NumericalError if a value to be written is not finite.
 void write_case(const CaseRun& run, const std::filesystem::path& dir, bool classic);
 
