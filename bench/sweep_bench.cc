@@ -12,6 +12,7 @@
 
 #include "linear/mode_tracking.h"
 #include "sim/crosscheck.h"
+#include "sim/linearized_sweep.h"
 #include "sim/simulation.h"
 #include "linear/sweep.h"
 
@@ -127,6 +128,41 @@ void BM_LinearizeDynamic20AtV30(benchmark::State& state) {
   linearize_at_30(state, sim::TetherKind::dynamic, 20);
 }
 BENCHMARK(BM_LinearizeDynamic20AtV30)->Unit(benchmark::kMillisecond);
+
+// The full model's sweep unit: one speed of `kytoon sweep --model linearized --tether dynamic
+// --added-mass body` (N = 40): static equilibrium, Jacobian, state matrix, the eigenproblems
+// of the longitudinal (162 states) and lateral (84) blocks, the tracked mode sets.
+void BM_LinearizedSpeedDynamic40BodyAtV30(benchmark::State& state) {
+  sim::LinearizedModel m;
+  m.tether = sim::TetherKind::dynamic;
+  m.added_mass = sim::AddedMass::body;
+  for (auto _ : state) {
+    sim::LinearizedSolver solver(models::BalloonParameters{}, models::AeroModel::lrc_reference(), m,
+                                 {linear::Axis::longitudinal, linear::Axis::lateral});
+    benchmark::DoNotOptimize(solver.solve(30.0));
+  }
+}
+BENCHMARK(BM_LinearizedSpeedDynamic40BodyAtV30)->Unit(benchmark::kMillisecond);
+
+// The whole full-model sweep of the reference balloon without the files: 51 speeds, both
+// axes, tracking (with its re-solved speeds) and critical speeds.
+void BM_LinearizedSweepDynamic40Body51Speeds(benchmark::State& state) {
+  sim::LinearizedModel m;
+  m.tether = sim::TetherKind::dynamic;
+  m.added_mass = sim::AddedMass::body;
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  for (auto _ : state) {
+    const auto sweep = sim::run_linearized_sweep(
+        p, aero, sample_speeds(), {linear::Axis::longitudinal, linear::Axis::lateral}, m);
+    for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+      const auto problem = sim::tracking_problem(sweep, sweep.axes[a]);
+      const auto t = linear::track_modes(sweep.modes[a], problem);
+      benchmark::DoNotOptimize(linear::find_mode_crossings(sweep.modes[a], t, problem));
+    }
+  }
+}
+BENCHMARK(BM_LinearizedSweepDynamic40Body51Speeds)->Unit(benchmark::kMillisecond);
 
 // The main job's cross-check: long-1 at 30 m/s, linearized, perturbed, simulated, fitted.
 void BM_CrosscheckLeastStableLongitudinalAtV30(benchmark::State& state) {

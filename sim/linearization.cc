@@ -73,7 +73,7 @@ double Linearization::axis_fraction(int k, linear::Axis axis, double length) con
   return a + b > 0.0 ? a / (a + b) : 0.0;
 }
 
-Linearization linearize(TetheredSystem& system, double residual_bound) {
+Linearization linearize(TetheredSystem& system, double residual_bound, bool eigen) {
   const int nb = kBodyStateSize, nt = system.tether_state_size();
   const int n = system.size(), m = 12 + nt;
   const std::vector<double> y = system.equilibrium_state();
@@ -124,9 +124,17 @@ Linearization linearize(TetheredSystem& system, double residual_bound) {
     G.block(nb, 12, nt, nt).setIdentity();
     H.block(12, nb, nt, nt).setIdentity();
   }
-  lin.state_matrix = H * J * G;
+  // H J G, with G and H the identity on the tether's states: products of the body's 13
+  // rows and columns only (O(13 n^2), where the dense product is O(n^3)).
+  Eigen::MatrixXd JG(n, m);
+  JG.leftCols(12).noalias() = J.leftCols(nb) * G.topLeftCorner(nb, 12);
+  if (nt > 0) JG.rightCols(nt) = J.rightCols(nt);
+  lin.state_matrix.resize(m, m);
+  lin.state_matrix.topRows(12).noalias() = H.topLeftCorner(12, nb) * JG.topRows(nb);
+  if (nt > 0) lin.state_matrix.bottomRows(nt) = JG.bottomRows(nt);
   if (!lin.state_matrix.allFinite())
     throw NumericalError(fmt::format("the Jacobian of the model at V = {} m/s is not finite", V));
+  if (!eigen) return lin;
 
   Eigen::EigenSolver<Eigen::MatrixXd> es(lin.state_matrix);
   if (es.info() != Eigen::Success)

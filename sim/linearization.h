@@ -66,8 +66,10 @@ struct Linearization {
 
 // Linearizes `system` about its static equilibrium (at its equilibrium wind speed). Throws
 // NumericalError if the residual exceeds `residual_bound` (naming it and the speed) or the
-// eigenvalue iteration fails.
-Linearization linearize(TetheredSystem& system, double residual_bound = kEquilibriumResidualBound);
+// eigenvalue iteration fails. Without `eigen` the eigenvalues and eigenvectors are left
+// empty (a caller that decomposes the state matrix itself, sim/linearized_sweep.h).
+Linearization linearize(TetheredSystem& system, double residual_bound = kEquilibriumResidualBound,
+                        bool eigen = true);
 
 // The pose (c.m. position, attitude q_EB) of report coordinates q = (x, y, z, phi, theta,
 // psi) about an equilibrium pose: c.m. cm_eq + P q_xyz, attitude exp(P q_rot) attitude_eq;

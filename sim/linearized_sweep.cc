@@ -1,5 +1,6 @@
 #include "sim/linearized_sweep.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -25,21 +26,20 @@ const std::vector<int>& node_components(Axis axis) {
   return axis == Axis::longitudinal ? longitudinal : lateral;
 }
 
-// The weighted vector of eigenvector k in `axis` (not normalised; header comment).
-Eigen::VectorXcd weighted_vector(const Linearization& lin, const TetheredSystem& system,
-                                 Axis axis, int k, const Eigen::Vector3d& w, double node_weight) {
+// The states of `axis` in xi (sim/linearization.h): the balloon's three coordinates, their
+// rates, then for the dynamic tether the axis's components of each interior node's
+// displacement (node by node) and of its velocity.
+std::vector<int> axis_states(const TetheredSystem& system, Axis axis) {
   const auto c = axis_coordinates(axis);
-  const auto& comps = node_components(axis);
-  const int nodes = system.dynamic() ? system.tether().interior_nodes() : 0;
-  Eigen::VectorXcd v(3 + nodes * static_cast<int>(comps.size()));
-  for (int i = 0; i < 3; ++i) v(i) = lin.eigenvectors(c[static_cast<std::size_t>(i)], k) * w(i);
-  int row = 3;
-  for (int j = 1; j <= nodes; ++j) {
-    const int base = 12 + position_index(system.tether(), j);
-    for (const int e : comps)
-      v(row++) = lin.eigenvectors(base + e, k) * (kStabilityFromEarth[e] * node_weight);
-  }
-  return v;
+  std::vector<int> idx(c.begin(), c.end());
+  for (const int i : c) idx.push_back(6 + i);
+  if (!system.dynamic()) return idx;
+  for (const bool velocity : {false, true})
+    for (int j = 1; j <= system.tether().interior_nodes(); ++j)
+      for (const int e : node_components(axis))
+        idx.push_back(12 + e + (velocity ? velocity_index(system.tether(), j)
+                                         : position_index(system.tether(), j)));
+  return idx;
 }
 
 bool report_order(Complex a, Complex b) {
@@ -62,54 +62,75 @@ SystemConfig system_config(const LinearizedModel& model, double V) {
 linear::ModeSet axis_modes(const Linearization& lin, const TetheredSystem& system, Axis axis,
                            int tether_modes, double* untracked_max_re) {
   const Axis other = axis == Axis::longitudinal ? Axis::lateral : Axis::longitudinal;
+  const std::vector<int> idx = axis_states(system, axis), rest = axis_states(system, other);
+  const Eigen::MatrixXd& S = lin.state_matrix;
+  // The symmetry of the plane of the wind: the axis's block is uncoupled from the other's,
+  // to rounding (each entry a sum of products of the matrix's own size).
+  const double coupling = std::max(S(idx, rest).cwiseAbs().maxCoeff(), S(rest, idx).cwiseAbs().maxCoeff());
+  if (!(coupling <= 1e-9 * S.cwiseAbs().maxCoeff()))
+    throw NumericalError(fmt::format(
+        "the linearized model at V = {} m/s couples its longitudinal and lateral states "
+        "(largest entry {:.3g} of {:.3g}): its equilibrium is not symmetric about the plane of "
+        "the wind", lin.wind_speed, coupling, S.cwiseAbs().maxCoeff()));
+  Eigen::EigenSolver<Eigen::MatrixXd> es(S(idx, idx));
+  if (es.info() != Eigen::Success)
+    throw NumericalError(fmt::format(
+        "the eigenvalue iteration of the linearized model's {} states at V = {} m/s did not "
+        "converge", linear::axis_name(axis), lin.wind_speed));
+  const Eigen::VectorXcd& lambda = es.eigenvalues();
+  const Eigen::MatrixXcd& vectors = es.eigenvectors();
+  const int n = static_cast<int>(idx.size());
+
+  // Weighted vectors (header comment): the balloon's coordinates, then the nodes'.
   const auto& p = system.parameters();
+  const Eigen::Vector3d w = linear::balloon_mode_weights(axis, p);
+  const int nodes = system.dynamic() ? system.tether().interior_nodes() : 0;
+  const auto& comps = node_components(axis);
+  const int node_rows = nodes * static_cast<int>(comps.size());
   const double node_weight =
       system.dynamic() ? std::sqrt(system.tether().node_mass() / system.body().mass) : 0.0;
-  const Eigen::Vector3d w = linear::balloon_mode_weights(axis, p),
-                        wo = linear::balloon_mode_weights(other, p);
-  std::vector<int> mine;
-  for (int k = 0; k < lin.size(); ++k) {
-    const double a = weighted_vector(lin, system, axis, k, w, node_weight).squaredNorm();
-    const double b = weighted_vector(lin, system, other, k, wo, node_weight).squaredNorm();
-    if (a > b) mine.push_back(k);
-  }
-  const int nodes = system.dynamic() ? system.tether().interior_nodes() : 0;
-  const int expected = 6 + 2 * nodes * static_cast<int>(node_components(axis).size());
-  if (static_cast<int>(mine.size()) != expected)
-    throw NumericalError(fmt::format(
-        "the linearized model at V = {} m/s has {} {} modes where the symmetry of the plane "
-        "of the wind gives {}: its modes do not split into longitudinal and lateral ones",
-        lin.wind_speed, mine.size(), linear::axis_name(axis), expected));
+  auto weighted = [&](int k) {
+    Eigen::VectorXcd v(3 + node_rows);
+    for (int i = 0; i < 3; ++i) v(i) = vectors(i, k) * w(i);
+    for (int r = 0; r < node_rows; ++r)
+      v(3 + r) = vectors(6 + r, k) *
+                 (kStabilityFromEarth[comps[static_cast<std::size_t>(r) % comps.size()]] * node_weight);
+    return v;
+  };
+
+  std::vector<int> mine(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) mine[static_cast<std::size_t>(k)] = k;
+  const int expected = n;
   // The kept roots: the `tether_modes` lowest tether modes with the balloon's, i.e. the
   // 6 + 2 tether_modes roots of smallest |lambda| (a conjugate pair has one |lambda|, its
   // root with Im < 0 first).
   int kept = expected;
   if (tether_modes >= 0) kept = std::min(expected, 6 + 2 * tether_modes);
   std::stable_sort(mine.begin(), mine.end(), [&](int a, int b) {
-    const Complex la = lin.eigenvalues(a), lb = lin.eigenvalues(b);
+    const Complex la = lambda(a), lb = lambda(b);
     return std::abs(la) != std::abs(lb) ? std::abs(la) < std::abs(lb) : la.imag() < lb.imag();
   });
-  if (kept < expected && lin.eigenvalues(mine[static_cast<std::size_t>(kept - 1)]).imag() < 0.0)
+  if (kept < expected && lambda(mine[static_cast<std::size_t>(kept - 1)]).imag() < 0.0)
     throw NumericalError(fmt::format(
         "the linearized model at V = {} m/s: the {} {} roots of smallest |lambda| kept for "
         "tracking end within the conjugate pair {:.6g}{:+.6g}i",
         lin.wind_speed, kept, linear::axis_name(axis),
-        lin.eigenvalues(mine[static_cast<std::size_t>(kept - 1)]).real(),
-        lin.eigenvalues(mine[static_cast<std::size_t>(kept - 1)]).imag()));
+        lambda(mine[static_cast<std::size_t>(kept - 1)]).real(),
+        lambda(mine[static_cast<std::size_t>(kept - 1)]).imag()));
   if (untracked_max_re)
     for (std::size_t i = static_cast<std::size_t>(kept); i < mine.size(); ++i)
-      *untracked_max_re = std::max(*untracked_max_re, lin.eigenvalues(mine[i]).real());
+      *untracked_max_re = std::max(*untracked_max_re, lambda(mine[i]).real());
   mine.resize(static_cast<std::size_t>(kept));
   std::stable_sort(mine.begin(), mine.end(), [&](int a, int b) {
-    return report_order(lin.eigenvalues(a), lin.eigenvalues(b));
+    return report_order(lambda(a), lambda(b));
   });
   linear::ModeSet m;
   m.V = lin.wind_speed;
   m.roots.resize(kept);
   for (int i = 0; i < kept; ++i) {
     const int k = mine[static_cast<std::size_t>(i)];
-    m.roots(i) = lin.eigenvalues(k);
-    const Eigen::VectorXcd v = weighted_vector(lin, system, axis, k, w, node_weight);
+    m.roots(i) = lambda(k);
+    const Eigen::VectorXcd v = weighted(k);
     if (i == 0) m.vectors.resize(v.size(), kept);
     m.vectors.col(i) = v.normalized();
   }
@@ -189,7 +210,7 @@ const LinearizedPoint& LinearizedSolver::solve(double V) {
         e.trim.alpha + a.trim.alpha - b.trim.alpha};
   }
   TetheredSystem system(p_, aero_, config);
-  const Linearization lin = linearize(system);
+  const Linearization lin = linearize(system, kEquilibriumResidualBound, false);
   ++linearizations_;
   LinearizedPoint pt;
   pt.V = V;
