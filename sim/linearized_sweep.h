@@ -4,24 +4,24 @@
 // stability- or wind-axis aerodynamics) and its linearization (sim/linearization.h), its
 // modes split by axis into linear::ModeSets.
 //
-// Axis of a mode: by the symmetry of the vertical plane of the wind, every eigenvector lies
-// either in that plane (the balloon's x, z, theta and the tether nodes' x and z) or across
-// it (y, phi, psi and the nodes' y); a mode belongs to the axis holding the larger part of
-// its weighted vector below (the other part is rounding, below 1e-12). The quasi-static
+// Axes: by the symmetry of the vertical plane of the wind, the state matrix does not couple
+// the states in that plane (the balloon's x, z, theta, their rates, the tether nodes' x and z
+// displacements and velocities) with those across it (y, phi, psi, the nodes' y): each
+// axis's block is decomposed alone (checked uncoupled to 1e-9 of the largest entry; the
+// two eigenproblems of 162 and 84 states at N = 40 take a third of one of 246). The quasi-static
 // tether has no state: 6 roots per axis. The dynamic tether of N segments adds the motion of
 // its N - 1 interior nodes: 6 + 4 (N - 1) roots longitudinal (the nodes' transverse and
 // axial motion in the plane) and 6 + 2 (N - 1) lateral, at every speed.
 //
 // Tracked: the balloon's modes with the kTrackedTetherModes lowest tether modes of each axis,
 // i.e. the 6 + 2 kTrackedTetherModes roots of smallest |lambda| (all where there are fewer).
-// Above them lie the tether's higher string harmonics (the 11th of the reference balloon's
-// 61 m cable, N = 40, vibrates at about 30 rad/s at 20 m/s, where the balloon's modes stay
-// below 8 rad/s) and,
-// in the plane, its axial modes (from about 100 rad/s, and real roots near -1200 1/s), which
-// are the discretization's more than the balloon's: tracked too, their many real roots would
-// take the first positional names (long-1 ... long-36 at 1 m/s) and crowd the plots. A
-// root left out with Re >= 0 is a diagnostic ("untracked-unstable"). docs/performance.md
-// measures the tracking of all roots against this cut.
+// Above them lie the tether's higher string harmonics (at N = 40 the reference balloon's
+// 11th vibrates at about 30 rad/s at 20 m/s, where the balloon's modes stay below 8 rad/s)
+// and, in the plane, its axial modes (from about 100 rad/s, with real roots from -1200 1/s
+// down). Tracked too, those real roots would take the first positional names (long-1 ...
+// long-36 at 1 m/s) and crowd the tables and plots. A root left out with Re >= 0 is a
+// diagnostic ("untracked-unstable"). docs/performance.md measures the tracking of all roots
+// against this cut.
 //
 // The ModeSet of an axis (linear::ModeSet): rows 0..2 the axis's balloon coordinates of the
 // eigenvector ((x, z, theta) or (y, phi, psi), stability axes of the equilibrium at the
