@@ -1,13 +1,52 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: install the packages, build, run both stability
-# sweeps of the shipped default scenario (the LRC reference balloon), then cross-check its
-# least-stable longitudinal mode at 30 m/s against the nonlinear model (report, linearized and
-# fitted roots side by side), and render a short movie of the least-stable mode there.
+# sweeps of the shipped default scenario (the LRC reference balloon) with the 1973 model and
+# with the full nonlinear model linearized at each speed (dynamic tether, body added mass),
+# print the critical speed under both side by side, then cross-check its least-stable
+# longitudinal mode at 30 m/s against the nonlinear model (report, linearized and fitted
+# roots side by side), and render a short movie of the least-stable mode there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 ./build/app/kytoon sweep scenarios/lrc-reference.toml --out kytoon-results/lrc-reference "$@"
+./build/app/kytoon sweep scenarios/lrc-reference.toml --model linearized --tether dynamic \
+  --added-mass body --out kytoon-results/lrc-reference-full-model
+
+# The critical speeds of one axis folder of a sweep: "<name> (<mode>) unstable above V m/s"
+# (or "stable above": unstable below), or "none" and whether every root is damped.
+critical() {
+  awk -F, '
+    FNR == 1 { next }
+    FILENAME ~ /roots.csv$/ {
+      name[$4 "@" $1] = $5; re[$4 "@" $1] = $2; speed[$4] = speed[$4] " " $1
+      if (!seen++ || $2 + 0 > most) most = $2 + 0
+      next
+    }
+    {
+      n = split(speed[$1], v, " "); at = v[1]; above = v[n]
+      for (i = n; i >= 1; i--) if (v[i] + 0 > $2 + 0) above = v[i]
+      for (i = 1; i <= n; i++) if (v[i] + 0 <= $2 + 0) at = v[i]
+      side = re[$1 "@" above] + 0 > 0 ? "unstable" : "stable"
+      printf "%s%s (%s) %s above %.3f m/s", sep, name[$1 "@" at], $1, side, $2; sep = "; "
+    }
+    END {
+      if (sep == "") printf "none, %s", most < 0 ? "damped at every speed" : "unstable throughout"
+      print ""
+    }' "$1/roots.csv" "$1/critical.csv"
+}
+echo
+echo "Critical wind speed of the reference balloon, where a mode's damping changes sign:"
+for model in "1973 model (Neumark's massless cable, the report's added masses):lrc-reference" \
+             "full model (dynamic 40-segment tether, body-axis added mass):lrc-reference-full-model"; do
+  dir="kytoon-results/${model##*:}"
+  echo "  ${model%%:*}"
+  echo "    longitudinal: $(critical "$dir/longitudinal");  lateral: $(critical "$dir/lateral")"
+done
+echo "  (tables in kytoon-results/lrc-reference/ and kytoon-results/lrc-reference-full-model/;"
+echo "  docs/validation.md, \"The full model's sweep\", compares the models)"
+echo
+
 ./build/app/kytoon crosscheck scenarios/lrc-reference.toml --axis longitudinal --speed 30 \
   --mode least-stable --out kytoon-results/lrc-reference-crosscheck
 ./build/app/kytoon render --case kytoon-results/lrc-reference --mode least-stable --speed 30 \
