@@ -43,8 +43,9 @@ Tracked track(const std::vector<linear::ModeSet>& modes, const linear::TrackingP
 }
 
 // Level 1 over a sweep: each of the 6 roots of each axis at each speed within
-// kLevel1Tolerance (0.5 % of |lambda|, the cross-check contract; measured at N = 40 about
-// 2.5e-4 at 10 m/s, the tether's discretization) of the linear module's with the consistent
+// kLevel1Tolerance (0.5 % of |lambda|, the cross-check contract; measured at N = 40 at most
+// 3.3e-4 longitudinal at 5 m/s and 1.3e-5 lateral, the tether's discretization) of the
+// linear module's with the consistent
 // options, the same mode (MAC of the weighted balloon vectors above 0.999, as
 // Linearization.Level1AgreesWithTheLinearModuleWithinHalfAPercent asks of the matched
 // pairs), and tracked under the same name; the critical speed of the linear module's is
