@@ -83,7 +83,8 @@ TEST_F(LinearizedSweepCommand, FullModelModesAreTrackedContinuously) {
     // Continuity: at every speed of the coarse sweep, each root carries the name of the same
     // root of the fine sweep (the same model at the same speed: the roots agree to the
     // static solve's tolerance, ~1e-9 of |lambda|; 1e-6 picks the same root).
-    const Roots a = read_roots(coarse / axis / "roots.csv"), b = read_roots(fine / axis / "roots.csv");
+    const Roots a = read_roots(coarse / axis / "roots.csv");
+    const Roots b = read_roots(fine / axis / "roots.csv");
     ASSERT_EQ(a.V.size() * 37, b.V.size() * 10);  // the same roots per speed
     std::size_t compared = 0;
     for (std::size_t i = 0; i < a.V.size(); ++i)
@@ -91,19 +92,23 @@ TEST_F(LinearizedSweepCommand, FullModelModesAreTrackedContinuously) {
         if (b.V[j] != a.V[i]) continue;
         const double d = std::hypot(a.re[i] - b.re[j], a.im[i] - b.im[j]);
         if (d > 1e-6 * std::hypot(a.re[i], a.im[i])) continue;
-        EXPECT_EQ(a.mode[i], b.mode[j]) << "V = " << a.V[i] << " root " << a.re[i] << "+" << a.im[i] << "i";
+        EXPECT_EQ(a.mode[i], b.mode[j])
+            << "V = " << a.V[i] << " root " << a.re[i] << "+" << a.im[i] << "i";
         ++compared;
       }
     EXPECT_EQ(compared, a.V.size());
 
-    // The critical speeds of both sweeps agree (each refined to 1e-6 m/s); the reference
+    // The critical speeds of both sweeps agree (each refined to 1e-6 m/s, the bound 10 times
+    // that); the reference
     // balloon's full model has none from 5 to 50 m/s: the moving tether damps the
     // oscillation that the 1973 model has unstable above 22.362 m/s (docs/validation.md).
-    const auto sa = read_json(coarse / axis / "summary.json"), sb = read_json(fine / axis / "summary.json");
+    const auto sa = read_json(coarse / axis / "summary.json");
+    const auto sb = read_json(fine / axis / "summary.json");
     ASSERT_EQ(sa["critical_speeds"].size(), sb["critical_speeds"].size());
     for (std::size_t c = 0; c < sa["critical_speeds"].size(); ++c) {
       EXPECT_EQ(sa["critical_speeds"][c]["mode"], sb["critical_speeds"][c]["mode"]);
-      EXPECT_NEAR(sa["critical_speeds"][c]["V"].get<double>(), sb["critical_speeds"][c]["V"].get<double>(), 1e-5);
+      EXPECT_NEAR(sa["critical_speeds"][c]["V"].get<double>(),
+                  sb["critical_speeds"][c]["V"].get<double>(), 1e-5);
     }
     EXPECT_TRUE(sa["critical_speeds"].empty()) << sa["critical_speeds"].dump();
     EXPECT_LT(sa["least_stable_root"][axis]["root"]["re"].get<double>(), 0.0);
@@ -119,8 +124,9 @@ TEST_F(LinearizedSweepCommand, FullModelModesAreTrackedContinuously) {
 
 // The Level-1 configuration through the command line: a scenario with the consistent options
 // (pitch_rate_drag = "reference_point") swept by both models gives one critical speed of
-// long-1 each, 22.745 and 22.748 m/s; tests/sim/linearized_sweep_test.cc derives the bound
-// (0.3 m/s) from the Level-1 tolerance on the root and the slope of Re.
+// long-1 each, 22.745 and 22.748 m/s: within a tenth of the 0.3 m/s that the Level-1
+// tolerance on the root allows over the slope of Re (derived in
+// tests/sim/linearized_sweep_test.cc); 22.745 to the 5e-4 m/s of its printed digits.
 TEST_F(LinearizedSweepCommand, QuasiStaticCriticalSpeedIsTheLinearModules) {
   const fs::path scenario = dir_.path() / "consistent.toml";
   {
@@ -139,7 +145,8 @@ TEST_F(LinearizedSweepCommand, QuasiStaticCriticalSpeedIsTheLinearModules) {
   EXPECT_EQ(l["critical_speeds"][0]["mode"], "long-1");
   EXPECT_EQ(r["model"]["name"], "report");
   EXPECT_EQ(l["model"]["tether"], "quasi-static");
-  EXPECT_NEAR(l["critical_speeds"][0]["V"].get<double>(), r["critical_speeds"][0]["V"].get<double>(), 0.03);
+  EXPECT_NEAR(l["critical_speeds"][0]["V"].get<double>(),
+              r["critical_speeds"][0]["V"].get<double>(), 0.03);
   EXPECT_NEAR(r["critical_speeds"][0]["V"].get<double>(), 22.745, 5e-4);
 }
 

@@ -42,6 +42,11 @@ Tracked track(const std::vector<linear::ModeSet>& modes, const linear::TrackingP
   return t;
 }
 
+// The tracked name of root k at speed s.
+const std::string& branch(const Tracked& t, std::size_t s, int k) {
+  return t.tracking.names[static_cast<std::size_t>(t.tracking.branch_of[s][static_cast<std::size_t>(k)])];
+}
+
 // Level 1 over a sweep: each of the 6 roots of each axis at each speed within
 // kLevel1Tolerance (0.5 % of |lambda|, the cross-check contract; measured at N = 40 at most
 // 3.3e-4 longitudinal at 5 m/s and 1.3e-5 lateral, the tether's discretization) of the
@@ -79,9 +84,7 @@ TEST(LinearizedSweep, QuasiStaticSweepReproducesTheLinearModule) {
                   kLevel1Tolerance)
             << where;
         EXPECT_GT(linear::mac(m.vectors.col(best), r.vectors.col(i)), 0.999) << where;
-        EXPECT_EQ(mine.tracking.names[static_cast<std::size_t>(mine.tracking.branch_of[s][static_cast<std::size_t>(best)])],
-                  theirs.tracking.names[static_cast<std::size_t>(theirs.tracking.branch_of[s][static_cast<std::size_t>(i)])])
-            << where;
+        EXPECT_EQ(branch(mine, s, best), branch(theirs, s, i)) << where;
       }
     }
     ASSERT_EQ(mine.crossings.size(), theirs.crossings.size());
@@ -96,8 +99,7 @@ TEST(LinearizedSweep, QuasiStaticSweepReproducesTheLinearModule) {
       while (speeds[s + 1] < y.V) ++s;
       auto re_of = [&](std::size_t at) {
         for (int k = 0; k < 6; ++k)
-          if (theirs.tracking.names[static_cast<std::size_t>(theirs.tracking.branch_of[at][static_cast<std::size_t>(k)])] == y.mode)
-            return theirs.modes[at].roots(k).real();
+          if (branch(theirs, at, k) == y.mode) return theirs.modes[at].roots(k).real();
         return std::nan("");
       };
       const double slope = (re_of(s + 1) - re_of(s)) / (speeds[s + 1] - speeds[s]);
