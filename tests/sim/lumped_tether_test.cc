@@ -492,6 +492,31 @@ TEST(DynamicTether, StartsAtRestInEquilibrium) {
   }
 }
 
+// An elastic cable held nearly straight up (the balloon at 2.5 m/s pulls the attachment
+// 3.5 mm beyond the unstretched length): from its straight start Newton stalled at a
+// scaled residual of 0.62; the solve continues from a sagging cable instead. Its solution
+// is the one a start from a nearby solved cable reaches, to the solve's tolerance (nodes
+// within 1e-9 of the segment length: 1e-11 of a node load over stiffnesses of EA/L0).
+TEST(DynamicTether, NearlyStraightElasticCableIsSolvedFromAColdStart) {
+  const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 40),
+                       std::make_shared<const GroundContact>());
+  QuasiStaticOptions o;
+  o.axial_stiffness = t.parameters().axial_stiffness;
+  for (const double z : {-60.93, -60.95}) {
+    SCOPED_TRACE(z);
+    const Vec3 top(2.99444, 0.0, z);
+    ASSERT_GT(top.norm(), t.parameters().length);
+    const QuasiStaticSolution near = solve_quasi_static(t, Vec3(2.99221, 0.0, -60.9154), 2.5,
+                                                        nullptr, o);
+    const QuasiStaticSolution cold = solve_quasi_static(t, top, 2.5, nullptr, o);
+    const QuasiStaticSolution warm = solve_quasi_static(t, top, 2.5, &near, o);
+    EXPECT_LE(cold.residual, o.tolerance * 1e3);
+    for (std::size_t j = 0; j < cold.nodes.size(); ++j)
+      EXPECT_LT((cold.nodes[j] - warm.nodes[j]).norm(), 1e-9 * t.segment_length()) << j;
+    EXPECT_NEAR(cold.T1, warm.T1, 1e-9 * warm.T1);
+  }
+}
+
 TEST(DynamicTether, AutoDiffJacobianMatchesFiniteDifferences) {
   // The same template with Eigen's AutoDiffScalar gives the right-hand side's Jacobian with
   // respect to the state and the attachment position and velocity. Central differences with
