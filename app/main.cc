@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   cmd->add_option("--model", sweep.model,
                   "report (the 1973 equations with Neumark's cable, default) or linearized (the\n"
                   "nonlinear model linearized about its static equilibrium at each speed, as\n"
-                  "kytoon linearize does; its modes tracked alike; no --classic)")
+                  "kytoon linearize does; its modes tracked alike; without the 1973 model's\n"
+                  "own aero.csv, springs.csv, uncoupled.csv and --classic listings)")
       ->check(CLI::IsMember({"report", "linearized"}));
   cmd->add_option("--tether", sweep.tether,
                   "with --model linearized: quasi-static (default) or dynamic (node masses, EA,\n"
@@ -90,9 +91,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"stability", "wind"}));
   cmd->footer(
       "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
-      "tether.csv, summary.json, and for the 1973 model aero.csv, springs.csv, uncoupled.csv\n"
-      "(columns and units: docs/outputs.md). Modes are tracked across the sweep (names long-1,\n"
-      "long-1c, lat-2 ...).");
+      "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
+      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
 
   kytoon::app::PlotRequest plot;
   std::vector<double> v_range, re_range, im_range;
