@@ -1,6 +1,7 @@
 #include "linear/axis_model.h"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 
@@ -117,6 +118,7 @@ AxisModel longitudinal_model(const BalloonParameters& p, const AeroModel&, const
       k.kzx / mz, k.kzz / mz, (kzt + qS * CLA) / mz,                                       //
       ktx / Iy, ktz / Iy, (ms1 + kttd + kttt) / Iy - qS * cbar * CMA / Iy;
 
+  m.leading_determinant = mx * mz * Iy * s.A.determinant();
   m.aero = {t.alpha * kDeg, CD, CL, CM, CDA, CLA, CMA, CLQ, CMAD, CMQ};
   m.springs = {k.kxx, k.kxz, kxt, k.kzx, k.kzz, kzt, ktx, ktz, kttd, kttt};
   return m;
@@ -187,6 +189,7 @@ AxisModel lateral_model(const BalloonParameters& p, const AeroModel& aero, const
       kyp / Ix, (kpp + hk2 * T1s1 + ms.ms1) / Ix, (kps + qS * (cbar * CLB - hk2 * CD)) / Ix,  //
       kys / Iz, (kps + ms.ms2 - hk1 * T1s1) / Iz, (kss + qS * (cbar * CNB + hk1 * CD)) / Iz;
 
+  m.leading_determinant = my * Ix * Iz * s.A.determinant();
   m.aero = {a * kDeg, CD, CL, CLB, CLBD, CLP, CLR, CNB, CNBD, CNP, CNR, CYB, CYBD, CYP, CYR};
   m.springs = {kyy, kyp, kys, kpp, kps, kss};
   return m;

@@ -73,6 +73,11 @@ struct AxisModel {
   std::vector<double> aero;     // tape 30 values after V, in aero_columns() order
   std::vector<double> springs;  // tape 31 values after V, in spring_columns() order
   SecondOrderSystem system;     // rows: x, z, theta or y, phi, psi equations
+  // Determinant of the equations' leading (mass) matrix before each row is divided by its
+  // mass or inertia: m_x m_z I_y det A (longitudinal), m_y I_x I_z det A (lateral), with the
+  // aerodynamic apparent masses in m_z and m_y; kg^2 kg m^2. Where it is 0 a root passes
+  // through infinity.
+  double leading_determinant = 0.0;
 };
 
 // Column names (after V) of aero.csv and springs.csv: the tape 30 and 31 headings.

@@ -162,14 +162,18 @@ std::vector<CablePoint> flying_cable_shape(const CableProperties& cable, const C
   return out;
 }
 
+double spring_denominator(const CableProperties& cable, const CableEquilibrium& eq) {
+  return eq.x1 * (std::sin(eq.gamma1) - std::sin(eq.gamma0)) +
+         eq.z1 * (std::cos(eq.gamma0) - std::cos(eq.gamma1)) -
+         cable.length * std::sin(eq.gamma1 - eq.gamma0);  // (17)
+}
+
 CableSprings longitudinal_springs(const CableProperties& cable, const CableEquilibrium& eq) {
   const double n = cable.drag_per_length, w = cable.weight_per_length, l = cable.length;
   const double s0 = std::sin(eq.gamma0), c0 = std::cos(eq.gamma0);
   const double s1 = std::sin(eq.gamma1), c1 = std::cos(eq.gamma1);
   const double s1_3 = s1 * s1 * s1;
-  const double delta =
-      eq.x1 * (s1 - s0) + eq.z1 * (c0 - c1) - l * std::sin(eq.gamma1 - eq.gamma0);  // (17)
-  const double r = 1.0 / delta;
+  const double r = 1.0 / spring_denominator(cable, eq);
   const double vertical = w + n * s1 * s1 * c1;
   CableSprings k;
   k.kxx = r * (eq.T1 * c1 * (s1 - s0) + n * (eq.z1 - l * s0) * s1_3);      // (16a)

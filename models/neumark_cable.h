@@ -58,6 +58,12 @@ struct CableSprings {
   double kxx = 0.0, kxz = 0.0, kzx = 0.0, kzz = 0.0;
 };
 CableSprings longitudinal_springs(const CableProperties& cable, const CableEquilibrium& eq);
+// Delta of eq. (17), the denominator of the four springs (16), m:
+//   x1 (sin g1 - sin g0) + z1 (cos g0 - cos g1) - l_c sin(g1 - g0).
+// Positive for a flying cable; with the cable on the ground (eq.on_ground, g0 clamped at 0)
+// the flying part does not meet l_c and Delta can pass through 0, where the springs and the
+// longitudinal roots they hold pass through infinity.
+double spring_denominator(const CableProperties& cable, const CableEquilibrium& eq);
 
 // Lateral spring k_yy at the attachment point, N/m, in the form of the listing's YSUBY:
 //   k_yy = n sqrt(tau1 (sin^2 g1 + 2p cos g1)) / Integral_{g0}^{g1} sqrt(tau/(sin^2 g + 2p cos g)) dg
