@@ -64,7 +64,11 @@ CaseRun run_case(CaseConfig config) {
       // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
       const Diagnostics& td = run.tracking.back().diagnostics;
       run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
-      run.crossings.push_back(linear::find_mode_crossings(run.modes.back(), run.tracking.back(), problem));
+      run.stability.push_back(linear::classify_stability(run.modes.back(), run.tracking.back(),
+                                                         problem, run.sweep.diagnostics));
+      run.margins.push_back(linear::stability_margins(run.modes.back(), run.tracking.back(),
+                                                      run.names.back(),
+                                                      run.stability.back().invalid_regions));
     }
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;

@@ -1,6 +1,7 @@
 #include "app/sweep_report.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <boost/version.hpp>
 #include <cmath>
 #include <fmt/format.h>
@@ -67,6 +68,100 @@ void write_mode_table_row(CsvTable& t, double V, const std::string& mode,
   t.end_row();
 }
 
+// A free text in a CSV cell: the tables are read without quoting, so a comma becomes ';'.
+std::string csv_cell(std::string_view text) {
+  std::string s(text);
+  for (char& c : s)
+    if (c == ',') c = ';';
+    else if (c == '\n') c = ' ';
+  return s;
+}
+
+// How a branch's stability differs on the two sides of an event.
+std::string direction_text(bool unstable_below, bool unstable_above) {
+  if (unstable_below == unstable_above)
+    return unstable_above ? "unstable on both sides" : "stable on both sides";
+  return unstable_above ? "unstable above" : "stable above";
+}
+
+std::string crossing_kind(const linear::StabilityEvent& e) {
+  return e.kind != linear::EventKind::crossing ? "" : e.oscillatory ? "oscillatory" : "divergence";
+}
+
+nlohmann::json optional_json(const std::optional<double>& x) {
+  return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
+}
+
+void number_or_empty(CsvTable& t, const std::optional<double>& x) {
+  if (x) t.number(*x);
+  else t.text("");
+}
+
+void write_critical_and_events(const linear::AxisStability& st, const fs::path& dir) {
+  CsvTable critical(dir / "critical.csv",
+                    {"mode", "V", "re", "im", "kind", "name", "direction", "valid", "reason"});
+  CsvTable events(dir / "events.csv",
+                  {"event", "V", "kind", "mode", "name", "re", "im", "direction", "below_re",
+                   "below_im", "above_re", "above_im", "V_lo", "lo_re", "lo_im", "V_hi", "hi_re",
+                   "hi_im", "valid", "reason", "detail"});
+  for (std::size_t i = 0; i < st.events.size(); ++i) {
+    const auto& e = st.events[i];
+    const bool finite_root = e.kind == linear::EventKind::crossing ||
+                             e.kind == linear::EventKind::merge ||
+                             e.kind == linear::EventKind::split;
+    if (e.kind == linear::EventKind::crossing) {
+      const auto& b = e.branches.front();
+      critical.text(b.mode).number(e.V).number(e.root.real()).number(e.root.imag());
+      critical.text(crossing_kind(e)).text(b.name);
+      critical.text(direction_text(b.unstable_below, b.unstable_above));
+      critical.text(e.valid ? "yes" : "no").text(csv_cell(e.invalid_reason));
+      critical.end_row();
+    }
+    for (const auto& b : e.branches) {
+      events.number(static_cast<double>(i + 1)).number(e.V);
+      events.text(e.kind == linear::EventKind::crossing
+                      ? fmt::format("crossing-{}", crossing_kind(e))
+                      : std::string(linear::event_kind_name(e.kind)));
+      events.text(b.mode).text(b.name);
+      if (finite_root) events.number(e.root.real()).number(e.root.imag());
+      else events.text("").text("");
+      events.text(direction_text(b.unstable_below, b.unstable_above));
+      events.number(b.below.real()).number(b.below.imag()).number(b.above.real()).number(b.above.imag());
+      events.number(e.V_lo).number(b.at_lo.real()).number(b.at_lo.imag());
+      events.number(e.V_hi).number(b.at_hi.real()).number(b.at_hi.imag());
+      events.text(e.valid ? "yes" : "no").text(csv_cell(e.invalid_reason)).text(csv_cell(e.reason));
+      events.end_row();
+    }
+  }
+  critical.write();
+  events.write();
+}
+
+void write_margins(const std::vector<linear::SpeedMargin>& margins, const fs::path& dir) {
+  CsvTable t(dir / "margins.csv",
+             {"V", "mode", "name", "re", "im", "damping_ratio", "time_to_double_s",
+              "time_to_half_s", "nearest_neutral_mode", "nearest_neutral_name",
+              "nearest_neutral_re", "nearest_neutral_im", "nearest_neutral_damping_ratio",
+              "near_neutral", "valid", "reason"});
+  for (const auto& m : margins) {
+    const auto& l = m.least_stable;
+    t.number(m.V).text(l.mode).text(l.name).number(l.lambda.real()).number(l.lambda.imag());
+    number_or_empty(t, l.damping_ratio);
+    number_or_empty(t, m.time_to_double);
+    number_or_empty(t, m.time_to_half);
+    const auto& nn = m.nearest_neutral;
+    if (nn.root >= 0) {
+      t.text(nn.mode).text(nn.name).number(nn.lambda.real()).number(nn.lambda.imag());
+      number_or_empty(t, nn.damping_ratio);
+    } else {
+      t.text("").text("").text("").text("").text("");
+    }
+    t.text(m.near_neutral ? "yes" : "no").text(m.valid ? "yes" : "no").text(csv_cell(m.invalid_reason));
+    t.end_row();
+  }
+  t.write();
+}
+
 void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
   const linear::ModeTracking& tr = run.tracking[a];
@@ -84,12 +179,8 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   CsvTable table(dir / "mode_table.csv",
                  {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
                   "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
-  CsvTable critical(dir / "critical.csv", {"mode", "V", "re", "im", "kind"});
-  for (const auto& c : run.crossings[a]) {
-    critical.text(c.mode).number(c.V).number(c.root.real()).number(c.root.imag());
-    critical.text(c.oscillatory ? "oscillatory" : "divergence");
-    critical.end_row();
-  }
+  write_critical_and_events(run.stability[a], dir);
+  write_margins(run.margins[a], dir);
   CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
   CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
   CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
@@ -132,7 +223,7 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
     tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
     tether.end_row();
   }
-  for (const CsvTable* t : {&roots, &modes, &table, &critical, &aero, &springs, &uncoupled, &tether})
+  for (const CsvTable* t : {&roots, &modes, &table, &aero, &springs, &uncoupled, &tether})
     t->write();
 }
 
@@ -179,38 +270,125 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
                  {"alpha_max_deg", eqs[imax].trim.alpha * kDeg}, {"V_at_max", eqs[imax].V}};
 
   json least = json::object();
+  json crit = json::array(), events = json::array(), intervals = json::array();
+  json regions = json::array(), margins = json::array();
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
     const auto& ax = run.sweep.axes[a];
     if (axis && ax.axis != *axis) continue;
-    const auto& tr = run.tracking[a];
-    std::size_t best_s = 0, best_k = 6;
-    for (std::size_t s = 0; s < ax.points.size(); ++s)
-      for (std::size_t k = 0; k < 6; ++k) {
-        const Complex r = ax.points[s].eigen.roots[k];
-        if (r.imag() >= 0.0 &&
-            (best_k == 6 || r.real() > ax.points[best_s].eigen.roots[best_k].real()))
-          best_s = s, best_k = k;
+    const std::string axis_text(linear::axis_name(ax.axis));
+    const auto& st = run.stability[a];
+    const auto& mg = run.margins[a];
+
+    // The least-stable root over the sweep, and over the speeds where the model holds.
+    const auto largest = [&](bool valid_only) {
+      const linear::SpeedMargin* best = nullptr;
+      for (const auto& m : mg)
+        if (m.least_stable.root >= 0 && (!valid_only || m.valid) &&
+            (!best || m.least_stable.lambda.real() > best->least_stable.lambda.real()))
+          best = &m;
+      return best;
+    };
+    const auto least_json = [](const linear::SpeedMargin& m) {
+      return json{{"V", m.V},
+                  {"mode", m.least_stable.mode},
+                  {"name", m.least_stable.name},
+                  {"root", complex_json(m.least_stable.lambda)},
+                  {"valid", m.valid},
+                  {"invalid_reason", m.invalid_reason}};
+    };
+    if (const auto* best = largest(false)) {
+      json l = least_json(*best);
+      const auto* valid_best = largest(true);
+      l["where_valid"] = !best->valid && valid_best ? least_json(*valid_best) : json(nullptr);
+      least[axis_text] = l;
+    }
+
+    for (const auto& r : st.invalid_regions)
+      regions.push_back({{"axis", axis_text}, {"code", r.code}, {"reason", r.reason},
+                         {"lo", r.lo}, {"hi", r.hi}, {"from_lowest", r.from_lowest},
+                         {"to_highest", r.to_highest}, {"refined", r.refined}});
+
+    for (std::size_t i = 0; i < st.events.size(); ++i) {
+      const auto& e = st.events[i];
+      const bool finite_root = e.kind == linear::EventKind::crossing ||
+                               e.kind == linear::EventKind::merge ||
+                               e.kind == linear::EventKind::split;
+      json branches = json::array();
+      for (const auto& b : e.branches)
+        branches.push_back({{"mode", b.mode}, {"name", b.name},
+                            {"below", complex_json(b.below)}, {"above", complex_json(b.above)},
+                            {"at_lo", complex_json(b.at_lo)}, {"at_hi", complex_json(b.at_hi)},
+                            {"unstable_below", b.unstable_below},
+                            {"unstable_above", b.unstable_above},
+                            {"direction", direction_text(b.unstable_below, b.unstable_above)}});
+      json ev = {{"axis", axis_text},
+                 {"event", i + 1},
+                 {"kind", linear::event_kind_name(e.kind)},
+                 {"V", e.V},
+                 {"V_lo", e.V_lo},
+                 {"V_hi", e.V_hi},
+                 {"root", finite_root ? complex_json(e.root) : json(nullptr)},
+                 {"branches", branches},
+                 {"detail", e.reason},
+                 {"valid", e.valid},
+                 {"invalid_reason", e.invalid_reason}};
+      if (e.kind == linear::EventKind::crossing) ev["crossing"] = crossing_kind(e);
+      if (e.kind == linear::EventKind::through_infinity) ev["offset"] = e.offset;
+      events.push_back(ev);
+      if (e.kind == linear::EventKind::crossing) {
+        const auto& b = e.branches.front();
+        crit.push_back({{"axis", axis_text},
+                        {"mode", b.mode},
+                        {"name", b.name},
+                        {"V", e.V},
+                        {"root", complex_json(e.root)},
+                        {"kind", crossing_kind(e)},
+                        {"direction", direction_text(b.unstable_below, b.unstable_above)},
+                        {"valid", e.valid},
+                        {"invalid_reason", e.invalid_reason}});
       }
-    if (best_k < 6)
-      least[std::string(linear::axis_name(ax.axis))] = {
-          {"V", ax.points[best_s].V},
-          {"mode", tr.names[static_cast<std::size_t>(tr.branch_of[best_s][best_k])]},
-          {"name", run.names[a][best_s][best_k]},
-          {"root", complex_json(ax.points[best_s].eigen.roots[best_k])}};
+    }
+
+    const auto end_json = [](const linear::IntervalEnd& e) {
+      return json{{"V", e.V},
+                  {"end", linear::end_kind_name(e.kind)},
+                  {"mode", e.mode},
+                  {"event", e.event >= 0 ? json(e.event + 1) : json(nullptr)},
+                  {"valid", e.valid},
+                  {"invalid_reason", e.invalid_reason}};
+    };
+    for (const auto& u : st.intervals) {
+      json branches = json::array();
+      for (const auto& b : u.branches)
+        branches.push_back({{"mode", b.mode}, {"name", b.name}, {"oscillatory", b.oscillatory},
+                            {"lo", end_json(b.lo)}, {"hi", end_json(b.hi)}});
+      intervals.push_back({{"axis", axis_text}, {"lo", end_json(u.lo)}, {"hi", end_json(u.hi)},
+                           {"branches", branches}});
+    }
+
+    const auto mode_json = [](const linear::MarginMode& m) {
+      return m.root < 0 ? json(nullptr)
+                        : json{{"mode", m.mode}, {"name", m.name}, {"root", complex_json(m.lambda)},
+                               {"damping_ratio", optional_json(m.damping_ratio)}};
+    };
+    for (const auto& m : mg)
+      margins.push_back({{"axis", axis_text},
+                         {"V", m.V},
+                         {"least_stable", mode_json(m.least_stable)},
+                         {"time_to_double_s", optional_json(m.time_to_double)},
+                         {"time_to_half_s", optional_json(m.time_to_half)},
+                         {"nearest_neutral", mode_json(m.nearest_neutral)},
+                         {"near_neutral", m.near_neutral},
+                         {"valid", m.valid},
+                         {"invalid_reason", m.invalid_reason}});
   }
   j["least_stable_root"] = least;
-
-  json crit = json::array();
-  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
-    for (const auto& cs : run.crossings[a])
-      if (!axis || run.sweep.axes[a].axis == *axis)
-      crit.push_back({{"axis", linear::axis_name(run.sweep.axes[a].axis)},
-                      {"mode", cs.mode},
-                      {"V", cs.V},
-                      {"root", complex_json(cs.root)},
-                      {"kind", cs.oscillatory ? "oscillatory" : "divergence"},
-                      {"direction", cs.onset ? "unstable above" : "stable above"}});
+  j["invalid_regions"] = regions;
+  j["instability_intervals"] = intervals;
   j["critical_speeds"] = crit;
+  j["events"] = events;
+  j["near_neutral_damping"] = linear::kNearNeutralDamping;
+  j["margins"] = margins;
   json refinements = json::object();
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
     if (!axis || run.sweep.axes[a].axis == *axis)
@@ -238,6 +416,166 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
   write_text_file(dir / "summary.json", case_summary(run, nullptr).dump(2) + "\n");
 }
 
+namespace {
+
+constexpr const char* kNotValidHere = "  [model not valid here]";
+
+// A speed to the refinement's 1e-6 m/s, without trailing zeros: 22.361694, 26.515272, 3.
+std::string vtext(double V) {
+  std::string t = fmt::format("{:.6f}", V);
+  while (t.back() == '0') t.pop_back();
+  if (t.back() == '.') t.pop_back();
+  return t;
+}
+
+std::string root_text(Complex r) {
+  return r.imag() == 0.0 ? fmt::format("{:.5g}", r.real())
+                         : fmt::format("{:.5g} {:+.5g}i", r.real(), r.imag());
+}
+
+std::string region_text(const linear::InvalidRegion& r) {
+  std::string where;
+  if (r.from_lowest && r.to_highest) where = "over the whole sweep";
+  else if (r.from_lowest) where = fmt::format("{} {} m/s", r.refined ? "below" : "up to", vtext(r.hi));
+  else if (r.to_highest) where = fmt::format("{} {} m/s", r.refined ? "above" : "from", vtext(r.lo));
+  else where = fmt::format("from {} to {} m/s", vtext(r.lo), vtext(r.hi));
+  return fmt::format("model not valid {}: {}", where, r.reason);
+}
+
+std::string end_text(const linear::IntervalEnd& e, const std::vector<double>& speeds) {
+  if (e.kind == linear::EndKind::sweep_end)
+    return fmt::format("the {} speed ({} m/s)", !speeds.empty() && e.V == speeds.front() ? "first" : "last",
+                       vtext(e.V));
+  const char* what = e.kind == linear::EndKind::crossing           ? "a crossing"
+                     : e.kind == linear::EndKind::through_infinity ? "through infinity"
+                     : e.kind == linear::EndKind::merge            ? "a merge"
+                     : e.kind == linear::EndKind::split            ? "a split"
+                                                                   : "not classified";
+  return fmt::format("{} m/s ({})", vtext(e.V), what);
+}
+
+std::string ends_mark(const linear::IntervalEnd& lo, const linear::IntervalEnd& hi) {
+  if (!lo.valid && !hi.valid) return kNotValidHere;
+  if (!lo.valid) return fmt::format("  [model not valid at {} m/s]", vtext(lo.V));
+  if (!hi.valid) return fmt::format("  [model not valid at {} m/s]", vtext(hi.V));
+  return "";
+}
+
+std::string branch_text(const linear::BranchInterval& b) {
+  return fmt::format("{}, {}", linear::describe_mode(b.name, b.mode),
+                     b.oscillatory ? "oscillatory" : "a real root");
+}
+
+// The roots of an event's branches on one side: "a real root 2614.3", "real roots 2614.3 and
+// -2618.6", "a complex pair -2.1264 +- 2616.5i".
+std::string side_text(const std::vector<Complex>& roots) {
+  if (roots.size() == 2 && roots[0].imag() != 0.0 && std::abs(roots[0] - std::conj(roots[1])) <=
+                                                          1e-9 * std::abs(roots[0]))
+    return fmt::format("a complex pair {:.5g} +- {:.5g}i", roots[0].real(), std::abs(roots[0].imag()));
+  std::string t;
+  bool all_real = true;
+  for (std::size_t i = 0; i < roots.size(); ++i) {
+    all_real = all_real && roots[i].imag() == 0.0;
+    t += i == 0 ? "" : i + 1 == roots.size() ? " and " : ", ";
+    t += root_text(roots[i]);
+  }
+  return fmt::format("{}{}", all_real ? (roots.size() == 1 ? "a real root " : "real roots ") : "roots ", t);
+}
+
+std::string event_text(const linear::StabilityEvent& e) {
+  using linear::EventKind;
+  const auto& b0 = e.branches.front();
+  std::string t;
+  std::vector<std::string> who;
+  for (const auto& b : e.branches) who.push_back(linear::describe_mode(b.name, b.mode));
+  const auto joined = [&]() {
+    std::string w;
+    for (std::size_t i = 0; i < who.size(); ++i) {
+      w += i == 0 ? "" : i + 1 == who.size() ? " and " : ", ";
+      w += who[i];
+    }
+    return w;
+  };
+  switch (e.kind) {
+    case EventKind::crossing:
+      t = fmt::format("critical speed {} m/s: {}, ", vtext(e.V), who[0]);
+      t += e.oscillatory ? fmt::format("oscillatory (Hopf), Im = {:.5g} rad/s", e.root.imag())
+                         : std::string("divergence (a real root through 0)");
+      t += ", " + direction_text(b0.unstable_below, b0.unstable_above);
+      break;
+    case EventKind::through_infinity: {
+      std::vector<Complex> at_lo, below, above, at_hi;
+      for (const auto& b : e.branches) {
+        at_lo.push_back(b.at_lo), below.push_back(b.below);
+        above.push_back(b.above), at_hi.push_back(b.at_hi);
+      }
+      // "real roots 1.5 and -6.2 at 26 m/s, 2614 and -2618 just below": the kind once if it
+      // is the same on both.
+      const auto pair_text = [](const std::vector<Complex>& far, const std::string& where_far,
+                                const std::vector<Complex>& near, const std::string& where_near,
+                                bool near_first) {
+        std::string a = side_text(near_first ? near : far), b = side_text(near_first ? far : near);
+        for (const char* kind : {"a real root ", "real roots ", "a complex pair ", "roots "})
+          if (a.rfind(kind, 0) == 0 && b.rfind(kind, 0) == 0) {
+            b = b.substr(std::string_view(kind).size());
+            break;
+          }
+        return fmt::format("{} {}, {} {}", a, near_first ? where_near : where_far, b,
+                           near_first ? where_far : where_near);
+      };
+      t = fmt::format("{} m/s: {} {} through infinity, not a crossing: {}{}\n      below: {}; "
+                      "above: {}",
+                      vtext(e.V), joined(), e.branches.size() == 1 ? "passes" : "pass", e.reason,
+                      e.valid ? "" : kNotValidHere,
+                      pair_text(at_lo, fmt::format("at {} m/s", vtext(e.V_lo)), below, "just below", false),
+                      pair_text(at_hi, fmt::format("at {} m/s", vtext(e.V_hi)), above, "just above", true));
+      for (const auto& b : e.branches)
+        if (b.unstable_below != b.unstable_above)
+          t += fmt::format("; {} {}", b.mode, b.unstable_above ? "stable below, unstable above"
+                                                              : "unstable below, stable above");
+      return t;
+    }
+    case EventKind::merge:
+    case EventKind::split:
+      t = fmt::format("{} m/s: {} {} at {:.5g} 1/s, not a crossing ({})", vtext(e.V), joined(),
+                      e.kind == EventKind::merge ? "merge into a complex pair"
+                                                 : "split into two real roots",
+                      e.root.real(), direction_text(b0.unstable_below, b0.unstable_above));
+      break;
+    case EventKind::unresolved:
+      t = fmt::format("{} m/s: {}: a change of stability not classified: {}", vtext(e.V), who[0],
+                      e.reason);
+      break;
+  }
+  if (!e.valid) t += kNotValidHere;
+  return t;
+}
+
+std::string margin_mode_text(const linear::MarginMode& m) {
+  return linear::describe_mode(m.name, m.mode);
+}
+
+// "near neutral: sway (lat-2) damping ratio 0.00077 at 3 m/s, below 0.01": the smallest
+// |damping ratio| of the near-neutral speeds where the model holds (else of all, marked);
+// "" if there is none.
+std::string near_neutral_text(const std::vector<linear::SpeedMargin>& margins) {
+  const linear::SpeedMargin* best = nullptr;
+  for (const bool valid_only : {true, false}) {
+    for (const auto& m : margins)
+      if (m.near_neutral && (!valid_only || m.valid) &&
+          (!best || std::abs(*m.nearest_neutral.damping_ratio) <
+                        std::abs(*best->nearest_neutral.damping_ratio)))
+        best = &m;
+    if (best) break;
+  }
+  if (!best) return "";
+  return fmt::format("near neutral: {} damping ratio {:.2g} at {:g} m/s, below {:g}{}",
+                     margin_mode_text(best->nearest_neutral), *best->nearest_neutral.damping_ratio,
+                     best->V, linear::kNearNeutralDamping, best->valid ? "" : kNotValidHere);
+}
+
+}  // namespace
+
 std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
   std::string s = fmt::format("{}\n  input {}; results in {}/\n", run.config.title,
                               run.config.source, dir.string());
@@ -251,27 +589,63 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
                      j["trim"]["alpha_max_deg"].get<double>(), j["trim"]["V_at_max"].get<double>());
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
     const auto& ax = run.sweep.axes[a];
+    const auto& st = run.stability[a];
     const std::string name(linear::axis_name(ax.axis));
+    s += fmt::format("  {}:\n", name);
+    // Where the model does not hold comes first: everything below is read against it.
+    for (const auto& r : st.invalid_regions) s += fmt::format("    {}\n", region_text(r));
+    const std::string near = near_neutral_text(run.margins[a]);
+    if (st.intervals.empty()) {
+      s += fmt::format("    stable over the whole sweep{}{}\n", near.empty() ? "" : "; ", near);
+    } else {
+      for (const auto& u : st.intervals) {
+        s += fmt::format("    unstable from {} to {}", end_text(u.lo, run.speeds),
+                         end_text(u.hi, run.speeds));
+        if (u.branches.size() == 1) {
+          s += fmt::format(": {}{}\n", branch_text(u.branches.front()), ends_mark(u.lo, u.hi));
+          continue;
+        }
+        s += fmt::format("{}\n", ends_mark(u.lo, u.hi));
+        for (const auto& b : u.branches)
+          s += fmt::format("      {}: from {} to {}\n", branch_text(b), end_text(b.lo, run.speeds),
+                           end_text(b.hi, run.speeds));
+      }
+    }
+    for (const auto& e : st.events) s += fmt::format("    {}\n", event_text(e));
     const auto& l = j["least_stable_root"][name];
-    s += fmt::format("  {}: least-stable root {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s", name,
-                     l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
-                     linear::describe_mode(l["name"].get<std::string>(), l["mode"].get<std::string>()),
-                     l["V"].get<double>());
-    std::string crit;
-    for (const auto& c : run.crossings[a])
-        crit += fmt::format("{}critical speed {:.6f} m/s, mode {} ({}, Im = {:.5g} rad/s, {})",
-                            crit.empty() ? "" : "; ", c.V, c.mode,
-                            c.oscillatory ? "oscillatory" : "divergence", c.root.imag(),
-                            c.onset ? "unstable above" : "stable above");
-    if (crit.empty())
-      s += l["root"]["re"].get<double>() < 0.0 ? "; stable over the whole sweep\n"
-                                               : "; unstable over the whole sweep\n";
-    else
-      s += "\n    " + crit + "\n";
+    if (!l.is_null()) {
+      s += fmt::format("    least-stable root {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s",
+                       l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
+                       linear::describe_mode(l["name"].get<std::string>(), l["mode"].get<std::string>()),
+                       l["V"].get<double>());
+      if (!l["valid"].get<bool>()) {
+        s += kNotValidHere;
+        if (const auto& w = l["where_valid"]; !w.is_null())
+          s += fmt::format("; where it holds {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s",
+                           w["root"]["re"].get<double>(), w["root"]["im"].get<double>(),
+                           linear::describe_mode(w["name"].get<std::string>(), w["mode"].get<std::string>()),
+                           w["V"].get<double>());
+      }
+      s += "\n";
+    }
+    if (!st.intervals.empty() && !near.empty()) s += fmt::format("    {}\n", near);
   }
-  if (!run.sweep.diagnostics.empty())
-    s += fmt::format("  {} diagnostic message(s): see summary.json (first: {})\n",
-                     run.sweep.diagnostics.size(), run.sweep.diagnostics.front().message);
+  // The diagnostics by code: how many speeds, over which range.
+  std::vector<std::string> codes;
+  for (const auto& d : run.sweep.diagnostics)
+    if (std::find(codes.begin(), codes.end(), d.code) == codes.end()) codes.push_back(d.code);
+  if (!codes.empty()) {
+    std::string list;
+    for (const auto& code : codes) {
+      std::size_t count = 0;
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& d : run.sweep.diagnostics)
+        if (d.code == code) ++count, lo = std::min(lo, d.speed), hi = std::max(hi, d.speed);
+      list += fmt::format("{}{} ({} at {})", list.empty() ? "" : "; ", code, count,
+                          lo == hi ? fmt::format("{:g} m/s", lo) : fmt::format("{:g} .. {:g} m/s", lo, hi));
+    }
+    s += fmt::format("  {} diagnostic message(s) in summary.json: {}\n", run.sweep.diagnostics.size(), list);
+  }
   return s;
 }
 

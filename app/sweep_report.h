@@ -11,6 +11,8 @@
 #include "app/case_config.h"
 #include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
+#include "linear/stability_events.h"
+#include "linear/stability_margins.h"
 #include "linear/sweep.h"
 
 namespace kytoon::app {
@@ -23,18 +25,22 @@ struct CaseRun {
   std::vector<linear::ModeTracking> tracking;     // parallel to sweep.axes
   // Physical name of each root of each speed (linear/mode_names.h): names[axis][speed][k].
   std::vector<std::vector<std::vector<std::string>>> names;
-  std::vector<std::vector<linear::ModeCrossing>> crossings;  // parallel to sweep.axes
+  // Classified stability events, instability intervals and invalid regions, and the margins
+  // at every speed (linear/stability_events.h, linear/stability_margins.h).
+  std::vector<linear::AxisStability> stability;           // parallel to sweep.axes
+  std::vector<std::vector<linear::SpeedMargin>> margins;  // parallel to sweep.axes
 };
 
 // Writes `dir`/longitudinal/ and `dir`/lateral/ (those computed), each with roots.csv,
-// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, critical.csv,
-// mode_table.csv, summary.json, and with
+// modes.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, critical.csv, events.csv,
+// margins.csv, mode_table.csv, summary.json, and with
 // `classic` the tape-style listings (tape11.txt, tape8.txt, tape30.txt ... tape33.txt).
 // `dir` exists. Throws NumericalError if a value to be written is not finite.
 void write_case(const CaseRun& run, const std::filesystem::path& dir, bool classic);
 
 // summary.json of one axis (or of the whole case when axis is null): inputs as used,
-// versions, speeds, diagnostics, critical speeds, trim range, least-stable root.
+// versions, speeds, diagnostics, trim range, least-stable root, critical speeds, events,
+// instability intervals, invalid regions and margins.
 nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
 
 // Every NAMELIST variable of the case: {NAME: {value, unit, given}} (summary.json
@@ -49,8 +55,9 @@ nlohmann::json complex_json(std::complex<double> z);
 // The linear module's options as scenario files spell them (summary.json "options").
 nlohmann::json options_json(const linear::LinearOptions& options);
 
-// A few lines for the terminal: where the results went, trim range, least-stable root and
-// critical speed of each axis, number of diagnostics.
+// A few lines for the terminal: where the results went, trim range; per axis the speeds where
+// the model does not hold (first), the instability intervals, the events, the least-stable
+// root and the near-neutral margin; the diagnostics by code.
 std::string terminal_summary(const CaseRun& run, const std::filesystem::path& dir);
 
 }  // namespace kytoon::app

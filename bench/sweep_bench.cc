@@ -1,5 +1,5 @@
 // Benchmarks of the linear sweep: the report's full sample case (51 speeds, both axes),
-// its parts, and mode tracking with the critical-speed refinement. Figures: docs/performance.md.
+// its parts, and mode tracking with the classification of its stability events. Figures: docs/performance.md.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -11,6 +11,7 @@
 #include "app/sweep_command.h"
 
 #include "linear/mode_tracking.h"
+#include "linear/stability_events.h"
 #include "sim/crosscheck.h"
 #include "sim/simulation.h"
 #include "linear/sweep.h"
@@ -59,7 +60,7 @@ void BM_TrackingAndCrossingsBothAxes(benchmark::State& state) {
       const auto problem = linear::balloon_tracking_problem(ax.axis, p, aero, {});
       const auto modes = linear::sweep_modes(ax, r.equilibria, linear::balloon_mode_weights(ax.axis, p));
       const auto t = linear::track_modes(modes, problem);
-      benchmark::DoNotOptimize(linear::find_mode_crossings(modes, t, problem));
+      benchmark::DoNotOptimize(linear::classify_stability(modes, t, problem, r.diagnostics));
     }
 }
 BENCHMARK(BM_TrackingAndCrossingsBothAxes)->Unit(benchmark::kMicrosecond);

@@ -4,6 +4,8 @@ add_library(kytoon_linear
   sweep.cc
   mode_tracking.cc
   mode_names.cc
+  stability_events.cc
+  stability_margins.cc
   complex_modes.cc
   frequency_response.cc
   component_synthesis.cc

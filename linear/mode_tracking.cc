@@ -3,13 +3,12 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
-#include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
-#include <optional>
 
 #include "models/errors.h"
+#include "models/neumark_cable.h"
 
 namespace kytoon::linear {
 namespace {
@@ -240,6 +239,27 @@ TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParamet
     m.tether_elevation = eq.tether.gamma1;
     return m;
   };
+  problem.singularities.push_back(
+      {"the mass matrix is singular (the determinant of the leading matrix is 0)",
+       [axis, p, aero, options](double V) {
+         Diagnostics scratch;
+         const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, scratch);
+         return axis_model(axis, p, aero, eq, options).leading_determinant;
+       }});
+  if (axis == Axis::longitudinal)
+    problem.singularities.push_back(
+        {"the tether springs of eq. (16) are unbounded (their denominator Delta of eq. (17) is "
+         "0)",
+         [p, aero](double V) {
+           Diagnostics scratch;
+           const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, scratch);
+           return models::spring_denominator(eq.cable, eq.tether);
+         }});
+  problem.diagnostics = [p, aero](double V) {
+    Diagnostics d;
+    models::solve_equilibrium(p, aero, V, d);
+    return d;
+  };
   return problem;
 }
 
@@ -300,59 +320,12 @@ ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProbl
   return t;
 }
 
-std::vector<ModeCrossing> find_mode_crossings(const std::vector<ModeSet>& pts,
-                                              const ModeTracking& t,
-                                              const TrackingProblem& problem) {
-  std::vector<ModeCrossing> out;
+std::vector<int> link_modes(const ModeSet& a, const ModeSet& b, const TrackingProblem& problem,
+                            int& solves, bool& unresolved, int budget) {
   Tracker tracker{problem};
-  for (std::size_t s = 0; s + 1 < pts.size(); ++s) {
-    const Solved& left = pts[s];
-    const int n = left.size();
-    for (int i = 0; i < n; ++i) {
-      const int branch = t.branch_of[s][static_cast<std::size_t>(i)];
-      int j = 0;
-      while (t.branch_of[s + 1][static_cast<std::size_t>(j)] != branch) ++j;
-      const Complex r0 = pts[s].roots[i], r1 = pts[s + 1].roots[j];
-      if ((r0.real() < 0.0) == (r1.real() < 0.0)) continue;
-      if (r0.imag() < 0.0 && r1.imag() < 0.0) continue;  // its partner with Im > 0 reports it
-      // The branch's root at V: the root of V that continues root i of the left speed best.
-      auto root_at = [&](double V) {
-        const Solved here = tracker.solve(V);
-        const Eigen::MatrixXd c = pairing_cost(left, here);
-        int best = 0;
-        for (int m = 1; m < here.size(); ++m)
-          if (c(i, m) < c(i, best)) best = m;
-        return here.roots[best];
-      };
-      double V = pts[s + 1].V;
-      if (r1.real() != 0.0) {
-        std::uintmax_t iterations = kMaxCrossingIterations;
-        const double lo = std::min(pts[s].V, pts[s + 1].V), hi = std::max(pts[s].V, pts[s + 1].V);
-        const bool ascending = pts[s].V < pts[s + 1].V;
-        const auto bracket = boost::math::tools::toms748_solve(
-            [&](double v) { return root_at(v).real(); }, lo, hi,
-            ascending ? r0.real() : r1.real(), ascending ? r1.real() : r0.real(),
-            [](double a, double b) { return std::abs(b - a) <= kCrossingTolerance; }, iterations);
-        if (!(std::abs(bracket.second - bracket.first) <= kCrossingTolerance))
-          throw NumericalError(fmt::format(
-              "critical speed of mode {} ({}) gave up after {} solves: Re(lambda) changes sign "
-              "between V = {} and {} m/s but the bracket [{}, {}] m/s did not shrink to {} m/s "
-              "(the branch's root is not continuous there)",
-              t.names[static_cast<std::size_t>(branch)], axis_name(problem.axis), iterations,
-              pts[s].V, pts[s + 1].V, bracket.first, bracket.second, kCrossingTolerance));
-        V = 0.5 * (bracket.first + bracket.second);
-      }
-      ModeCrossing c;
-      c.mode = t.names[static_cast<std::size_t>(branch)];
-      c.V = V;
-      c.root = root_at(V);
-      c.root = {c.root.real(), std::abs(c.root.imag())};
-      c.oscillatory = !is_real(c.root);
-      c.onset = (pts[s].V < pts[s + 1].V) ? (r1.real() >= 0.0) : (r0.real() >= 0.0);
-      out.push_back(c);
-    }
-  }
-  return out;
+  std::vector<int> to = tracker.link(a, b, std::abs(b.V - a.V) / 1024.0, budget, unresolved);
+  solves += tracker.refinements;
+  return to;
 }
 
 }  // namespace kytoon::linear

@@ -1,5 +1,4 @@
-// Mode identities that are continuous across a sweep, per-mode critical speeds, and the
-// per-mode table of frequencies and damping.
+// Mode identities that are continuous across a sweep.
 //
 // The report sorts the roots by frequency at each speed, so a line of its plots jumps where
 // two frequencies cross or a complex pair splits into two real roots. Here every one of the
@@ -18,7 +17,8 @@
 //
 // The tracker works on any model: a ModeSet per speed (its roots, conjugate pairs complete,
 // and a mode vector per root), so that the 1973 model's 3 x 3 pencils and the linearized
-// nonlinear model's state matrices are tracked alike.
+// nonlinear model's state matrices are tracked alike. What happens to each branch's stability
+// along the sweep (crossings, passes through infinity, merges) is linear/stability_events.h.
 #pragma once
 
 #include <functional>
@@ -29,10 +29,8 @@
 
 namespace kytoon::linear {
 
-// Work caps of the tracking and of the critical speeds: re-solved speeds between two speeds
-// of the sweep, and TOMS 748 iterations (each a solve) for one crossing.
+// Work cap of the tracking: re-solved speeds between two speeds of the sweep.
 inline constexpr int kMaxRefinementsPerStep = 64;
-inline constexpr int kMaxCrossingIterations = 100;
 
 // The roots of a model at one speed and the vector of each, of unit norm. Rows 0..2 of a
 // vector are the axis's three balloon coordinates, (x, z, theta) or (y, phi, psi), weighted
@@ -71,13 +69,28 @@ double mac(const Eigen::Vector3cd& a, const Eigen::Vector3cd& b);
 // O(n^3)); returns the column of each row.
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost);
 
+// A speed where some of the model's roots may pass through infinity: the zeros of a function
+// of V that is continuous and changes sign there (the determinant of the leading matrix of a
+// pencil A l^2 + B l + C, or the denominator of a coefficient that grows without bound).
+struct Singularity {
+  std::string reason;                  // what is 0 there, for messages: "the mass matrix A is singular"
+  std::function<double(double V)> value;
+};
+
 // What tracking needs besides the solved sweep: branch-name prefix, the axis (for
 // messages), and the model's modes at any speed (to re-solve between sweep speeds), with
-// the same vector weighting as the sweep's ModeSets.
+// the same vector weighting as the sweep's ModeSets. The optional members serve
+// linear/stability_events.h; a model without them (a first-order model, whose roots stay
+// bounded) is classified by its roots alone.
 struct TrackingProblem {
   std::string prefix;                                  // "long", "lat", ...
   Axis axis = Axis::longitudinal;
   std::function<ModeSet(double V)> solve;
+  // Optional: the model's singular speeds (none for a model whose roots stay finite).
+  std::vector<Singularity> singularities;
+  // Optional: the model's diagnostics at any speed (the same codes as the sweep's), to
+  // place the ends of the speed ranges where the model does not hold between sweep speeds.
+  std::function<Diagnostics(double V)> diagnostics;
 };
 
 // The ModeSet of a 3 x 3 quadratic pencil: its roots and mode_vector()s, coordinate i
@@ -93,30 +106,23 @@ std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
                                  const std::vector<models::Equilibrium>& equilibria,
                                  const Eigen::Vector3d& weights);
 
-// The problem of the 1973 model of one axis (linear/axis_model.h).
+// The problem of the 1973 model of one axis (linear/axis_model.h), with its singular speeds
+// (the determinant of the equations' leading matrix, AxisModel::leading_determinant; for the
+// longitudinal axis also Delta of eq. (17), the denominator of the tether springs (16)) and
+// the diagnostics of its equilibrium at any speed.
 TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParameters& p,
                                          const models::AeroModel& aero,
                                          const LinearOptions& options);
 
 ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem);
 
-struct ModeCrossing {
-  std::string mode;          // branch name
-  double V = 0.0;            // speed where Re(lambda) of the branch is 0, m/s (to 1e-6)
-  Complex root;              // the branch's root there (Im >= 0), 1/s
-  bool oscillatory = false;  // complex root (Hopf, flutter-like) or real root (divergence)
-  bool onset = false;        // the branch is unstable just above V
-};
-
-inline constexpr double kCrossingTolerance = 1e-6;  // m/s
-
-// Every speed where a branch's Re(lambda) changes sign between two speeds of the sweep,
-// refined by re-solving at intermediate speeds (TOMS 748) to kCrossingTolerance. A complex
-// crossing is reported once, for the branch with Im > 0. Throws NumericalError naming the
-// mode, the axis and the bracket if a refinement needs more than kMaxCrossingIterations
-// solves.
-std::vector<ModeCrossing> find_mode_crossings(const std::vector<ModeSet>& points,
-                                              const ModeTracking& t,
-                                              const TrackingProblem& problem);
+// The pairing of a's roots with b's as track_modes makes it: root i of `a` continues as root
+// to[i] of `b`, the step halved and the model re-solved where the pairing is ambiguous (at
+// most `budget` solves, down to |b.V - a.V| / 1024). Adds the re-solved speeds to `solves`;
+// sets `unresolved` when an ambiguity is left (the pairing is then the best assignment of
+// the last halving). A budget of 0 pairs the two sets directly (across a singular speed,
+// where halving towards it cannot resolve the pairing of the roots at infinity).
+std::vector<int> link_modes(const ModeSet& a, const ModeSet& b, const TrackingProblem& problem,
+                            int& solves, bool& unresolved, int budget = kMaxRefinementsPerStep);
 
 }  // namespace kytoon::linear

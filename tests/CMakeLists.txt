@@ -18,6 +18,8 @@ kytoon_test(linear_report_tables_test linear/report_tables_test.cc)
 kytoon_test(linear_modal_ratios_test linear/modal_ratios_test.cc)
 kytoon_test(linear_axis_model_test linear/axis_model_test.cc)
 kytoon_test(linear_mode_tracking_test linear/mode_tracking_test.cc)
+kytoon_test(linear_stability_events_test linear/stability_events_test.cc)
+kytoon_test(linear_stability_margins_test linear/stability_margins_test.cc)
 kytoon_test(linear_component_synthesis_test linear/component_synthesis_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::app)

@@ -14,6 +14,7 @@
 #include "app/scenario_file.h"
 #include "app/sweep_command.h"
 #include "models/errors.h"
+#include "support/command_run.h"
 #include "support/reference_table.h"
 
 namespace kytoon::app {
@@ -84,6 +85,39 @@ TEST_F(SweepCommand, DefaultScenarioWritesTheOutputContract) {
   const auto unc = testing::read_reference_table((out / "longitudinal/uncoupled.csv").string());
   EXPECT_EQ(unc.columns, (std::vector<std::string>{"V", "eq", "re", "im"}));
   EXPECT_EQ(unc.text[0][1], "x");
+  const auto crit = testing::read_reference_table((out / "longitudinal/critical.csv").string());
+  EXPECT_EQ(crit.columns, (std::vector<std::string>{"mode", "V", "re", "im", "kind", "name",
+                                                    "direction", "valid", "reason"}));
+  ASSERT_EQ(crit.text.size(), 1u);
+  EXPECT_EQ(crit.text[0][0], "long-1");
+  EXPECT_EQ(crit.text[0][4], "oscillatory");
+  EXPECT_EQ(crit.text[0][5], "swing");
+  EXPECT_EQ(crit.text[0][6], "unstable above");
+  EXPECT_EQ(crit.text[0][7], "yes");
+  const auto events = testing::read_reference_table((out / "longitudinal/events.csv").string());
+  EXPECT_EQ(events.columns,
+            (std::vector<std::string>{"event", "V", "kind", "mode", "name", "re", "im",
+                                      "direction", "below_re", "below_im", "above_re", "above_im",
+                                      "V_lo", "lo_re", "lo_im", "V_hi", "hi_re", "hi_im", "valid",
+                                      "reason", "detail"}));
+  ASSERT_EQ(events.text.size(), 1u);  // the crossing alone
+  EXPECT_EQ(events.text[0][2], "crossing-oscillatory");
+  const auto margins = testing::read_reference_table((out / "lateral/margins.csv").string());
+  EXPECT_EQ(margins.columns,
+            (std::vector<std::string>{"V", "mode", "name", "re", "im", "damping_ratio",
+                                      "time_to_double_s", "time_to_half_s", "nearest_neutral_mode",
+                                      "nearest_neutral_name", "nearest_neutral_re",
+                                      "nearest_neutral_im", "nearest_neutral_damping_ratio",
+                                      "near_neutral", "valid", "reason"}));
+  ASSERT_EQ(margins.rows.size(), 51u);
+  // At 3 m/s: -Re/|lambda| of the row's own root, and ln 2 / -Re (the numbers are written
+  // in their shortest exact form, so the identities hold to rounding of the division).
+  const auto& m3 = margins.rows[2];
+  EXPECT_EQ(margins.text[2][1], "lat-2");
+  EXPECT_EQ(margins.text[2][13], "yes");
+  EXPECT_NEAR(m3[5], -m3[3] / std::hypot(m3[3], m3[4]), 1e-15);
+  EXPECT_NEAR(m3[7], std::log(2.0) / -m3[3], 1e-9 * m3[7]);
+  EXPECT_EQ(margins.text[2][6], "");  // no time to double for a decaying root
 
   // The report's critical speed, 22.362 m/s at Im = 1.1406 rad/s (README of the reference
   // tables): compared to those printed digits.
@@ -92,12 +126,97 @@ TEST_F(SweepCommand, DefaultScenarioWritesTheOutputContract) {
   EXPECT_NEAR(s["critical_speeds"][0]["V"].get<double>(), 22.362, 5e-4);
   EXPECT_NEAR(s["critical_speeds"][0]["root"]["im"].get<double>(), 1.1406, 5e-5);
   EXPECT_EQ(s["critical_speeds"][0]["kind"], "oscillatory");
+  EXPECT_EQ(s["critical_speeds"][0]["name"], "swing");
+  EXPECT_TRUE(s["critical_speeds"][0]["valid"].get<bool>());
+  EXPECT_TRUE(s["invalid_regions"].empty());
+  ASSERT_EQ(s["instability_intervals"].size(), 1u);
+  EXPECT_EQ(s["instability_intervals"][0]["lo"]["end"], "crossing");
+  EXPECT_EQ(s["instability_intervals"][0]["hi"]["end"], "sweep-end");
+  ASSERT_EQ(s["events"].size(), 1u);
+  EXPECT_EQ(s["margins"].size(), 51u);
+  EXPECT_EQ(s["near_neutral_damping"].get<double>(), 0.01);
   EXPECT_EQ(s["inputs"]["parameters"]["SHR"]["value"].get<double>(), 0.38);
   EXPECT_TRUE(s["inputs"]["parameters"]["SHR"]["given"].get<bool>());
   // Lateral: stable throughout, closest to neutral at V ~ 3 m/s.
   const auto lat = read_json(out / "lateral/summary.json");
   EXPECT_TRUE(lat["critical_speeds"].empty());
   EXPECT_EQ(lat["least_stable_root"]["lateral"]["V"].get<double>(), 3.0);
+  // ... and near neutral there: the terminal says so beside "stable".
+  EXPECT_NE(text.find("stable over the whole sweep; near neutral: sway (lat-2) damping ratio "
+                      "0.00077 at 3 m/s, below 0.01"),
+            std::string::npos)
+      << text;
+  EXPECT_TRUE(lat["margins"][2]["near_neutral"].get<bool>());
+}
+
+// The LRC balloon with 300 m of cable, as a user runs it: most of the sweep has the cable on
+// the ground (report limitation 1), the terminal says so first; long-1 is a positive real
+// root from the first speed and passes through infinity with long-2 where the tether
+// springs' denominator (eq. 17) is 0, which is not a crossing; long-4's three Hopf crossings
+// are the critical speeds, the two inside the region marked.
+TEST_F(SweepCommand, CableOnTheGroundIsClassifiedOnTheCommandLine) {
+  const testing::CommandRun kytoon(KYTOON_EXECUTABLE, dir_);
+  const fs::path out = dir_ / "c300";
+  ASSERT_EQ(kytoon.status("sweep " + kScenarios + "lrc-reference.toml --axis longitudinal --set "
+                          "CLC=300 --out " + out.string()),
+            0)
+      << kytoon.err();
+  const std::string text = kytoon.out();
+  const auto at = [&](const std::string& s) {
+    const auto p = text.find(s);
+    EXPECT_NE(p, std::string::npos) << "no '" << s << "' in\n" << text;
+    return p;
+  };
+  const auto region = at("    model not valid below 29.338");
+  EXPECT_NE(text.find("the cable lies on the ground (report limitation 1)", region), std::string::npos);
+  EXPECT_LT(region, at("unstable from"));
+  EXPECT_LT(region, at("critical speed"));
+  EXPECT_LT(at("  longitudinal:\n"), region);
+  at("unstable from the first speed (1 m/s) to 28.583116 m/s (a crossing)  [model not valid here]");
+  at("swing-aperiodic (long-1), a real root: from the first speed (1 m/s) to 26.515272 m/s "
+     "(through infinity)");
+  const auto pole = at("26.515272 m/s: pitch-aperiodic-2 (long-1) and pitch-aperiodic-3 (long-2) "
+                       "pass through infinity, not a crossing: the tether springs of eq. (16) "
+                       "are unbounded");
+  EXPECT_NE(text.find("long-1 unstable below, stable above", pole), std::string::npos) << text;
+  at("critical speed 25.691682 m/s: swing (long-4), oscillatory (Hopf), Im = 1.2295 rad/s, "
+     "unstable above  [model not valid here]");
+  at("critical speed 28.583116 m/s: swing (long-4), oscillatory (Hopf), Im = 0.60444 rad/s, "
+     "stable above  [model not valid here]");
+  at("critical speed 34.357908 m/s: swing (long-4), oscillatory (Hopf), Im = 0.66714 rad/s, "
+     "unstable above\n");
+  at("unstable from 34.357908 m/s (a crossing) to the last speed (51 m/s): swing (long-4), "
+     "oscillatory\n");
+  EXPECT_EQ(text.find("critical speed 27"), std::string::npos) << text;
+  EXPECT_EQ(text.find("critical speed 26"), std::string::npos) << text;
+
+  const auto crit = testing::read_reference_table((out / "longitudinal/critical.csv").string());
+  ASSERT_EQ(crit.rows.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(crit.text[i][0], "long-4");
+    EXPECT_GT(std::abs(crit.rows[i][1] - 27.0), 0.5);
+    EXPECT_EQ(crit.text[i][7], i < 2 ? "no" : "yes");
+  }
+  const auto events = testing::read_reference_table((out / "longitudinal/events.csv").string());
+  std::vector<std::string> through_infinity;
+  for (std::size_t i = 0; i < events.text.size(); ++i)
+    if (events.text[i][2] == "through-infinity") {
+      through_infinity.push_back(events.text[i][3]);
+      EXPECT_EQ(events.text[i][18], "no");  // inside the region
+      EXPECT_EQ(events.text[i][5], "");     // no finite root
+    }
+  EXPECT_EQ(through_infinity, (std::vector<std::string>{"long-1", "long-2"}));
+  const auto s = read_json(out / "longitudinal/summary.json");
+  ASSERT_EQ(s["invalid_regions"].size(), 1u);
+  EXPECT_EQ(s["invalid_regions"][0]["code"], "cable-on-ground");
+  EXPECT_TRUE(s["invalid_regions"][0]["from_lowest"].get<bool>());
+  ASSERT_EQ(s["instability_intervals"].size(), 2u);
+  EXPECT_EQ(s["instability_intervals"][0]["lo"]["end"], "sweep-end");
+  EXPECT_FALSE(s["instability_intervals"][0]["lo"]["valid"].get<bool>());
+  EXPECT_EQ(s["instability_intervals"][0]["branches"][0]["mode"], "long-1");
+  EXPECT_EQ(s["instability_intervals"][0]["branches"][0]["hi"]["end"], "through-infinity");
+  EXPECT_FALSE(s["least_stable_root"]["longitudinal"]["valid"].get<bool>());
+  EXPECT_EQ(s["least_stable_root"]["longitudinal"]["where_valid"]["mode"], "long-4");
 }
 
 TEST_F(SweepCommand, LateralPhiPerPsiIsWrittenInDegreesPerDegree) {

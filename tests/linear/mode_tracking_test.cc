@@ -1,7 +1,8 @@
 // Tests mode tracking across a sweep (continuity through frequency crossings and the
-// V = 13 -> 14 split of the LRC longitudinal case), per-mode critical speeds, and the
-// assignment and MAC building blocks, on the report's case and on synthetic systems whose
-// crossing and coalescence speeds are known exactly.
+// V = 13 -> 14 split of the LRC longitudinal case) and the assignment and MAC building
+// blocks, on the report's case and on synthetic systems whose crossing and coalescence
+// speeds are known exactly. The stability events along the branches:
+// stability_events_test.cc.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -31,13 +32,9 @@ const SweepResult& sample() {
   return r;
 }
 
-// Tracking and critical speeds of a solved sweep, its vectors weighted by `w`.
+// Tracking of a solved sweep, its vectors weighted by `w`.
 ModeTracking track(const AxisSweep& ax, const TrackingProblem& problem, const Eigen::Vector3d& w) {
   return track_modes(sweep_modes(ax, {}, w), problem);
-}
-std::vector<ModeCrossing> crossings_of(const AxisSweep& ax, const ModeTracking& t,
-                                       const TrackingProblem& problem, const Eigen::Vector3d& w) {
-  return find_mode_crossings(sweep_modes(ax, {}, w), t, problem);
 }
 Eigen::Vector3d weights(Axis axis) { return balloon_mode_weights(axis, kParams); }
 
@@ -120,42 +117,10 @@ TEST(ModeTracking, LrcLongitudinalBranchesAreContinuous) {
   EXPECT_GT(root_of(ax, t, "long-1", 22).real(), 0.0);
 }
 
-TEST(ModeTracking, LongitudinalCriticalSpeedOfTheReport) {
-  const auto& ax = sample().axes[0];
-  const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
-  const auto t = track(ax, problem, weights(ax.axis));
-  const auto c = crossings_of(ax, t, problem, weights(ax.axis));
-  ASSERT_EQ(c.size(), 1u);
-  EXPECT_EQ(c[0].mode, "long-1");
-  EXPECT_TRUE(c[0].oscillatory);
-  EXPECT_TRUE(c[0].onset);
-  // The report's 22.362 m/s and 1.1406 rad/s, to their printed digits.
-  EXPECT_NEAR(c[0].V, 22.362, 5e-4);
-  EXPECT_NEAR(c[0].root.imag(), 1.1406, 5e-5);
-  // An independent estimate to 1e-4 m/s: a sweep at 0.01 m/s around the crossing, the zero
-  // of Re by linear interpolation (its error ~ h^2 Re''/8 ~ 1e-8 m/s).
-  const auto fine = run_sweep(kParams, kAero, range(22.30, 0.01, 13), {Axis::longitudinal}, {});
-  double V_fine = NAN;
-  for (std::size_t s = 0; s + 1 < fine.axes[0].points.size(); ++s) {
-    auto max_re = [&](std::size_t k) {
-      double m = -INFINITY;
-      for (const Complex r : fine.axes[0].points[k].eigen.roots) m = std::max(m, r.real());
-      return m;
-    };
-    const double a = max_re(s), b = max_re(s + 1);
-    if (a < 0 && b >= 0) V_fine = fine.axes[0].points[s].V + 0.01 * a / (a - b);
-  }
-  EXPECT_NEAR(c[0].V, V_fine, 1e-4);
-  // At the refined speed the branch is neutral: over the 1e-6 m/s bracket Re moves by
-  // dRe/dV * 1e-6 ~ 2e-8 1/s.
-  EXPECT_LT(std::abs(c[0].root.real()), 1e-7);
-}
-
-TEST(ModeTracking, LrcLateralStaysStableAndSplitsAtLowSpeed) {
+TEST(ModeTracking, LrcLateralSplitsAtLowSpeed) {
   const auto& ax = sample().axes[1];
   const auto problem = balloon_tracking_problem(ax.axis, kParams, kAero, {});
   const auto t = track(ax, problem, weights(ax.axis));
-  EXPECT_TRUE(crossings_of(ax, t, problem, weights(ax.axis)).empty());
   // lat-1 (0.069 rad/s at V = 1) splits between 1 and 2 m/s into two real roots.
   EXPECT_GT(root_of(ax, t, "lat-1", 0).imag(), 0.0);
   EXPECT_EQ(root_of(ax, t, "lat-1", 1).imag(), 0.0);
@@ -267,17 +232,6 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
       EXPECT_GT(rev.points[last].eigen.roots[k].imag(), 0.0);
     }
 
-  const auto crossings = crossings_of(ax, t, problem, Eigen::Vector3d::Ones());
-  ASSERT_EQ(crossings.size(), 2u);
-  // x: Hopf at V = 2 exactly, Im = 1 (c = 1, b = 0).
-  EXPECT_NEAR(crossings[0].V, 2.0, 1e-6);
-  EXPECT_NEAR(crossings[0].root.imag(), 1.0, 1e-6);
-  EXPECT_TRUE(crossings[0].oscillatory);
-  EXPECT_TRUE(crossings[0].onset);
-  // z: the larger real root crosses 0 where c = 0, V = 5: a divergence.
-  EXPECT_NEAR(crossings[1].V, 5.0, 1e-6);
-  EXPECT_FALSE(crossings[1].oscillatory);
-  EXPECT_TRUE(crossings[1].onset);
 }
 
 // A model whose roots jump about with the speed (each speed its own pseudo-random damped
