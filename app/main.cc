@@ -69,9 +69,9 @@ int main(int argc, char** argv) {
                 "also write the root plots of `kytoon plot` (speed_plot, root_locus) in each\n"
                 "axis folder");
   cmd->footer(
-      "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
-      "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
-      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
+      "Writes, per case and axis: roots.csv, modes.csv, critical.csv, events.csv, margins.csv,\n"
+      "mode_table.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns\n"
+      "and units: docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).");
 
   kytoon::app::PlotRequest plot;
   std::vector<double> v_range, re_range, im_range;

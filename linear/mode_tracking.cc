@@ -211,6 +211,19 @@ Eigen::Vector3d balloon_mode_weights(Axis axis, const models::BalloonParameters&
   return axis == Axis::longitudinal ? Eigen::Vector3d(1.0, 1.0, L) : Eigen::Vector3d(1.0, L, L);
 }
 
+namespace {
+
+// The values of balloon_tracking_problem's singularities, in its order: the leading
+// matrix's determinant, then (longitudinal) Delta of eq. (17).
+std::vector<double> balloon_singular_values(Axis axis, const AxisModel& model,
+                                            const models::Equilibrium& eq) {
+  std::vector<double> v{model.leading_determinant};
+  if (axis == Axis::longitudinal) v.push_back(models::spring_denominator(eq.cable, eq.tether));
+  return v;
+}
+
+}  // namespace
+
 std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
                                  const std::vector<models::Equilibrium>& equilibria,
                                  const Eigen::Vector3d& weights) {
@@ -219,7 +232,10 @@ std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
   for (std::size_t i = 0; i < sweep.points.size(); ++i) {
     const auto& pt = sweep.points[i];
     out.push_back(second_order_modes(pt.V, pt.model.system, pt.eigen.roots, weights));
-    if (i < equilibria.size()) out.back().tether_elevation = equilibria[i].tether.gamma1;
+    if (i < equilibria.size()) {
+      out.back().tether_elevation = equilibria[i].tether.gamma1;
+      out.back().singular_values = balloon_singular_values(sweep.axis, pt.model, equilibria[i]);
+    }
   }
   return out;
 }
@@ -234,11 +250,13 @@ TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParamet
   problem.solve = [axis, p, aero, options, w](double V) {
     Diagnostics scratch;  // diagnostics at intermediate speeds are not the sweep's
     const models::Equilibrium eq = models::solve_equilibrium(p, aero, V, scratch);
-    const SecondOrderSystem s = axis_model(axis, p, aero, eq, options).system;
-    ModeSet m = second_order_modes(V, s, solve_quadratic_eigen(s).roots, w);
+    const AxisModel model = axis_model(axis, p, aero, eq, options);
+    ModeSet m = second_order_modes(V, model.system, solve_quadratic_eigen(model.system).roots, w);
     m.tether_elevation = eq.tether.gamma1;
+    m.singular_values = balloon_singular_values(axis, model, eq);
     return m;
   };
+  // In the order of balloon_singular_values.
   problem.singularities.push_back(
       {"the mass matrix is singular (the determinant of the leading matrix is 0)",
        [axis, p, aero, options](double V) {

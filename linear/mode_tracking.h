@@ -43,6 +43,10 @@ struct ModeSet {
   Eigen::VectorXcd roots;          // every root, 1/s; conjugate pairs complete
   Eigen::MatrixXcd vectors;        // column k: the mode vector of roots(k)
   double tether_elevation = 0.0;   // the tether's angle above the horizontal at the balloon, rad
+  // Optional: the value of each of the problem's singularities at V (TrackingProblem::
+  // singularities, in their order), when the model has them at hand; empty otherwise (they
+  // are then evaluated where needed).
+  std::vector<double> singular_values;
   int size() const { return static_cast<int>(roots.size()); }
 };
 
@@ -101,7 +105,8 @@ ModeSet second_order_modes(double V, const SecondOrderSystem& s,
 // a translation of the hull's ends compare (theta for longitudinal; phi and psi for lateral).
 Eigen::Vector3d balloon_mode_weights(Axis axis, const models::BalloonParameters& p);
 // A sweep's ModeSets for tracking: second_order_modes of each point, with the tether's
-// elevation of its equilibrium (`equilibria` parallel to sweep.points).
+// elevation of its equilibrium and the values of balloon_tracking_problem's singularities
+// (`equilibria` parallel to sweep.points; without them, both are left unset).
 std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
                                  const std::vector<models::Equilibrium>& equilibria,
                                  const Eigen::Vector3d& weights);

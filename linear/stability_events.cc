@@ -563,9 +563,12 @@ AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeT
 
   // The singularities' values at the sweep's speeds.
   std::vector<std::vector<double>> sing_values;
-  for (const auto& sing : problem.singularities) {
+  for (std::size_t q = 0; q < problem.singularities.size(); ++q) {
     std::vector<double> v(N);
-    for (std::size_t s = 0; s < N; ++s) v[s] = sing.value(points[s].V);
+    for (std::size_t s = 0; s < N; ++s)
+      v[s] = points[s].singular_values.size() == problem.singularities.size()
+                 ? points[s].singular_values[q]
+                 : problem.singularities[q].value(points[s].V);
     sing_values.push_back(std::move(v));
   }
 

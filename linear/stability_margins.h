@@ -14,9 +14,11 @@ namespace kytoon::linear {
 
 // An oscillatory mode is near neutral when |damping ratio| < kNearNeutralDamping. At 0.01 an
 // oscillation needs ln 2 / (2 pi 0.01) = 11 cycles to halve or double its amplitude, the
-// usual bound of a lightly damped mode; it is also well inside the changes that the model's
-// own options make to the LRC balloon's lightly damped modes (docs/validation.md, "Critical
-// speeds and margins"), so below it the model does not establish the sign of the damping.
+// usual bound of a lightly damped mode. It is also the size of what the model's own options
+// change in the LRC balloon's lightly damped modes: 0.005 (lat-2 at 3 m/s, wind-axis force
+// coefficients; long-1 at 22 m/s, the pitch rate's drag) to 0.04 (long-1 at 22 m/s, the
+// equation's Cm_alphadot factor) (docs/validation.md, "Critical speeds and margins"), so
+// below it the model does not establish the sign of the damping.
 inline constexpr double kNearNeutralDamping = 0.01;
 
 struct MarginMode {
