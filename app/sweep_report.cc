@@ -614,17 +614,18 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
     for (const auto& e : st.events) s += fmt::format("    {}\n", event_text(e));
     const auto& l = j["least_stable_root"][name];
     if (!l.is_null()) {
-      s += fmt::format("    least-stable root {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s",
-                       l["root"]["re"].get<double>(), l["root"]["im"].get<double>(),
-                       linear::describe_mode(l["name"].get<std::string>(), l["mode"].get<std::string>()),
-                       l["V"].get<double>());
+      // "0.289694 +2.17115i 1/s, swing (long-1), at V = 51 m/s" (a real root without "+0i").
+      const auto least_text = [](const nlohmann::json& x) {
+        const double re = x["root"]["re"].get<double>(), im = x["root"]["im"].get<double>();
+        return fmt::format("{} 1/s, {}, at V = {:g} m/s",
+                           im == 0.0 ? fmt::format("{:.6g}", re) : fmt::format("{:.6g} {:+.6g}i", re, im),
+                           linear::describe_mode(x["name"].get<std::string>(), x["mode"].get<std::string>()),
+                           x["V"].get<double>());
+      };
+      s += "    least-stable root " + least_text(l);
       if (!l["valid"].get<bool>()) {
         s += kNotValidHere;
-        if (const auto& w = l["where_valid"]; !w.is_null())
-          s += fmt::format("; where it holds {:.6g} {:+.6g}i 1/s, {}, at V = {:g} m/s",
-                           w["root"]["re"].get<double>(), w["root"]["im"].get<double>(),
-                           linear::describe_mode(w["name"].get<std::string>(), w["mode"].get<std::string>()),
-                           w["V"].get<double>());
+        if (const auto& w = l["where_valid"]; !w.is_null()) s += "; where it holds " + least_text(w);
       }
       s += "\n";
     }
