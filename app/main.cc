@@ -97,9 +97,10 @@ int main(int argc, char** argv) {
                   "its [options])")
       ->check(CLI::IsMember({"stability", "wind"}));
   cmd->footer(
-      "Writes, per case and axis: roots.csv, modes.csv, critical.csv, mode_table.csv,\n"
-      "tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns and units:\n"
-      "docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c, lat-2 ...).\n"
+      "Writes, per case and axis: roots.csv, modes.csv, critical.csv, events.csv, margins.csv,\n"
+      "mode_table.csv, tether.csv, aero.csv, springs.csv, uncoupled.csv, summary.json (columns\n"
+      "and units: docs/outputs.md). Modes are tracked across the sweep (names long-1, long-1c,\n"
+      "lat-2 ...) and named after their shapes (swing, pitch, sway, ...; docs/modes.md).\n"
       "Several cases: DIR/case-N-<slug>/ each (slug: the case's title) and an index\n"
       "DIR/summary.json.");
 

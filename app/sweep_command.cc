@@ -100,7 +100,7 @@ ModelChoice model_choice(const SweepRequest& r) {
   return m;
 }
 
-// Tracking, physical names and critical speeds of every axis of `run` from its mode sets.
+// Tracking, physical names, classified stability events and margins of every axis of `run` from its mode sets.
 void track(CaseRun& run, const std::vector<linear::TrackingProblem>& problems) {
   for (std::size_t a = 0; a < problems.size(); ++a) {
     run.tracking.push_back(linear::track_modes(run.modes[a], problems[a]));
@@ -108,7 +108,11 @@ void track(CaseRun& run, const std::vector<linear::TrackingProblem>& problems) {
     // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
     const Diagnostics& td = run.tracking.back().diagnostics;
     run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
-    run.crossings.push_back(linear::find_mode_crossings(run.modes[a], run.tracking.back(), problems[a]));
+    run.stability.push_back(linear::classify_stability(run.modes[a], run.tracking.back(),
+                                                       problems[a], run.sweep.diagnostics));
+    run.margins.push_back(linear::stability_margins(run.modes[a], run.tracking.back(),
+                                                    run.names.back(),
+                                                    run.stability.back().invalid_regions));
   }
 }
 

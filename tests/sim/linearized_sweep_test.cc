@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "linear/mode_tracking.h"
+#include "linear/stability_events.h"
 #include "sim/crosscheck.h"
 
 namespace kytoon::sim {
@@ -33,12 +34,13 @@ std::vector<double> speeds_5_to_50() {
 struct Tracked {
   std::vector<linear::ModeSet> modes;
   linear::ModeTracking tracking;
-  std::vector<linear::ModeCrossing> crossings;
+  std::vector<linear::StabilityEvent> crossings;  // the zero crossings of Re, by V
 };
 
 Tracked track(const std::vector<linear::ModeSet>& modes, const linear::TrackingProblem& problem) {
   Tracked t{modes, linear::track_modes(modes, problem), {}};
-  t.crossings = linear::find_mode_crossings(t.modes, t.tracking, problem);
+  for (const auto& e : linear::classify_stability(t.modes, t.tracking, problem, {}).events)
+    if (e.kind == linear::EventKind::crossing) t.crossings.push_back(e);
   return t;
 }
 
@@ -89,9 +91,10 @@ TEST(LinearizedSweep, QuasiStaticSweepReproducesTheLinearModule) {
     }
     ASSERT_EQ(mine.crossings.size(), theirs.crossings.size());
     for (std::size_t c = 0; c < theirs.crossings.size(); ++c) {
-      const linear::ModeCrossing &x = mine.crossings[c], &y = theirs.crossings[c];
-      EXPECT_EQ(x.mode, y.mode);
-      EXPECT_EQ(x.onset, y.onset);
+      const linear::StabilityEvent &x = mine.crossings[c], &y = theirs.crossings[c];
+      const std::string& mode = y.branches.front().mode;
+      EXPECT_EQ(x.branches.front().mode, mode);
+      EXPECT_EQ(x.branches.front().unstable_above, y.branches.front().unstable_above);
       // A root within kLevel1Tolerance |lambda| moves Re by at most that much, which moves the
       // zero of Re by that over the slope dRe/dV of the branch there (the linear module's,
       // from its roots at the speeds of the sweep on either side of the crossing).
@@ -99,22 +102,23 @@ TEST(LinearizedSweep, QuasiStaticSweepReproducesTheLinearModule) {
       while (speeds[s + 1] < y.V) ++s;
       auto re_of = [&](std::size_t at) {
         for (int k = 0; k < 6; ++k)
-          if (branch(theirs, at, k) == y.mode) return theirs.modes[at].roots(k).real();
+          if (branch(theirs, at, k) == mode) return theirs.modes[at].roots(k).real();
         return std::nan("");
       };
       const double slope = (re_of(s + 1) - re_of(s)) / (speeds[s + 1] - speeds[s]);
       const double bound = kLevel1Tolerance * std::abs(y.root) / std::abs(slope);
-      EXPECT_NEAR(x.V, y.V, bound) << y.mode;
+      EXPECT_NEAR(x.V, y.V, bound) << mode;
       // Measured: 22.7449 m/s for the consistent linear module (the listing's 22.362 moves
       // with the pitch rate's drag), 22.7479 m/s linearized (N = 40), 1 % of the bound.
-      EXPECT_NEAR(x.V, y.V, 0.1 * bound) << y.mode;
+      EXPECT_NEAR(x.V, y.V, 0.1 * bound) << mode;
     }
   }
   // The reference balloon's longitudinal instability is there in both.
   const Tracked longitudinal = track(lin.modes[0], tracking_problem(lin, Axis::longitudinal));
   ASSERT_EQ(longitudinal.crossings.size(), 1u);
-  EXPECT_EQ(longitudinal.crossings[0].mode, "long-1");
-  EXPECT_TRUE(longitudinal.crossings[0].onset);
+  EXPECT_EQ(longitudinal.crossings[0].branches.front().mode, "long-1");
+  EXPECT_EQ(longitudinal.crossings[0].branches.front().name, "swing");
+  EXPECT_TRUE(longitudinal.crossings[0].branches.front().unstable_above);
 }
 
 // The dynamic tether: the counts of the header (the balloon's 6 roots with those of the
