@@ -13,22 +13,16 @@ scripts/build.sh
 ./build/app/kytoon sweep scenarios/lrc-reference.toml --model linearized --tether dynamic \
   --added-mass body --out kytoon-results/lrc-reference-full-model
 
-# The critical speeds of one axis folder of a sweep: "<name> (<mode>) unstable above V m/s"
-# (or "stable above": unstable below), or "none" and whether every root is damped.
+# The critical speeds of one axis folder of a sweep, from its critical.csv (columns
+# mode,V,re,im,kind,name,direction,valid,reason): "<name> (<mode>) unstable above V m/s", or
+# "none" and whether every root is damped (roots.csv).
 critical() {
   awk -F, '
     FNR == 1 { next }
-    FILENAME ~ /roots.csv$/ {
-      name[$4 "@" $1] = $5; re[$4 "@" $1] = $2; speed[$4] = speed[$4] " " $1
-      if (!seen++ || $2 + 0 > most) most = $2 + 0
-      next
-    }
+    FILENAME ~ /roots.csv$/ { if (!seen++ || $2 + 0 > most) most = $2 + 0; next }
     {
-      n = split(speed[$1], v, " "); at = v[1]; above = v[n]
-      for (i = n; i >= 1; i--) if (v[i] + 0 > $2 + 0) above = v[i]
-      for (i = 1; i <= n; i++) if (v[i] + 0 <= $2 + 0) at = v[i]
-      side = re[$1 "@" above] + 0 > 0 ? "unstable" : "stable"
-      printf "%s%s (%s) %s above %.3f m/s", sep, name[$1 "@" at], $1, side, $2; sep = "; "
+      printf "%s%s (%s) %s %.3f m/s%s", sep, $6, $1, $7, $2, $8 == "no" ? " (model not valid there)" : ""
+      sep = "; "
     }
     END {
       if (sep == "") printf "none, %s", most < 0 ? "damped at every speed" : "unstable throughout"
