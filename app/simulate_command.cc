@@ -31,6 +31,17 @@ struct SimulateCase {
   double tether_interval = 1.0;  // s
 };
 
+// A bad value of a setting: named by the option if the command line gave it, else by the
+// scenario's line and key of its [simulation] table.
+[[noreturn]] void bad_setting(const SimulateRequest& request, const CaseConfig& c,
+                              const std::string& option, const char* key,
+                              const std::string& what) {
+  if (request.given.count(option) > 0) throw InputError("command line", 0, option, what);
+  const auto it = c.simulation.set_at.find(key);
+  throw InputError(c.source, it == c.simulation.set_at.end() ? 0 : it->second,
+                   std::string("simulation.") + key, what);
+}
+
 SimulateCase prepare_case(const SimulateRequest& request, CaseConfig c) {
   for (const auto& s : request.sets) apply_parameter_override(s, c);
   // The 6-DOF model runs both axes whatever the input's are; the speed is the run's own.
@@ -45,12 +56,8 @@ SimulateCase prepare_case(const SimulateRequest& request, CaseConfig c) {
   const SimulationSettings& ss = c.simulation;
   const sim::SimulationConfig& cli = request.config;
   const auto given = [&](const std::string& option) { return request.given.count(option) > 0; };
-  // A bad value: the option if the command line gave it, else the scenario's line and key.
   const auto bad = [&](const std::string& option, const char* key, const std::string& what) {
-    if (given(option)) throw InputError("command line", 0, option, what);
-    const auto it = ss.set_at.find(key);
-    throw InputError(c.source, it == ss.set_at.end() ? 0 : it->second,
-                     std::string("simulation.") + key, what);
+    bad_setting(request, c, option, key, what);
   };
   struct Range {
     double lo, hi;
@@ -162,10 +169,7 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
   const double tether_interval = run.tether_interval;
   const auto given = [&](const std::string& option) { return request.given.count(option) > 0; };
   const auto bad = [&](const std::string& option, const char* key, const std::string& what) {
-    if (given(option)) throw InputError("command line", 0, option, what);
-    const auto it = ss.set_at.find(key);
-    throw InputError(c.source, it == ss.set_at.end() ? 0 : it->second,
-                     std::string("simulation.") + key, what);
+    bad_setting(request, c, option, key, what);
   };
   sim::SimulationResult r;
   try {
