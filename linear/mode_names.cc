@@ -48,6 +48,9 @@ std::vector<std::string> physical_names(Axis axis, const ModeSet& m) {
   for (int k = 0; k < n; ++k) {
     if (m.roots[k].imag() < 0.0) continue;
     const ModeShares s = mode_shares(axis, m, k);
+    // A vector without motion (zero or not finite) says no shape: no name.
+    const double total = s.balloon[0] + s.balloon[1] + s.balloon[2] + s.tether;
+    if (!(total > 0.5)) continue;
     const bool tether = s.tether > 0.5;
     const auto top = std::max_element(s.balloon.begin(), s.balloon.end()) - s.balloon.begin();
     std::string base = tether ? "tether" : std::string(shape_components(axis)[static_cast<std::size_t>(top)]);

@@ -9,9 +9,10 @@
 //                 roll   the rotation about x (phi CBAR/2),
 //                 yaw    the rotation about z (psi CBAR/2);
 //   both          tether a mode in which the tether's own nodes carry most of the motion
-//                        (a dynamic tether's string modes), numbered by frequency.
-// A mode is named after the largest of these shares of its (weighted) vector; a real root
-// gets "-aperiodic" after the name; where two modes of one speed share a name, the one of
+//                        (a dynamic tether's string modes).
+// A mode whose tether share is above 1/2 is a tether mode (numbered by |lambda| from 1);
+// any other is named after the largest of its balloon shares; a real root gets
+// "-aperiodic" after the name; a vector without motion (zero or not finite) gets no name; where two modes of one speed share a name, the one of
 // larger |lambda| gets "-2" (then "-3", ...). A conjugate pair is one mode and carries one
 // name. Because each name is decided at its speed from the shape alone, it does not depend
 // on the sweep's range or on the order of the roots; the tracked branch names

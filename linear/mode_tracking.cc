@@ -73,7 +73,7 @@ std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
   // A smaller step shrinks the best cost and not the second, so halving resolves it.
   constexpr double kFloor = 0.01;
   ambiguous = false;
-  for (int i = 0; i < n && !ambiguous; ++i) {
+  for (int i = 0; i < n && n > 1 && !ambiguous; ++i) {
     if (a.roots[i].imag() < 0.0) continue;
     int j1 = -1, j2 = -1;
     for (int j = 0; j < n; ++j) {
@@ -310,6 +310,11 @@ ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProbl
             (partner < 0 || std::abs(first[j] - std::conj(first[i])) <
                                 std::abs(first[partner] - std::conj(first[i]))))
           partner = j;
+      if (partner < 0)
+        throw NumericalError(fmt::format(
+            "{} modes at V = {} m/s: the root {}{:+}i has no conjugate partner (a model's roots "
+            "come in conjugate pairs)", axis_name(problem.axis), points.front().V,
+            first[i].real(), first[i].imag()));
       b0[static_cast<std::size_t>(partner)] = static_cast<int>(t.names.size());
       t.names.push_back(t.names[static_cast<std::size_t>(b0[static_cast<std::size_t>(i)])] + "c");
     }

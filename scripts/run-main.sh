@@ -15,7 +15,7 @@ scripts/build.sh
 
 # The critical speeds of one axis folder of a sweep, from its critical.csv (columns
 # mode,V,re,im,kind,name,direction,valid,reason): "<name> (<mode>) unstable above V m/s", or
-# "none" and whether every root is damped (roots.csv).
+# "none" and whether every root is damped at every speed (roots.csv).
 critical() {
   awk -F, '
     FNR == 1 { next }
@@ -25,7 +25,7 @@ critical() {
       sep = "; "
     }
     END {
-      if (sep == "") printf "none, %s", most < 0 ? "damped at every speed" : "unstable throughout"
+      if (sep == "") printf "none, %s", most < 0 ? "damped at every speed" : "but some root has Re >= 0 (see events.csv)"
       print ""
     }' "$1/roots.csv" "$1/critical.csv"
 }

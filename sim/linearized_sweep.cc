@@ -239,7 +239,12 @@ LinearizedSweep run_linearized_sweep(const models::BalloonParameters& p,
   out.modes.resize(axes.size());
   for (const double V : speeds) {
     try {
-      models::solve_equilibrium(p, aero, V, out.diagnostics);
+      // The 1973 model's equilibrium: its input limitations (drag, net lift) are this
+      // model's too; its diagnostics (the Neumark cable on the ground, the springs' digits
+      // at low speed) describe the 1973 model, not this one, whose lumped tether rests on
+      // the ground by contact and whose static solve converged or threw.
+      Diagnostics report_model;
+      models::solve_equilibrium(p, aero, V, report_model);
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("equilibrium at V = {} m/s: {}", V, e.what()));
     }

@@ -150,6 +150,22 @@ TEST_F(LinearizedSweepCommand, QuasiStaticCriticalSpeedIsTheLinearModules) {
   EXPECT_NEAR(r["critical_speeds"][0]["V"].get<double>(), 22.745, 5e-4);
 }
 
+// The 1973 model's limitations are not the linearized model's: with a 300 m cable at 27 ..
+// 30 m/s the report's flying cable touches the ground (cable-on-ground up to 29.3 m/s, an
+// invalid region of the 1973 sweep), while the nonlinear model's lumped tether has a
+// converged equilibrium there; its sweep has no invalid region and no such diagnostic.
+TEST_F(LinearizedSweepCommand, TheReportModelsDiagnosticsDoNotInvalidateIt) {
+  const std::string args = "sweep " + kScenario +
+                           " --axis longitudinal --set CLC=300 --set VMIN=27 --set NVEL=4";
+  ASSERT_EQ(run_.status(args + " --out " + out("report")), 0) << run_.err();
+  EXPECT_NE(run_.out().find("model not valid"), std::string::npos) << run_.out();
+  ASSERT_EQ(run_.status(args + " --model linearized --out " + out("linearized")), 0) << run_.err();
+  EXPECT_EQ(run_.out().find("not valid"), std::string::npos) << run_.out();
+  const auto j = read_json(fs::path(out("linearized")) / "longitudinal" / "summary.json");
+  EXPECT_TRUE(j["invalid_regions"].empty()) << j["invalid_regions"].dump();
+  for (const auto& d : j["diagnostics"]) EXPECT_NE(d["code"], "cable-on-ground") << d.dump();
+}
+
 TEST_F(LinearizedSweepCommand, RefusesWhatDoesNotApply) {
   const std::string base = "sweep " + kScenario + " --set NVEL=2 ";
   EXPECT_EQ(run_.status(base + "--model linearized --classic --out " + out("a")), 2);
