@@ -23,8 +23,10 @@
 // the speeds form invalid regions, and every event and interval end inside one is marked.
 //
 // Generic over ModeSet: the 1973 pencils and the linearized nonlinear model are classified
-// alike; a model without singularities is classified from its roots alone (a first-order
-// model's roots are bounded, so no pass through infinity is found for it).
+// alike; a model without singularities is classified from its roots alone: a pass through
+// infinity is then a root that grows without bound towards one speed from both sides
+// (kInfinityRatio, kInfinityGrowth), which a first-order model with a bounded state matrix
+// never shows.
 #pragma once
 
 #include <string>
