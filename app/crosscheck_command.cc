@@ -530,13 +530,7 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
   const CaseConfig& c = k.c;
   sim::CrosscheckSettings settings = settings_of(request);
   settings.aero_axes = nonlinear_aero_axes(request, c);
-  sim::SystemConfig sc;
-  sc.wind_speed = V;
-  sc.tether = settings.tether;
-  sc.segments = settings.segments;
-  sc.dynamics.added_mass = settings.added_mass;
-  sc.dynamics.cm_alphadot = c.options.cm_alphadot;
-  sc.dynamics.aero_axes = settings.aero_axes;
+  const sim::SystemConfig sc = sim::crosscheck_system(settings, c.options.cm_alphadot, V);
   std::optional<sim::TetheredSystem> system_holder;
   std::optional<sim::Linearization> lin_holder;
   try {

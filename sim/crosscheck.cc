@@ -128,6 +128,18 @@ void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear:
   }
 }
 
+SystemConfig crosscheck_system(const CrosscheckSettings& settings,
+                               linear::CmAlphadotFactor cm_alphadot, double V) {
+  SystemConfig sc;
+  sc.wind_speed = V;
+  sc.tether = settings.tether;
+  sc.segments = settings.segments;
+  sc.dynamics.added_mass = settings.added_mass;
+  sc.dynamics.cm_alphadot = cm_alphadot;
+  sc.dynamics.aero_axes = settings.aero_axes;
+  return sc;
+}
+
 CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const models::AeroModel& aero,
                                  linear::Axis axis, double V,
                                  const linear::LinearOptions& report_options,
@@ -153,14 +165,7 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
                        fmt::format("no {} mode \"{}\" at V = {} m/s; the modes there are {}",
                                    linear::axis_name(axis), w, V, fmt::join(names, ", ")));
 
-  SystemConfig sc;
-  sc.wind_speed = V;
-  sc.tether = settings.tether;
-  sc.segments = settings.segments;
-  sc.dynamics.added_mass = settings.added_mass;
-  sc.dynamics.cm_alphadot = report_options.cm_alphadot;
-  sc.dynamics.aero_axes = settings.aero_axes;
-  TetheredSystem system(p, aero, sc);
+  TetheredSystem system(p, aero, crosscheck_system(settings, report_options.cm_alphadot, V));
 
   CrosscheckPoint out;
   out.V = V;

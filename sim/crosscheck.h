@@ -76,6 +76,11 @@ struct CrosscheckMode {
   bool level1_pass = false, level2_pass = false;
 };
 
+// The nonlinear model the cross-check linearizes at wind speed V: the settings' tether,
+// segments, added mass and aerodynamic axes, with the case's Cm,alphadot factor.
+SystemConfig crosscheck_system(const CrosscheckSettings& settings,
+                               linear::CmAlphadotFactor cm_alphadot, double V);
+
 struct CrosscheckPoint {
   double V = 0.0;
   Linearization linearization;
