@@ -1,6 +1,6 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-add_library(kytoon_sim ground_contact.cc lumped_tether.cc)
+add_library(kytoon_sim ground_contact.cc banded_lu.cc lumped_tether.cc)
 add_library(kytoon::sim ALIAS kytoon_sim)
 target_link_libraries(kytoon_sim PUBLIC kytoon::models Eigen3::Eigen PRIVATE PkgConfig::ODE kytoon_warnings)
 

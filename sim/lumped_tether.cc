@@ -8,6 +8,7 @@
 #include <string>
 
 #include "models/errors.h"
+#include "sim/banded_lu.h"
 
 namespace kytoon::sim {
 namespace {
@@ -79,6 +80,23 @@ struct QuasiStaticSystem {
                     tether.drag_factor() * w.speed * w.speed * tether.segment_length()),
         L0(tether.segment_length()) {}
 
+  // The Newton matrix ordered node by node, q_0, (r_1, q_1), ..., (r_m, q_m), for equations
+  // and unknowns alike: node j's equations couple r_{j-1}, q_{j-1}, r_j, q_j and r_{j+1}, and
+  // segment s's constraint r_s, q_s and r_{s+1}, so the matrix has 6 sub- and 6
+  // super-diagonals (BandedLu). band(k) is the place of unknown (or equation) k of X's order.
+  static constexpr int kBand = 6;
+  int band(int k) const { return k < 3 * m ? 4 * (k / 3) + 1 + k % 3 : 4 * (k - 3 * m); }
+  BandedLu newton_matrix() const { return BandedLu(n, kBand, kBand); }
+  // J^{-1} rhs for J factorised in band order, rhs and result in X's order.
+  Eigen::MatrixXd solve(BandedLu& J, const Eigen::MatrixXd& rhs) const {
+    Eigen::MatrixXd x(rhs.rows(), rhs.cols());
+    for (int k = 0; k < n; ++k) x.row(band(k)) = rhs.row(k);
+    J.solve_in_place(x);
+    Eigen::MatrixXd out(rhs.rows(), rhs.cols());
+    for (int k = 0; k < n; ++k) out.row(k) = x.row(band(k));
+    return out;
+  }
+
   Vec3 node(const Eigen::VectorXd& X, int j) const {
     if (j == 0) return Vec3::Zero();
     if (j == N) return top;
@@ -111,18 +129,19 @@ struct QuasiStaticSystem {
     return R;
   }
 
-  // Residual, Jacobian dR/dX, dR/dr_N (n x 3), and the force on the balloon F with dF/dX
-  // (3 x n) and dF/dr_N.
+  // Residual, Jacobian dR/dX (in band order), dR/dr_N (n x 3), and the force on the balloon F
+  // with dF/dX (3 x n) and dF/dr_N.
   struct Linearisation {
     Eigen::VectorXd R;
-    Eigen::MatrixXd J, B, F_X;
+    BandedLu J;
+    Eigen::MatrixXd B, F_X;
     Vec3 F;
     Eigen::Matrix3d F_top;
   };
   Linearisation linearise(const Eigen::VectorXd& X) const {
     Linearisation L;
     L.R = Eigen::VectorXd::Zero(n);
-    L.J = Eigen::MatrixXd::Zero(n, n);
+    L.J = newton_matrix();
     L.B = Eigen::MatrixXd::Zero(n, 3);
     L.F_X = Eigen::MatrixXd::Zero(3, n);
     L.F_top.setZero();
@@ -148,11 +167,10 @@ struct QuasiStaticSystem {
         if (j == N) return -2;
         return 3 * (j - 1) + (k % 3);
       };
-      auto add_row = [&](int row, const Ad7& f, Eigen::MatrixXd& J, Eigen::MatrixXd& Bm,
-                         int row_b) {
+      auto add_row = [&](int row, const Ad7& f, BandedLu& J, Eigen::MatrixXd& Bm, int row_b) {
         for (int k = 0; k < 7; ++k) {
           const int c = col(k);
-          if (c >= 0) J(row, c) += f.derivatives()[k];
+          if (c >= 0) J.add(band(row), band(c), f.derivatives()[k]);
           else if (c == -2) Bm(row_b, k % 3) += f.derivatives()[k];
         }
       };
@@ -193,7 +211,8 @@ struct QuasiStaticSystem {
       for (int i = 0; i < 3; ++i) {
         L.R[3 * (j - 1) + i] += f[i].value();
         if (f[i].derivatives().size() == 3)
-          L.J.block<1, 3>(3 * (j - 1) + i, 3 * (j - 1)) += f[i].derivatives().transpose();
+          for (int k = 0; k < 3; ++k)
+            L.J.add(band(3 * (j - 1) + i), band(3 * (j - 1) + k), f[i].derivatives()[k]);
       }
     }
     return L;
@@ -216,8 +235,13 @@ struct QuasiStaticSystem {
 // lifted onto the ground where it would be below it; force densities from the least-squares
 // node equilibrium at those positions.
 // Force densities from the least-squares node equilibrium at the positions in X (the node
-// equilibrium is linear in q at fixed positions), floored at q_min: a slack or compressed
-// guess would start Newton on the wrong branch.
+// equilibrium A q = -loads is linear in q at fixed positions), floored at q_min: a slack or
+// compressed guess would start Newton on the wrong branch. Solved through the normal equations
+// A^T A q = -A^T loads (N x N, by a rank-revealing QR: a straight guess leaves a uniform q
+// undetermined): a load component that no segment direction has (a side wind on a cable in its
+// vertical plane) then meets only exact zeros of A, so mirror-image loads give mirror-image
+// guesses bit for bit, and a symmetric problem stays symmetric to the last digit. A QR of A
+// itself would mix such a component into the others at the rounding level.
 void fit_force_densities(const QuasiStaticSystem& sys, Eigen::VectorXd& X, double q_min) {
   const int N = sys.N, m = sys.m;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3 * m, N);
@@ -228,7 +252,8 @@ void fit_force_densities(const QuasiStaticSystem& sys, Eigen::VectorXd& X, doubl
     if (s >= 1) A.block<3, 1>(3 * (s - 1), s) += d;
     if (s + 1 <= m) A.block<3, 1>(3 * s, s) -= d;
   }
-  const Eigen::VectorXd q = A.colPivHouseholderQr().solve(-loads);
+  const Eigen::MatrixXd normal = A.transpose() * A;
+  const Eigen::VectorXd q = normal.colPivHouseholderQr().solve(-(A.transpose() * loads));
   for (int s = 0; s < N; ++s) X[3 * m + s] = std::isfinite(q[s]) ? std::max(q[s], q_min) : q_min;
 }
 
@@ -447,8 +472,7 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
             "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
             "residual {:.3e} (tolerance {:.1e}){}",
             options.max_iterations, at(), norm, options.tolerance, slack_note()));
-      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
-      const Eigen::VectorXd step = lu.solve(-lin.R);
+      const Eigen::VectorXd step = s.solve(lin.J, -lin.R);
       if (!step.allFinite())
         throw NumericalError(fmt::format(
             "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}{}", at(),
@@ -567,8 +591,7 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   sol.T1 = sol.force_on_balloon.norm();
   sol.gamma1 = elevation(-sol.force_on_balloon);
   // Implicit differentiation: R(X(r_N), r_N) = 0 => dX/dr_N = -J^{-1} B.
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(lin.J);
-  const Eigen::MatrixXd dX = lu.solve(-lin.B);
+  const Eigen::MatrixXd dX = sys.solve(lin.J, -lin.B);
   sol.stiffness = -(lin.F_top + lin.F_X * dX);
   if (!sol.stiffness.allFinite())
     throw NumericalError(fmt::format("quasi-static tether: spring matrix not finite at {}", where()));
@@ -604,7 +627,7 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
       if (s == 0) add(P_w, i, eqs.on_a[i]);
     }
   }
-  const Eigen::MatrixXd dX_w = lu.solve(-R_w);
+  const Eigen::MatrixXd dX_w = sys.solve(lin.J, -R_w);
   sol.wind_force = F_w + lin.F_X * dX_w;
   // The winch pull's dependence on X (node 1, q_0) and on the attachment (node 1 when N = 1).
   Eigen::MatrixXd P_X = Eigen::MatrixXd::Zero(3, n);

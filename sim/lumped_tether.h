@@ -26,7 +26,9 @@
 //   q_j d_j - q_{j-1} d_{j-1} + (lumped loads on j) + (contact on j) = 0,
 //   lambda_s - L0 - L0 q_s lambda_s / EA = 0       (EA = infinity: inextensible, Neumark's),
 // solved by Newton with a backtracking line search; the Jacobian is assembled from per-segment
-// and per-node blocks differentiated with Eigen's AutoDiffScalar. The spring matrix
+// and per-node blocks differentiated with Eigen's AutoDiffScalar. Ordered node by node
+// (q_0, r_1, q_1, ..., r_{N-1}, q_{N-1}) it is a band matrix of 6 sub- and super-diagonals, so
+// each iteration costs O(N) (sim/banded_lu.h: the dense LU's pivots). The spring matrix
 // K = -dF/dr_N of the force F on the balloon follows by implicit differentiation of the same
 // residual (exact for the discrete model, no finite differences).
 //
@@ -66,9 +68,9 @@ struct TetherGroundOptions {
   double slip_speed = 0.01;    // friction regularisation speed v_s, m/s (ground_contact.h)
 };
 
-// Most segments a tether may have: its Newton matrix (quasi-static, 4N - 3 unknowns) and the
-// integrator's dense Jacobian (dynamic, 6 (N - 1) + 13 states) are dense, their work grows as
-// N^3; 500 segments is three times the finest of docs/tether-convergence.md.
+// Most segments a tether may have: the integrator's dense Jacobian (dynamic, 6 (N - 1) + 13
+// states) costs work growing as N^3 (the quasi-static Newton matrix, 4N - 3 unknowns, is
+// banded: N); 500 segments is three times the finest of docs/tether-convergence.md.
 inline constexpr int kMaxSegments = 500;
 
 // The tether's properties (defaults: the LRC reference tether of the report, table I).

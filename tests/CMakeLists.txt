@@ -79,6 +79,7 @@ kytoon_test(render_balloon_frame_test render/balloon_frame_test.cc)
 set(KYTOON_TEST_LIBS kytoon::app)
 
 set(KYTOON_TEST_LIBS kytoon::sim)
+kytoon_test(sim_banded_lu_test sim/banded_lu_test.cc)
 kytoon_test(sim_lumped_tether_test sim/lumped_tether_test.cc)
 kytoon_test(sim_ground_contact_test sim/ground_contact_test.cc)
 kytoon_test(sim_static_equilibrium_test sim/static_equilibrium_test.cc)
