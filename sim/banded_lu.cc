@@ -16,13 +16,11 @@ BandedLu::BandedLu(int n, int lower, int upper) : n_(n), kl_(lower), ku_(upper) 
   pivot_.assign(static_cast<std::size_t>(n), 0);
 }
 
-void BandedLu::add(int i, int j, double v) {
+void BandedLu::refuse(int i, int j) const {
   if (factorized_) throw std::logic_error("BandedLu::add after the factorisation");
-  if (i < 0 || i >= n_ || j < 0 || j >= n_ || j - i < -kl_ || j - i > ku_)
-    throw std::out_of_range(fmt::format(
-        "BandedLu::add: entry ({}, {}) outside the {} x {} matrix of bandwidths {}, {}", i, j, n_,
-        n_, kl_, ku_));
-  entry(i, j) += v;
+  throw std::out_of_range(fmt::format(
+      "BandedLu::add: entry ({}, {}) outside the {} x {} matrix of bandwidths {}, {}", i, j, n_,
+      n_, kl_, ku_));
 }
 
 double BandedLu::operator()(int i, int j) const {

@@ -32,7 +32,11 @@ class BandedLu {
 
   // Adds v to A(i, j). Throws std::out_of_range outside the matrix or its band, and
   // std::logic_error once factorised (both are errors of the caller's structure, not input).
-  void add(int i, int j, double v);
+  void add(int i, int j, double v) {
+    if (factorized_ || i < 0 || i >= n_ || j < 0 || j >= n_ || j - i < -kl_ || j - i > ku_)
+      refuse(i, j);
+    entry(i, j) += v;
+  }
   // A(i, j) before the factorisation (0 outside the band).
   double operator()(int i, int j) const;
 
@@ -43,6 +47,7 @@ class BandedLu {
   void solve_in_place(Eigen::Ref<Eigen::MatrixXd> b);
 
  private:
+  [[noreturn]] void refuse(int i, int j) const;  // the exception of add()
   int width() const { return 2 * kl_ + ku_ + 1; }
   double& entry(int i, int j) { return a_[static_cast<std::size_t>(i * width() + j - i + kl_)]; }
   double entry(int i, int j) const {

@@ -129,13 +129,12 @@ struct QuasiStaticSystem {
     return R;
   }
 
-  // Residual, Jacobian dR/dX (in band order), dR/dr_N (n x 3), and the force on the balloon F
-  // with dF/dX (3 x n) and dF/dr_N.
+  // Residual, Jacobian dR/dX (in band order), dR/dr_N (n x 3), and the derivatives of the
+  // force on the balloon, dF/dX (3 x n) and dF/dr_N.
   struct Linearisation {
     Eigen::VectorXd R;
     BandedLu J;
     Eigen::MatrixXd B, F_X;
-    Vec3 F;
     Eigen::Matrix3d F_top;
   };
   Linearisation linearise(const Eigen::VectorXd& X) const {
@@ -191,7 +190,6 @@ struct QuasiStaticSystem {
       add_row(row, eqs.constraint, L.J, L.B, row);
       if (s == N - 1) {  // the top segment: the force on the balloon
         for (int i = 0; i < 3; ++i) {
-          L.F[i] = eqs.on_b[i].value();
           for (int k = 0; k < 7; ++k) {
             const int c = col(k);
             if (c >= 0) L.F_X(i, c) += eqs.on_b[i].derivatives()[k];
@@ -316,6 +314,16 @@ Eigen::VectorXd touch_down_guess(const QuasiStaticSystem& sys, const TouchDown& 
   }
   fit_force_densities(sys, X, 0.5 * sys.t.parameters().weight_per_length * td.a / sys.L0);
   return X;
+}
+
+// A warm start from the solution `w` at another attachment: its unknowns moved along their
+// rate by the attachment's displacement (the tangent of the solution branch, exact to first
+// order: a Newton iteration from there lands at second order of the one from `w` itself).
+Eigen::VectorXd warm_guess(const QuasiStaticSystem& sys, const QuasiStaticSolution& w) {
+  if (w.unknowns_rate.rows() != sys.n || w.unknowns_rate.cols() != 3 || w.nodes.empty())
+    return w.unknowns;
+  const Eigen::VectorXd moved = w.unknowns + w.unknowns_rate * (sys.top - w.nodes.back());
+  return moved.allFinite() ? moved : w.unknowns;
 }
 
 Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
@@ -509,7 +517,7 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   };
   const bool warm = warm_start != nullptr && warm_start->unknowns.size() == sys.n;
   try {
-    X = warm ? warm_start->unknowns : initial_guess(sys);
+    X = warm ? warm_guess(sys, *warm_start) : initial_guess(sys);
     newton(sys, where);
   } catch (const NumericalError&) {
     // An elastic cable held nearly straight (a balloon at low wind): from the straight or
@@ -564,6 +572,24 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
     }
   }
 
+  // Newton has met the convergence test at X, and its matrix there is factorised for the
+  // spring matrix: one more correction with that factorisation costs a solve and leaves the
+  // solution at the rounding floor (its error quadratic in a residual already below the
+  // tolerance) rather than anywhere below the tolerance, so that the solution depends on the
+  // warm start only through rounding. The derivatives below (spring matrix, sensitivities)
+  // are those at the last Newton point Xl.
+  const Eigen::VectorXd Xl = X;
+  {
+    const Eigen::VectorXd corrected = Xl + sys.solve(lin.J, -lin.R);
+    if (corrected.allFinite()) {
+      const double after = sys.scaled_norm(sys.residual(corrected));
+      if (after <= std::max(options.tolerance, norm)) {
+        X = corrected;
+        norm = after;
+      }
+    }
+  }
+
   QuasiStaticSolution sol;
   sol.unknowns = X;
   sol.iterations = iteration;
@@ -578,14 +604,17 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   for (int j = 1; j < N; ++j)
     sol.contact_forces[static_cast<std::size_t>(j)] =
         tether_detail::node_ground_force<double>(tether, sys.node(X, j), Vec3::Zero());
-  // The cable's pull on the winch: the bottom segment's force on node 0 (tension + half loads).
+  // The cable's pull on the winch: the bottom segment's force on node 0 (tension + half
+  // loads); the force on the balloon: the top segment's on node N.
   const std::vector<NodeWind> w = sys.winds(X);
-  const auto bottom = segment_equations<double>(sys.node(X, 0), sys.node(X, 1), sys.q(X, 0), sys.L0,
-                                                sys.EA, 0.5 * tether.node_weight(),
-                                                tether.drag_factor(), w[0].velocity,
-                                                w[1].velocity);
-  sol.winch_pull = bottom.on_a;
-  sol.force_on_balloon = lin.F;
+  const auto segment = [&](int s) {
+    return segment_equations<double>(sys.node(X, s), sys.node(X, s + 1), sys.q(X, s), sys.L0,
+                                     sys.EA, 0.5 * tether.node_weight(), tether.drag_factor(),
+                                     w[static_cast<std::size_t>(s)].velocity,
+                                     w[static_cast<std::size_t>(s + 1)].velocity);
+  };
+  sol.winch_pull = segment(0).on_a;
+  sol.force_on_balloon = segment(N - 1).on_b;
   sol.T0 = sol.winch_pull.norm();
   sol.gamma0 = elevation(sol.winch_pull);
   sol.T1 = sol.force_on_balloon.norm();
@@ -593,9 +622,11 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   // Implicit differentiation: R(X(r_N), r_N) = 0 => dX/dr_N = -J^{-1} B.
   const Eigen::MatrixXd dX = sys.solve(lin.J, -lin.B);
   sol.stiffness = -(lin.F_top + lin.F_X * dX);
+  sol.unknowns_rate = dX;
   if (!sol.stiffness.allFinite())
     throw NumericalError(fmt::format("quasi-static tether: spring matrix not finite at {}", where()));
   if (!options.wind_sensitivity) return sol;
+  const std::vector<NodeWind> wl = sys.winds(Xl);
 
   // The same for the node winds w_j as inputs at fixed positions (their change with the node
   // positions is in J through the wind's gradient): dX/dw = -J^{-1} dR/dw, and the force on
@@ -606,15 +637,15 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   Eigen::MatrixXd F_w = Eigen::MatrixXd::Zero(3, nw), P_w = Eigen::MatrixXd::Zero(3, nw);
   for (int s = 0; s < N; ++s) {
     Vector3<Ad6> A, Bv, WA, WB;
-    const Vec3 a = sys.node(X, s), b = sys.node(X, s + 1);
+    const Vec3 a = sys.node(Xl, s), b = sys.node(Xl, s + 1);
     for (int i = 0; i < 3; ++i) {
       A[i] = Ad6(a[i], Eigen::Matrix<double, 6, 1>::Zero());
       Bv[i] = Ad6(b[i], Eigen::Matrix<double, 6, 1>::Zero());
-      WA[i] = Ad6(w[static_cast<std::size_t>(s)].velocity[i], Eigen::Matrix<double, 6, 1>::Unit(i));
-      WB[i] = Ad6(w[static_cast<std::size_t>(s + 1)].velocity[i],
+      WA[i] = Ad6(wl[static_cast<std::size_t>(s)].velocity[i], Eigen::Matrix<double, 6, 1>::Unit(i));
+      WB[i] = Ad6(wl[static_cast<std::size_t>(s + 1)].velocity[i],
                   Eigen::Matrix<double, 6, 1>::Unit(3 + i));
     }
-    const Ad6 q(sys.q(X, s), Eigen::Matrix<double, 6, 1>::Zero());
+    const Ad6 q(sys.q(Xl, s), Eigen::Matrix<double, 6, 1>::Zero());
     const auto eqs = segment_equations<Ad6>(A, Bv, q, sys.L0, sys.EA, hw, cd, WA, WB);
     // Local direction k: node s's wind (k < 3) or node s + 1's, column 3 node + k % 3.
     auto add = [&](Eigen::MatrixXd& M, int row, const Ad6& f) {
@@ -633,14 +664,14 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   Eigen::MatrixXd P_X = Eigen::MatrixXd::Zero(3, n);
   Eigen::Matrix3d P_top = Eigen::Matrix3d::Zero();
   {
-    const Vec3 a = sys.node(X, 0), b = sys.node(X, 1);
+    const Vec3 a = sys.node(Xl, 0), b = sys.node(Xl, 1);
     Vector3<Ad7> A, Bv;
     for (int i = 0; i < 3; ++i) {
       A[i] = ad7(a[i], i);
       Bv[i] = ad7(b[i], 3 + i);
     }
-    const auto eqs = segment_equations<Ad7>(A, Bv, ad7(sys.q(X, 0), 6), sys.L0, sys.EA, hw, cd,
-                                            wind_at<Ad7>(w[0], A, a), wind_at<Ad7>(w[1], Bv, b));
+    const auto eqs = segment_equations<Ad7>(A, Bv, ad7(sys.q(Xl, 0), 6), sys.L0, sys.EA, hw, cd,
+                                            wind_at<Ad7>(wl[0], A, a), wind_at<Ad7>(wl[1], Bv, b));
     for (int i = 0; i < 3; ++i) {
       const auto& d = eqs.on_a[i].derivatives();
       P_X(i, 3 * m) += d[6];

@@ -190,6 +190,9 @@ struct QuasiStaticSolution {
   Eigen::MatrixXd wind_force, wind_pull;
   Eigen::Matrix3d pull_stiffness = Eigen::Matrix3d::Zero();
   Eigen::VectorXd unknowns;  // Newton unknowns (r_1..r_{N-1}, q_0..q_{N-1}): the warm start
+  // d unknowns / dr_N (size of unknowns x 3; m/m and N/m^2 per m), from the factorisation of
+  // the spring matrix: a warm start elsewhere begins at unknowns + unknowns_rate (r - r_N).
+  Eigen::MatrixXd unknowns_rate;
   int iterations = 0;        // Newton iterations used, -
   double residual = 0.0;     // final scaled residual (max norm, see QuasiStaticOptions), -
 };
@@ -197,7 +200,12 @@ struct QuasiStaticSolution {
 // Equilibrium of the massless-node tether with its top at `attachment` (earth axes, m) in the
 // wind `wind` (each node's drag in the wind at its position; the Newton matrix and the spring
 // matrix take the wind's gradient). `warm_start` (same tether size) seeds Newton with its
-// unknowns; otherwise a parabolic sag of the right length in the vertical plane of the chord.
+// unknowns moved to first order to this attachment (its unknowns_rate); otherwise a parabolic
+// sag of the right length in the vertical plane of the chord. Newton stops at the convergence
+// test (QuasiStaticOptions::tolerance), then takes one more correction with its last matrix,
+// factorised anyway for the spring matrix: the solution is then at the rounding floor of the
+// equations, whatever the warm start; the derivatives (stiffness, sensitivities, unknowns_rate)
+// are those at the last Newton point, itself within the tolerance.
 // Throws InputError for a non-finite attachment or wind, NumericalError naming the attachment
 // point and the residual if Newton fails (e.g. an attachment farther than the cable reaches).
 QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& attachment,
