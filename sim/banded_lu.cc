@@ -34,7 +34,7 @@ double BandedLu::operator()(int i, int j) const {
 bool BandedLu::factorize() {
   if (factorized_) {
     for (int k = 0; k < n_; ++k)
-      if (entry(k, k) == 0.0) return false;
+      if (row(k)[k] == 0.0) return false;
     return true;
   }
   factorized_ = true;
@@ -43,22 +43,26 @@ bool BandedLu::factorize() {
     const int last_row = std::min(n_ - 1, k + kl_), last_col = std::min(n_ - 1, k + kl_ + ku_);
     // The largest candidate of column k (the first of equal ones, as the dense LU).
     int p = k;
-    double big = std::abs(entry(k, k));
+    double big = std::abs(row(k)[k]);
     for (int i = k + 1; i <= last_row; ++i)
-      if (std::abs(entry(i, k)) > big) big = std::abs(entry(i, k)), p = i;
+      if (std::abs(row(i)[k]) > big) big = std::abs(row(i)[k]), p = i;
     pivot_[static_cast<std::size_t>(k)] = p;
     if (big == 0.0) {  // nothing to eliminate below a zero pivot
       regular = false;
       continue;
     }
-    if (p != k)
-      for (int j = k; j <= last_col; ++j) std::swap(entry(k, j), entry(p, j));
-    const double pivot = entry(k, k);
+    double* const rk = row(k);
+    if (p != k) {
+      double* const rp = row(p);
+      for (int j = k; j <= last_col; ++j) std::swap(rk[j], rp[j]);
+    }
+    const double pivot = rk[k];
     for (int i = k + 1; i <= last_row; ++i) {
-      const double l = entry(i, k) / pivot;
-      entry(i, k) = l;
+      double* const ri = row(i);
+      const double l = ri[k] / pivot;
+      ri[k] = l;
       if (l == 0.0) continue;
-      for (int j = k + 1; j <= last_col; ++j) entry(i, j) -= l * entry(k, j);
+      for (int j = k + 1; j <= last_col; ++j) ri[j] -= l * rk[j];
     }
   }
   return regular;
@@ -76,14 +80,13 @@ void BandedLu::solve_in_place(Eigen::Ref<Eigen::MatrixXd> b) {
       if (p != k) std::swap(x[k], x[p]);
       const double xk = x[k];
       if (xk == 0.0) continue;
-      for (int i = k + 1, last = std::min(n_ - 1, k + kl_); i <= last; ++i)
-        x[i] -= entry(i, k) * xk;
+      for (int i = k + 1, last = std::min(n_ - 1, k + kl_); i <= last; ++i) x[i] -= row(i)[k] * xk;
     }
     for (int i = n_ - 1; i >= 0; --i) {  // U^{-1}
+      const double* const ri = row(i);
       double s = x[i];
-      for (int j = i + 1, last = std::min(n_ - 1, i + kl_ + ku_); j <= last; ++j)
-        s -= entry(i, j) * x[j];
-      x[i] = s / entry(i, i);
+      for (int j = i + 1, last = std::min(n_ - 1, i + kl_ + ku_); j <= last; ++j) s -= ri[j] * x[j];
+      x[i] = s / ri[i];
     }
   }
 }

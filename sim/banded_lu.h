@@ -49,10 +49,11 @@ class BandedLu {
  private:
   [[noreturn]] void refuse(int i, int j) const;  // the exception of add()
   int width() const { return 2 * kl_ + ku_ + 1; }
-  double& entry(int i, int j) { return a_[static_cast<std::size_t>(i * width() + j - i + kl_)]; }
-  double entry(int i, int j) const {
-    return a_[static_cast<std::size_t>(i * width() + j - i + kl_)];
-  }
+  // Row i indexed by the column: row(i)[j] = A(i, j) for i - kl <= j <= i + kl + ku.
+  double* row(int i) { return a_.data() + (i * (width() - 1) + kl_); }
+  const double* row(int i) const { return a_.data() + (i * (width() - 1) + kl_); }
+  double& entry(int i, int j) { return row(i)[j]; }
+  double entry(int i, int j) const { return row(i)[j]; }
 
   int n_ = 0, kl_ = 0, ku_ = 0;
   std::vector<double> a_;      // n rows of width() entries

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <string>
@@ -166,10 +167,16 @@ struct QuasiStaticSystem {
         if (j == N) return -2;
         return 3 * (j - 1) + (k % 3);
       };
+      std::array<int, 7> cols{}, band_cols{};
+      for (int k = 0; k < 7; ++k) {
+        cols[static_cast<std::size_t>(k)] = col(k);
+        band_cols[static_cast<std::size_t>(k)] = col(k) >= 0 ? band(col(k)) : col(k);
+      }
       auto add_row = [&](int row, const Ad7& f, BandedLu& J, Eigen::MatrixXd& Bm, int row_b) {
+        const int band_row = band(row);
         for (int k = 0; k < 7; ++k) {
-          const int c = col(k);
-          if (c >= 0) J.add(band(row), band(c), f.derivatives()[k]);
+          const int c = band_cols[static_cast<std::size_t>(k)];
+          if (c >= 0) J.add(band_row, c, f.derivatives()[k]);
           else if (c == -2) Bm(row_b, k % 3) += f.derivatives()[k];
         }
       };
@@ -191,7 +198,7 @@ struct QuasiStaticSystem {
       if (s == N - 1) {  // the top segment: the force on the balloon
         for (int i = 0; i < 3; ++i) {
           for (int k = 0; k < 7; ++k) {
-            const int c = col(k);
+            const int c = cols[static_cast<std::size_t>(k)];
             if (c >= 0) L.F_X(i, c) += eqs.on_b[i].derivatives()[k];
             else if (c == -2) L.F_top(i, k % 3) += eqs.on_b[i].derivatives()[k];
           }
