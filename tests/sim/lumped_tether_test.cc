@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <unsupported/Eigen/AutoDiff>  // after Eigen/Core, which it needs
 #include <algorithm>
 #include <array>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -445,6 +447,221 @@ TEST(QuasiStaticTether, FailuresAreTypedAndNameTheAttachment) {
   TetherParameters bad;
   bad.segments = 0;
   EXPECT_THROW(LumpedTether{bad}, InputError);
+}
+
+// --- The solve against a dense reference of the same equations --------------------------------
+// The node equilibrium and segment constraints of the header written out once more, over all
+// unknowns at once, with a dynamic automatic-differentiation scalar whose independent variables
+// are the unknowns X, the attachment r_N and the node winds: the residual R, the force on the
+// balloon F and the winch pull P with their dense derivatives, factorised by the dense LU.
+using AdN = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+
+struct DenseReference {
+  Eigen::VectorXd R;
+  Eigen::MatrixXd R_X, R_r, R_w;  // n x n, n x 3, n x 3 (N + 1)
+  Vec3 F, P;
+  Eigen::MatrixXd F_X, F_r, F_w, P_X, P_r, P_w;
+};
+
+DenseReference dense_reference(const LumpedTether& t, double EA, const Eigen::VectorXd& X,
+                               const Vec3& top, const TetherWind& wind) {
+  const int N = t.segments(), m = N - 1, n = 3 * m + N, D = n + 3 + 3 * (N + 1);
+  const auto constant = [&](double v) { return AdN(v, Eigen::VectorXd::Zero(D)); };
+  const auto variable = [&](double v, int k) { return AdN(v, Eigen::VectorXd::Unit(D, k)); };
+  VectorX<AdN> x(n);
+  for (int i = 0; i < n; ++i) x[i] = variable(X[i], i);
+  Vector3<AdN> r_top, zero;
+  for (int i = 0; i < 3; ++i) {
+    r_top[i] = variable(top[i], n + i);
+    zero[i] = constant(0.0);
+  }
+  const auto node = [&](int j) -> Vector3<AdN> {
+    if (j == 0) return zero;
+    if (j == N) return r_top;
+    return x.segment<3>(3 * (j - 1));
+  };
+  // Node j's wind: the field at the node, continued to first order by its gradient, plus an
+  // independent increment (value 0) for the sensitivities.
+  std::vector<Vector3<AdN>> w(static_cast<std::size_t>(N + 1));
+  for (int j = 0; j <= N; ++j) {
+    const Vector3<AdN> r = node(j);
+    const Vec3 r0(r[0].value(), r[1].value(), r[2].value());
+    const NodeWind nw = wind(j, r0);
+    for (int i = 0; i < 3; ++i) {
+      AdN wi = constant(nw.velocity[i]) + variable(0.0, n + 3 + 3 * j + i);
+      for (int k = 0; k < 3; ++k) wi += nw.gradient(i, k) * (r[k] - r0[k]);
+      w[static_cast<std::size_t>(j)][i] = wi;
+    }
+  }
+  const double L0 = t.segment_length(), hw = 0.5 * t.node_weight(), cd = t.drag_factor();
+  VectorX<AdN> R(n);
+  for (int i = 0; i < n; ++i) R[i] = constant(0.0);
+  Vector3<AdN> F, P;
+  for (int seg = 0; seg < N; ++seg) {
+    const Vector3<AdN> d = node(seg + 1) - node(seg);
+    const AdN lambda = sqrt(d.squaredNorm());
+    const Vector3<AdN> e = d / lambda;
+    const AdN& q = x[3 * m + seg];
+    Vector3<AdN> on_a = q * d + (0.5 * lambda) * tether_detail::normal_drag<AdN>(
+                                                     e, w[static_cast<std::size_t>(seg)], cd);
+    Vector3<AdN> on_b = -q * d + (0.5 * lambda) * tether_detail::normal_drag<AdN>(
+                                                      e, w[static_cast<std::size_t>(seg + 1)], cd);
+    on_a.z() += hw;
+    on_b.z() += hw;
+    if (seg >= 1) R.segment<3>(3 * (seg - 1)) += on_a;
+    if (seg + 1 <= m) R.segment<3>(3 * seg) += on_b;
+    R[3 * m + seg] = std::isinf(EA) ? AdN(lambda - L0) : AdN(lambda - L0 - L0 * q * lambda / EA);
+    if (seg == 0) P = on_a;
+    if (seg == N - 1) F = on_b;
+  }
+  for (int j = 1; j <= m; ++j)
+    R.segment<3>(3 * (j - 1)) += tether_detail::node_ground_force<AdN>(t, node(j), zero);
+
+  const auto derivatives = [&](const AdN& a) -> Eigen::VectorXd {
+    return a.derivatives().size() == D ? a.derivatives() : Eigen::VectorXd::Zero(D);
+  };
+  DenseReference out;
+  out.R.resize(n);
+  Eigen::MatrixXd dR(n, D), dF(3, D), dP(3, D);
+  for (int i = 0; i < n; ++i) {
+    out.R[i] = R[i].value();
+    dR.row(i) = derivatives(R[i]).transpose();
+  }
+  for (int i = 0; i < 3; ++i) {
+    out.F[i] = F[i].value();
+    out.P[i] = P[i].value();
+    dF.row(i) = derivatives(F[i]).transpose();
+    dP.row(i) = derivatives(P[i]).transpose();
+  }
+  const int nw = D - n - 3;
+  out.R_X = dR.leftCols(n), out.R_r = dR.middleCols(n, 3), out.R_w = dR.rightCols(nw);
+  out.F_X = dF.leftCols(n), out.F_r = dF.middleCols(n, 3), out.F_w = dF.rightCols(nw);
+  out.P_X = dP.leftCols(n), out.P_r = dP.middleCols(n, 3), out.P_w = dP.rightCols(nw);
+  return out;
+}
+
+// Checks a solve against the dense reference:
+//  - the reference's residual at the solution meets the convergence test (every node force
+//    below tolerance * (node weight + node drag at V), every constraint below tolerance * L0);
+//  - Newton with the dense LU from there converges to X_ref, and the solution is within the
+//    first-order bound that test sets: |X - X_ref|_i <= sum_k |J^-1|_ik s_k tolerance (s_k the
+//    scales of the test), and F within |dF/dX J^-1| s tolerance, plus rounding (1e-14 of the
+//    value: the dense solve's own floor, a few eps amplified by the tensions over the loads);
+//  - the spring matrix K, the winch pull's d/dr_N and the sensitivities to the node winds are
+//    the dense implicit differentiation of the same residual. The solver takes them at its
+//    last Newton point, which its final correction moved by less than the bound above: they
+//    must agree to kappa * eps + tolerance relative (kappa the Newton matrix's condition
+//    number, the rounding of two different factorisations), times 100 for the constants;
+//  - a warm start from the solution at an attachment 0.2 m away reaches the same solution to
+//    the first-order bound of the two solutions' own residuals (their rounding floor), not
+//    of the tolerance: the final correction makes the result independent of the start.
+void expect_dense_reference(const LumpedTether& t, const Vec3& top, const TetherWind& wind,
+                            double EA) {
+  QuasiStaticOptions o;
+  o.axial_stiffness = EA;
+  o.wind_sensitivity = true;
+  const QuasiStaticSolution s = solve_quasi_static(t, top, wind, nullptr, o);
+  const int N = t.segments(), m = N - 1, n = 3 * m + N;
+  ASSERT_EQ(s.unknowns.size(), n);
+  const double force_scale =
+      t.node_weight() + t.drag_factor() * wind.speed * wind.speed * t.segment_length();
+  Eigen::VectorXd scale(n);
+  scale.head(3 * m).setConstant(force_scale);
+  scale.tail(N).setConstant(t.segment_length());
+  const auto scaled_norm = [&](const Eigen::VectorXd& R) {
+    return R.cwiseQuotient(scale).lpNorm<Eigen::Infinity>();
+  };
+
+  const DenseReference at = dense_reference(t, EA, s.unknowns, top, wind);
+  EXPECT_LE(scaled_norm(at.R), o.tolerance);
+  const Eigen::MatrixXd J_inverse = at.R_X.inverse();
+  Eigen::VectorXd X_ref = s.unknowns;
+  for (int it = 0; it < 3; ++it) {
+    const DenseReference r = dense_reference(t, EA, X_ref, top, wind);
+    X_ref -= r.R_X.partialPivLu().solve(r.R);
+  }
+  const DenseReference ref = dense_reference(t, EA, X_ref, top, wind);
+  EXPECT_LT(scaled_norm(ref.R), 1e-13);  // the dense Newton's floor
+  const Eigen::VectorXd bound = J_inverse.cwiseAbs() * scale * o.tolerance;
+  for (int i = 0; i < n; ++i)
+    EXPECT_LE(std::abs(s.unknowns[i] - X_ref[i]), bound[i] + 1e-14 * std::abs(X_ref[i]))
+        << "unknown " << i;
+  const Eigen::Vector3d F_bound = (at.F_X * J_inverse).cwiseAbs() * scale * o.tolerance;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LE(std::abs(s.force_on_balloon[i] - ref.F[i]),
+              F_bound[i] + 1e-14 * ref.F.norm())
+        << "force component " << i;
+  EXPECT_LE((s.winch_pull - ref.P).norm(),
+            ((at.P_X * J_inverse).cwiseAbs() * scale * o.tolerance).norm() + 1e-14 * ref.P.norm());
+
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(at.R_X);
+  const double kappa = svd.singularValues()(0) / svd.singularValues()(n - 1);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double relative = 100.0 * (kappa * eps + o.tolerance);
+  const auto expect_close = [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                const char* what) {
+    ASSERT_EQ(a.rows(), b.rows()) << what;
+    ASSERT_EQ(a.cols(), b.cols()) << what;
+    EXPECT_LE((a - b).cwiseAbs().maxCoeff(), relative * b.cwiseAbs().maxCoeff())
+        << what << " (condition number " << kappa << ")\n"
+        << a << "\nagainst\n"
+        << b;
+  };
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(at.R_X);
+  const Eigen::MatrixXd dX_r = lu.solve(-at.R_r), dX_w = lu.solve(-at.R_w);
+  expect_close(s.stiffness, -(at.F_r + at.F_X * dX_r), "spring matrix");
+  expect_close(s.pull_stiffness, at.P_r + at.P_X * dX_r, "winch pull's d/dr_N");
+  expect_close(s.wind_force, at.F_w + at.F_X * dX_w, "dF/dw");
+  expect_close(s.wind_pull, at.P_w + at.P_X * dX_w, "d winch pull/dw");
+  expect_close(s.unknowns_rate, dX_r, "unknowns' rate");
+
+  const Vec3 elsewhere = top + Vec3(0.12, 0.0, 0.16);
+  const QuasiStaticSolution near = solve_quasi_static(t, elsewhere, wind, nullptr, o);
+  const QuasiStaticSolution warm = solve_quasi_static(t, top, wind, &near, o);
+  const Eigen::VectorXd floor_bound = J_inverse.cwiseAbs() * scale * (s.residual + warm.residual);
+  for (int i = 0; i < n; ++i)
+    EXPECT_LE(std::abs(warm.unknowns[i] - s.unknowns[i]),
+              floor_bound[i] + 1e-14 * std::abs(s.unknowns[i]))
+        << "warm-started unknown " << i;
+}
+
+TEST(QuasiStaticTether, SolveMatchesADenseReferenceOfTheSameEquations) {
+  // High wind (the report's equilibrium at 30 m/s, the cable in the air) and low wind with
+  // the slack on the ground (2 m/s, 50 m out and 20 m up), inextensible and extensible
+  // (EA = 1.5e5 N); and a sheared wind with a side component, whose gradient enters the
+  // Newton matrix and the spring matrix (15 m/s at the winch plus 1 %/m of height downwind,
+  // 2 m/s across).
+  const LumpedTether t(TetherParameters::from(models::BalloonParameters{}, 16));
+  const Vec3 high = attachment_of(neumark_case(30.0).eq.tether);
+  const Vec3 mid = attachment_of(neumark_case(15.0).eq.tether);
+  TetherWind shear;
+  shear.speed = 15.0;
+  shear.at = [](int, const Vec3& r) {
+    NodeWind w;
+    w.velocity = Vec3(15.0 * (1.0 - 0.01 * r.z()), 2.0, 0.0);
+    w.gradient(0, 2) = -0.15;
+    return w;
+  };
+  for (double EA : {std::numeric_limits<double>::infinity(), 1.5e5}) {
+    SCOPED_TRACE(fmt::format("EA = {} N", EA));
+    {
+      SCOPED_TRACE("30 m/s");
+      expect_dense_reference(t, high, TetherWind::uniform(30.0), EA);
+    }
+    {
+      SCOPED_TRACE("2 m/s, on the ground");
+      const Vec3 low(50.0, 0.0, -20.0);
+      const QuasiStaticSolution s = solve_quasi_static(t, low, 2.0);
+      int grounded = 0;
+      for (const Vec3& f : s.contact_forces) grounded += f.norm() > 0.0 ? 1 : 0;
+      ASSERT_GE(grounded, 3) << "the contact must take part";
+      expect_dense_reference(t, low, TetherWind::uniform(2.0), EA);
+    }
+    {
+      SCOPED_TRACE("sheared wind with a side component");
+      expect_dense_reference(t, mid, shear, EA);
+    }
+  }
 }
 
 // --- Dynamic tether --------------------------------------------------------------------------
