@@ -127,6 +127,10 @@ sim::CrosscheckSettings settings_of(const CrosscheckRequest& r) {
   if (!(s.amplitude_deg > 0.0) || !(s.amplitude_deg < 45.0))
     throw InputError("command line", 0, "--amplitude",
                      fmt::format("expected 0 < amplitude < 45 deg, got {}", s.amplitude_deg));
+  if (r.threads < 0 || r.threads > kMaxCrosscheckThreads)
+    throw InputError("command line", 0, "--threads",
+                     fmt::format("expected 0 (all cores) .. {} threads, got {}",
+                                 kMaxCrosscheckThreads, r.threads));
   if (!(s.max_amplitude_deg > s.amplitude_deg) || !(s.max_amplitude_deg <= 90.0))
     throw InputError("command line", 0, "--max-amplitude",
                      fmt::format("must exceed the amplitude ({} deg) and be at most 90 deg, "
@@ -278,24 +282,31 @@ std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const Che
   try {
     std::vector<std::vector<SpeedModes>> modes;
     for (const Axis a : k.axes) modes.push_back(mode_names(c, a, speeds));
+    // Every (speed, axis) with wanted modes, in the table's order; checked in parallel.
+    std::vector<sim::CrosscheckTask> tasks;
+    std::vector<std::map<std::string, std::string>> physical_names;  // per task
     for (std::size_t i = 0; i < speeds.size(); ++i) {
-      if (show_progress)
-        std::cerr << fmt::format("\r  cross-checking V = {:g} m/s ({} of {})", speeds[i], i + 1,
-                                 speeds.size())
-                  << std::flush;
       const auto wanted = wanted_modes(request.mode, k.axes, modes, i);
       for (std::size_t a = 0; a < k.axes.size(); ++a)
         if (wanted[a]) {
           std::map<std::string, std::string> physical;
           for (std::size_t m = 0; m < modes[a][i].names.size(); ++m)
             physical[modes[a][i].names[m]] = modes[a][i].physical[m];
-          points.push_back({k.axes[a],
-                            sim::crosscheck_point(c.params, c.aero, k.axes[a], speeds[i],
-                                                  c.options, modes[a][i].names, *wanted[a],
-                                                  settings),
-                            std::move(physical)});
+          tasks.push_back({k.axes[a], speeds[i], modes[a][i].names, *wanted[a]});
+          physical_names.push_back(std::move(physical));
         }
     }
+    const sim::CrosscheckProgress progress = [&](int done, int total) {
+      std::cerr << fmt::format("\r  cross-checking {} speed{}: {} of {} linearizations and "
+                               "mode responses done",
+                               speeds.size(), speeds.size() == 1 ? "" : "s", done, total)
+                << std::flush;
+    };
+    std::vector<sim::CrosscheckPoint> checked =
+        sim::crosscheck_points(c.params, c.aero, c.options, tasks, settings, request.threads,
+                               show_progress ? progress : sim::CrosscheckProgress());
+    for (std::size_t t = 0; t < checked.size(); ++t)
+      points.push_back({tasks[t].axis, std::move(checked[t]), std::move(physical_names[t])});
   } catch (const InputError& e) {
     throw model_input_error(e, c);
   }

@@ -37,11 +37,15 @@ struct CrosscheckRequest {
   // --case N|TITLE|all (app/case_selection.h); default: case 1, with a note when the input
   // has several. `all`: each case into `out`/case-N-<slug>/ and an index summary.json.
   std::optional<std::string> case_choice;
+  // Threads for the linearizations and the modes' simulations, 0: the machine's cores. The
+  // results do not depend on it (sim::crosscheck_points).
+  int threads = 0;
 };
 
 // Bound of the command line (docs/outputs.md): the speeds of one run (the tether's segments:
 // kMaxTetherSegments of app/simulate_command.h).
 inline constexpr std::size_t kMaxCrosscheckSpeeds = 1000;
+inline constexpr int kMaxCrosscheckThreads = 4096;  // --threads
 
 // Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
 // of every checked axis into the out folder, with `render` a movie per mode in

@@ -343,6 +343,9 @@ int main(int argc, char** argv) {
   check_cmd->add_option("--width", check.movie.width, "movie frame width, px (default 1280)");
   check_cmd->add_option("--height", check.movie.height, "movie frame height, px (default 720)");
   check_cmd->add_flag("--mp4", check.movie.mp4, "also encode each movie as movie.mp4");
+  check_cmd->add_option("--threads", check.threads,
+                        "parallel linearizations and mode simulations (default 0: the machine's\n"
+                        "cores); the results are the same for any number");
   auto* lin_cmd = app.add_subcommand(
       "linearize",
       "The nonlinear model's state matrix at its static equilibrium (automatic differentiation of\n"

@@ -6,10 +6,13 @@
 #include <fmt/ranges.h>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <utility>
 
 #include "linear/sweep.h"
 #include "models/equilibrium.h"
 #include "models/errors.h"
+#include "sim/parallel_jobs.h"
 
 namespace kytoon::sim {
 
@@ -140,12 +143,23 @@ SystemConfig crosscheck_system(const CrosscheckSettings& settings,
   return sc;
 }
 
-CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const models::AeroModel& aero,
-                                 linear::Axis axis, double V,
-                                 const linear::LinearOptions& report_options,
-                                 const std::vector<std::string>& names,
-                                 const std::vector<std::string>& wanted,
-                                 const CrosscheckSettings& settings) {
+namespace {
+
+// A point of the cross-check up to its fits: the linear roots, the linearization and the
+// matched modes, with the system as the linearization left it.
+struct PreparedPoint {
+  CrosscheckPoint point;                // its modes without their fits
+  std::vector<int> index, normalising;  // per mode: the linearized eigenvalue, the coordinate
+  std::optional<TetheredSystem> system;
+};
+
+PreparedPoint prepare_point(const models::BalloonParameters& p, const models::AeroModel& aero,
+                            const linear::LinearOptions& report_options, const CrosscheckTask& task,
+                            const CrosscheckSettings& settings) {
+  const linear::Axis axis = task.axis;
+  const double V = task.V;
+  const std::vector<std::string>& names = task.names;
+  const std::vector<std::string>& wanted = task.wanted;
   // The linear module with the case's options and with the consistent ones (in the
   // nonlinear model's aerodynamic axes), about one equilibrium (it does not depend on the
   // options).
@@ -165,12 +179,11 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
                        fmt::format("no {} mode \"{}\" at V = {} m/s; the modes there are {}",
                                    linear::axis_name(axis), w, V, fmt::join(names, ", ")));
 
-  TetheredSystem system(p, aero, crosscheck_system(settings, report_options.cm_alphadot, V));
-
-  CrosscheckPoint out;
-  out.V = V;
-  out.linearization = linearize(system);
-  const Linearization& lin = out.linearization;
+  PreparedPoint out;
+  out.system.emplace(p, aero, crosscheck_system(settings, report_options.cm_alphadot, V));
+  out.point.V = V;
+  out.point.linearization = linearize(*out.system);
+  const Linearization& lin = out.point.linearization;
   const double length = p.CBAR / 2.0;
   const auto matched = match_modes(lin, axis, report.model.system, roots_of(report), length);
   const auto matched_c = match_modes(lin, axis, consistent.model.system, roots_of(consistent), length);
@@ -200,16 +213,88 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
     cm.level1_pass = level1 && cm.rel_linearized_consistent <= kLevel1Tolerance;
     const int normalising = normalising_coordinate(lin, m.index, axis, length);
     cm.normalising = coordinate_name(normalising);
-    if (settings.fit) {
-      fit_mode_response(system, lin, axis, m.index, normalising, settings, cm);
-      if (cm.fitted_ok) {
-        cm.rel_fitted_linearized = relative(cm.fit.root, cm.linearized);
-        cm.level2_pass = cm.rel_fitted_linearized <= kLevel2Tolerance;
-      }
-    }
-    out.modes.push_back(std::move(cm));
+    out.point.modes.push_back(std::move(cm));
+    out.index.push_back(m.index);
+    out.normalising.push_back(normalising);
   }
   return out;
+}
+
+// The modes a task checks (those of its names that are wanted).
+int checked_modes(const CrosscheckTask& task) {
+  if (task.wanted.empty()) return static_cast<int>(task.names.size());
+  return static_cast<int>(std::count_if(task.names.begin(), task.names.end(), [&](const auto& n) {
+    return std::find(task.wanted.begin(), task.wanted.end(), n) != task.wanted.end();
+  }));
+}
+
+// Rethrows the first error of `errors` (in index order), if any.
+void rethrow_first(const std::vector<std::exception_ptr>& errors) {
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+}  // namespace
+
+std::vector<CrosscheckPoint> crosscheck_points(const models::BalloonParameters& p,
+                                               const models::AeroModel& aero,
+                                               const linear::LinearOptions& report_options,
+                                               const std::vector<CrosscheckTask>& tasks,
+                                               const CrosscheckSettings& settings, int threads,
+                                               const CrosscheckProgress& progress) {
+  const int n = static_cast<int>(tasks.size());
+  int total = n;
+  if (settings.fit)
+    for (const CrosscheckTask& t : tasks) total += checked_modes(t);
+  std::vector<PreparedPoint> prepared(tasks.size());
+  rethrow_first(run_jobs(
+      n, threads,
+      [&](int i) {
+        const auto k = static_cast<std::size_t>(i);
+        prepared[k] = prepare_point(p, aero, report_options, tasks[k], settings);
+      },
+      [&](int done) {
+        if (progress) progress(done, total);
+      }));
+
+  // The fits: every checked mode of every point, each from its own copy of the point's system.
+  std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (point, mode)
+  if (settings.fit)
+    for (std::size_t t = 0; t < prepared.size(); ++t)
+      for (std::size_t k = 0; k < prepared[t].point.modes.size(); ++k) jobs.emplace_back(t, k);
+  rethrow_first(run_jobs(
+      static_cast<int>(jobs.size()), threads,
+      [&](int j) {
+        const auto [t, k] = jobs[static_cast<std::size_t>(j)];
+        PreparedPoint& pp = prepared[t];
+        TetheredSystem system = *pp.system;
+        CrosscheckMode& cm = pp.point.modes[k];
+        fit_mode_response(system, pp.point.linearization, tasks[t].axis, pp.index[k],
+                          pp.normalising[k], settings, cm);
+        if (cm.fitted_ok) {
+          cm.rel_fitted_linearized = relative(cm.fit.root, cm.linearized);
+          cm.level2_pass = cm.rel_fitted_linearized <= kLevel2Tolerance;
+        }
+      },
+      [&](int done) {
+        if (progress) progress(n + done, total);
+      }));
+
+  std::vector<CrosscheckPoint> out;
+  out.reserve(prepared.size());
+  for (PreparedPoint& pp : prepared) out.push_back(std::move(pp.point));
+  return out;
+}
+
+CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const models::AeroModel& aero,
+                                 linear::Axis axis, double V,
+                                 const linear::LinearOptions& report_options,
+                                 const std::vector<std::string>& names,
+                                 const std::vector<std::string>& wanted,
+                                 const CrosscheckSettings& settings) {
+  return std::move(crosscheck_points(p, aero, report_options, {{axis, V, names, wanted}},
+                                     settings)
+                       .front());
 }
 
 }  // namespace kytoon::sim

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,33 @@ CrosscheckPoint crosscheck_point(const models::BalloonParameters& p, const model
                                  const std::vector<std::string>& names,
                                  const std::vector<std::string>& wanted,
                                  const CrosscheckSettings& settings);
+
+// One point of a cross-check run, as crosscheck_point takes it: the axis, the speed (m/s), the
+// tracked name of each root with Im >= 0 of the linear module's speed point there (its modes'
+// order) and the names to check (empty: all).
+struct CrosscheckTask {
+  linear::Axis axis = linear::Axis::longitudinal;
+  double V = 0.0;
+  std::vector<std::string> names, wanted;
+};
+
+// Called as the work of crosscheck_points finishes, with (finished, total) counting the
+// linearizations (one per task) and the modes' simulations; by one thread at a time, with
+// `finished` increasing; it must not throw.
+using CrosscheckProgress = std::function<void(int finished, int total)>;
+
+// crosscheck_point for each task on `threads` threads (0: the machine's cores): first the
+// tasks' linear points and linearizations, then the perturbed simulations of all their modes,
+// each on its own copy of its point's system as the linearization left it. So the results (in
+// the tasks' order, the modes of each in crosscheck_point's) are the same bit for bit for any
+// number of threads, and the same as crosscheck_point's. Throws the error of the first failing
+// task in their order, else of the first failing mode.
+std::vector<CrosscheckPoint> crosscheck_points(const models::BalloonParameters& p,
+                                               const models::AeroModel& aero,
+                                               const linear::LinearOptions& report_options,
+                                               const std::vector<CrosscheckTask>& tasks,
+                                               const CrosscheckSettings& settings, int threads = 1,
+                                               const CrosscheckProgress& progress = {});
 
 // The nonlinear response to mode `k` of `lin` perturbed to `amplitude_deg` in coordinate
 // `normalising` (a ReportCoordinate), fitted; exposed for the amplitude study. Fills the

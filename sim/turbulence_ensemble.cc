@@ -1,20 +1,18 @@
 #include "sim/turbulence_ensemble.h"
 
 #include <algorithm>
-#include <atomic>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <exception>
 #include <fmt/format.h>
 #include <memory>
-#include <mutex>
 #include <new>
-#include <thread>
 
 #include "linear/spectral.h"
 #include "models/errors.h"
 #include "sim/linearization.h"
+#include "sim/parallel_jobs.h"
 
 namespace kytoon::sim {
 
@@ -184,33 +182,13 @@ EnsembleResult run_turbulence_ensemble(const models::BalloonParameters& p,
                                        const EnsembleProgress& progress) {
   c.validate();
   const int n = c.realizations;
-  int threads = c.threads > 0 ? c.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, n);
   std::vector<Realization> runs(static_cast<std::size_t>(n));
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
-  std::atomic<int> next{0}, done{0};
-  std::mutex progress_lock;
-  const auto worker = [&] {
-    for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        runs[static_cast<std::size_t>(i)] = run_one(p, aero, c, i, i == 0);
-      } catch (...) {
-        errors[static_cast<std::size_t>(i)] = std::current_exception();
-      }
-      const int d = done.fetch_add(1) + 1;
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_lock);
-        progress(d, n);
-      }
-    }
-  };
-  std::vector<std::jthread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  pool.clear();  // joins the workers (a std::jthread joins when destroyed, also when starting
-                 // another throws)
+  const std::vector<std::exception_ptr> errors = run_jobs(
+      n, c.threads,
+      [&](int i) { runs[static_cast<std::size_t>(i)] = run_one(p, aero, c, i, i == 0); },
+      [&](int done) {
+        if (progress) progress(done, n);
+      });
 
   EnsembleResult out;
   out.realizations = n;

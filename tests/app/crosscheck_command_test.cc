@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -183,6 +184,54 @@ TEST(CrosscheckCommand, BadInputWritesNothing) {
   r.settings.segments = 0;
   EXPECT_THROW(run_crosscheck_command(r, out, false), InputError);
   EXPECT_FALSE(std::filesystem::exists(tmp.path() / "cc"));
+}
+
+// The linearizations and the modes' simulations run in parallel, each mode from its own copy
+// of its point's system: the tables, the summary and the printed report are the same byte for
+// byte for any number of threads (both axes at one speed: two linearizations, eight fits; ten
+// segments keep it short).
+TEST(CrosscheckCommand, ResultsDoNotDependOnTheThreads) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.axis = "both";
+  r.speeds = {30.0};
+  r.settings.segments = 10;
+  const auto read = [](const std::filesystem::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  std::string csv, json, printed;
+  for (int threads : {1, 2, 3}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    r.threads = threads;
+    const std::string name = "cc" + std::to_string(threads);
+    r.out = (tmp.path() / name).string();
+    std::ostringstream out;
+    run_crosscheck_command(r, out, false);
+    std::string text = out.str();
+    for (std::size_t at; (at = text.find(name)) != std::string::npos;) text.replace(at, name.size(), "cc");
+    const std::string c = read(tmp.path() / name / "crosscheck.csv"),
+                      j = read(tmp.path() / name / "crosscheck.json");
+    ASSERT_EQ(read_json(tmp.path() / name / "crosscheck.json")["modes"].size(), 8u);
+    if (threads == 1) {
+      csv = c, json = j, printed = text;
+      continue;
+    }
+    EXPECT_EQ(c, csv);
+    EXPECT_EQ(j, json);
+    EXPECT_EQ(text, printed);
+  }
+  r.threads = -1;
+  r.out = (tmp.path() / "bad").string();
+  std::ostringstream out;
+  try {
+    run_crosscheck_command(r, out, false);
+    FAIL() << "a negative thread count accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--threads");
+  }
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "bad"));
 }
 
 TEST(LinearizeCommand, MatchesEveryModeOfBothAxes) {
