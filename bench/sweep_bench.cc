@@ -12,7 +12,9 @@
 
 #include "linear/mode_tracking.h"
 #include "linear/stability_events.h"
+#include "models/equilibrium.h"
 #include "sim/crosscheck.h"
+#include "sim/lumped_tether.h"
 #include "sim/linearized_sweep.h"
 #include "sim/simulation.h"
 #include "linear/sweep.h"
@@ -109,6 +111,33 @@ void BM_Simulate60sQuasiStaticTether20AtV30(benchmark::State& state) {
   simulate_60s_at_30(state, sim::TetherKind::quasi_static);
 }
 BENCHMARK(BM_Simulate60sQuasiStaticTether20AtV30)->Unit(benchmark::kMillisecond);
+
+// One quasi-static tether solve (N = 40, the cross-check's) at the report's equilibrium
+// attachment for 30 m/s, with the spring matrix: from the cold first guess, and warm-started
+// from the solution 1 mm away (as from one right-hand side to the next in a simulation).
+struct QuasiStaticCase {
+  sim::LumpedTether tether{sim::TetherParameters::from(models::BalloonParameters{}, 40)};
+  Eigen::Vector3d top;
+  QuasiStaticCase() {
+    Diagnostics diagnostics;
+    const auto eq = models::solve_equilibrium(models::BalloonParameters{},
+                                              models::AeroModel::lrc_reference(), 30.0, diagnostics);
+    top = Eigen::Vector3d(eq.tether.x1, 0.0, -eq.tether.z1);
+  }
+};
+void BM_QuasiStaticSolveCold40AtV30(benchmark::State& state) {
+  const QuasiStaticCase c;
+  for (auto _ : state) benchmark::DoNotOptimize(sim::solve_quasi_static(c.tether, c.top, 30.0));
+}
+BENCHMARK(BM_QuasiStaticSolveCold40AtV30)->Unit(benchmark::kMicrosecond);
+void BM_QuasiStaticSolveWarm40AtV30(benchmark::State& state) {
+  const QuasiStaticCase c;
+  const sim::QuasiStaticSolution near =
+      sim::solve_quasi_static(c.tether, c.top + Eigen::Vector3d(1e-3, 0.0, 0.0), 30.0);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sim::solve_quasi_static(c.tether, c.top, 30.0, &near));
+}
+BENCHMARK(BM_QuasiStaticSolveWarm40AtV30)->Unit(benchmark::kMicrosecond);
 
 // The linearization of the nonlinear model at 30 m/s: equilibrium, AD Jacobian, eigenvalues.
 void linearize_at_30(benchmark::State& state, sim::TetherKind tether, int segments) {
