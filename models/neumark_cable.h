@@ -9,7 +9,8 @@
 //   tau(g) = ((q + p - cos g) / (q - p + cos g))^(p/q)                            (12e)
 // so that the cable length l_c = T1/(n tau1) * Integral_{g0}^{g1} tau/(sin^2 g + 2p cos g) dg
 // (eqs. 12d, 13), x1 = T1/(n tau1) Integral tau cos g/(...) dg (15), z1 = (T1 - T0)/w (14b).
-// Integrals use Boost.Math adaptive Gauss-Kronrod; g0 is found by Boost's Newton-Raphson.
+// Integrals use adaptive 15-point Gauss-Kronrod (Boost.Math's rule); g0 is found by Newton's
+// method on eq. (13), each step adding the integral over that step only.
 #pragma once
 
 #include <vector>
@@ -32,6 +33,9 @@ struct CableEquilibrium {
   double p = 0.0;       // w/(2n), eq. (12b), -
   double tau0 = 0.0;    // tau(gamma0), eq. (12e), -
   double tau1 = 0.0;    // tau(gamma1), -
+  // Integral_{gamma0}^{gamma1} sqrt(tau / (sin^2 g + 2p cos g)) dg, rad: the lateral spring's
+  // (eq. 23, lateral_spring()), found with the length and x integrals on the same nodes.
+  double lateral_integral = 0.0;
   // True when the cable cannot be held off the ground over its whole length: gamma0 is
   // then clamped at 0 as in the report (limitation 1), and the cable length is not met.
   bool on_ground = false;
@@ -65,7 +69,8 @@ CableSprings longitudinal_springs(const CableProperties& cable, const CableEquil
 // longitudinal roots they hold pass through infinity.
 double spring_denominator(const CableProperties& cable, const CableEquilibrium& eq);
 
-// Lateral spring k_yy at the attachment point, N/m, in the form of the listing's YSUBY:
+// Lateral spring k_yy at the attachment point, N/m, in the form of the listing's YSUBY
+// (`eq` from solve_flying_cable, which holds the integral; NumericalError otherwise):
 //   k_yy = n sqrt(tau1 (sin^2 g1 + 2p cos g1)) / Integral_{g0}^{g1} sqrt(tau/(sin^2 g + 2p cos g)) dg
 // (eq. 23 as printed lacks the square roots and does not reproduce tape 31).
 double lateral_spring(const CableProperties& cable, const CableEquilibrium& eq);
