@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstring>
 #include <fcntl.h>
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <set>
 #include <sys/syscall.h>
@@ -429,13 +430,20 @@ CsvTable& CsvTable::number(double x) {
   if (!std::isfinite(x))
     throw NumericalError(fmt::format("{}: the value of column {} at {} = {} is not finite ({})",
                                      file_.string(), columns_.at(cell_), columns_.at(0),
-                                     row_key_, x));
-  return text(fmt::format("{}", x));
+                                     body_.substr(row_start_, row_key_length_), x));
+  // Shortest round-trip form, formatted in place (no string per number).
+  char buf[32];
+  const char* end = fmt::format_to_n(buf, sizeof buf, FMT_COMPILE("{}"), x).out;
+  return text(std::string_view(buf, static_cast<std::size_t>(end - buf)));
 }
 
 CsvTable& CsvTable::text(std::string_view s) {
-  if (cell_ == 0) row_key_ = std::string(s);
-  if (cell_ > 0) body_ += ',';
+  if (cell_ == 0) {
+    row_start_ = body_.size();
+    row_key_length_ = s.size();
+  } else {
+    body_ += ',';
+  }
   body_ += s;
   ++cell_;
   return *this;

@@ -112,7 +112,7 @@ class CsvTable {
   std::vector<std::string> columns_;
   std::string body_;
   std::size_t cell_ = 0;
-  std::string row_key_;
+  std::size_t row_start_ = 0, row_key_length_ = 0;  // the row's first cell in body_
 };
 
 // Writes `content` to `file`, throwing InputError naming the file (and the system's reason)

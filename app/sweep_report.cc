@@ -6,10 +6,12 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+#include <utility>
 
 #include "app/classic_listing.h"
 #include "app/output_files.h"
 #include "app/version.h"
+#include "models/parallel.h"
 #include "sim/linearized_sweep.h"
 
 namespace kytoon::app {
@@ -250,6 +252,51 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
 
 nlohmann::json complex_json(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
 
+namespace {
+
+// The trim range over the sweep (null without speeds).
+nlohmann::json trim_json(const CaseRun& run) {
+  const auto& eqs = run.sweep.equilibria;
+  if (eqs.empty()) return nullptr;
+  std::size_t imin = 0, imax = 0;
+  for (std::size_t i = 0; i < eqs.size(); ++i) {
+    if (eqs[i].trim.alpha < eqs[imin].trim.alpha) imin = i;
+    if (eqs[i].trim.alpha > eqs[imax].trim.alpha) imax = i;
+  }
+  return {{"alpha_min_deg", eqs[imin].trim.alpha * kDeg}, {"V_at_min", eqs[imin].V},
+          {"alpha_max_deg", eqs[imax].trim.alpha * kDeg}, {"V_at_max", eqs[imax].V}};
+}
+
+// The least-stable root over an axis's sweep, and over the speeds where the model holds
+// (null if no speed has a root).
+nlohmann::json least_stable_json(const std::vector<linear::SpeedMargin>& mg) {
+  using nlohmann::json;
+  const auto largest = [&](bool valid_only) {
+    const linear::SpeedMargin* best = nullptr;
+    for (const auto& m : mg)
+      if (m.least_stable.root >= 0 && (!valid_only || m.valid) &&
+          (!best || m.least_stable.lambda.real() > best->least_stable.lambda.real()))
+        best = &m;
+    return best;
+  };
+  const auto least_json = [](const linear::SpeedMargin& m) {
+    return json{{"V", m.V},
+                {"mode", m.least_stable.mode},
+                {"name", m.least_stable.name},
+                {"root", complex_json(m.least_stable.lambda)},
+                {"valid", m.valid},
+                {"invalid_reason", m.invalid_reason}};
+  };
+  const auto* best = largest(false);
+  if (!best) return nullptr;
+  json l = least_json(*best);
+  const auto* valid_best = largest(true);
+  l["where_valid"] = !best->valid && valid_best ? least_json(*valid_best) : json(nullptr);
+  return l;
+}
+
+}  // namespace
+
 nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
   using nlohmann::json;
   const CaseConfig& c = run.config;
@@ -278,16 +325,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
     if (!axis || a.axis == *axis) axes.push_back(linear::axis_name(a.axis));
   j["axes"] = axes;
 
-  // Trim range over the sweep.
-  std::size_t imin = 0, imax = 0;
-  const auto& eqs = run.sweep.equilibria;
-  for (std::size_t i = 0; i < eqs.size(); ++i) {
-    if (eqs[i].trim.alpha < eqs[imin].trim.alpha) imin = i;
-    if (eqs[i].trim.alpha > eqs[imax].trim.alpha) imax = i;
-  }
-  if (!eqs.empty())
-    j["trim"] = {{"alpha_min_deg", eqs[imin].trim.alpha * kDeg}, {"V_at_min", eqs[imin].V},
-                 {"alpha_max_deg", eqs[imax].trim.alpha * kDeg}, {"V_at_max", eqs[imax].V}};
+  if (json t = trim_json(run); !t.is_null()) j["trim"] = std::move(t);
 
   json least = json::object();
   json crit = json::array(), events = json::array(), intervals = json::array();
@@ -299,29 +337,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
     const auto& st = run.stability[a];
     const auto& mg = run.margins[a];
 
-    // The least-stable root over the sweep, and over the speeds where the model holds.
-    const auto largest = [&](bool valid_only) {
-      const linear::SpeedMargin* best = nullptr;
-      for (const auto& m : mg)
-        if (m.least_stable.root >= 0 && (!valid_only || m.valid) &&
-            (!best || m.least_stable.lambda.real() > best->least_stable.lambda.real()))
-          best = &m;
-      return best;
-    };
-    const auto least_json = [](const linear::SpeedMargin& m) {
-      return json{{"V", m.V},
-                  {"mode", m.least_stable.mode},
-                  {"name", m.least_stable.name},
-                  {"root", complex_json(m.least_stable.lambda)},
-                  {"valid", m.valid},
-                  {"invalid_reason", m.invalid_reason}};
-    };
-    if (const auto* best = largest(false)) {
-      json l = least_json(*best);
-      const auto* valid_best = largest(true);
-      l["where_valid"] = !best->valid && valid_best ? least_json(*valid_best) : json(nullptr);
-      least[axis_text] = l;
-    }
+    if (json l = least_stable_json(mg); !l.is_null()) least[axis_text] = std::move(l);
 
     for (const auto& r : st.invalid_regions)
       regions.push_back({{"axis", axis_text}, {"code", r.code}, {"reason", r.reason},
@@ -387,53 +403,76 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
     }
 
     const auto mode_json = [](const linear::MarginMode& m) {
-      return m.root < 0 ? json(nullptr)
-                        : json{{"mode", m.mode}, {"name", m.name}, {"root", complex_json(m.lambda)},
-                               {"damping_ratio", optional_json(m.damping_ratio)}};
+      if (m.root < 0) return json(nullptr);
+      json e = json::object();
+      e["mode"] = m.mode;
+      e["name"] = m.name;
+      json& root = e["root"];
+      root["re"] = m.lambda.real();
+      root["im"] = m.lambda.imag();
+      e["damping_ratio"] = optional_json(m.damping_ratio);
+      return e;
     };
-    for (const auto& m : mg)
-      margins.push_back({{"axis", axis_text},
-                         {"V", m.V},
-                         {"least_stable", mode_json(m.least_stable)},
-                         {"time_to_double_s", optional_json(m.time_to_double)},
-                         {"time_to_half_s", optional_json(m.time_to_half)},
-                         {"nearest_neutral", mode_json(m.nearest_neutral)},
-                         {"near_neutral", m.near_neutral},
-                         {"valid", m.valid},
-                         {"invalid_reason", m.invalid_reason}});
+    // One entry a speed: built in place (an initializer list would copy every member).
+    for (const auto& m : mg) {
+      json& e = margins.emplace_back(json::object());
+      e["axis"] = axis_text;
+      e["V"] = m.V;
+      e["least_stable"] = mode_json(m.least_stable);
+      e["time_to_double_s"] = optional_json(m.time_to_double);
+      e["time_to_half_s"] = optional_json(m.time_to_half);
+      e["nearest_neutral"] = mode_json(m.nearest_neutral);
+      e["near_neutral"] = m.near_neutral;
+      e["valid"] = m.valid;
+      e["invalid_reason"] = m.invalid_reason;
+    }
   }
-  j["least_stable_root"] = least;
-  j["invalid_regions"] = regions;
-  j["instability_intervals"] = intervals;
-  j["critical_speeds"] = crit;
-  j["events"] = events;
+  j["least_stable_root"] = std::move(least);
+  j["invalid_regions"] = std::move(regions);
+  j["instability_intervals"] = std::move(intervals);
+  j["critical_speeds"] = std::move(crit);
+  j["events"] = std::move(events);
   j["near_neutral_damping"] = linear::kNearNeutralDamping;
-  j["margins"] = margins;
+  j["margins"] = std::move(margins);
   json refinements = json::object();
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
     if (!axis || run.sweep.axes[a].axis == *axis)
       refinements[std::string(linear::axis_name(run.sweep.axes[a].axis))] =
           run.tracking[a].refinements;
-  j["tracking_refinements"] = refinements;
+  j["tracking_refinements"] = std::move(refinements);
 
   json diags = json::array();
   for (const auto& d : run.sweep.diagnostics)
     if (!axis || d.axis.empty() || d.axis == linear::axis_name(*axis))
       diags.push_back({{"code", d.code}, {"axis", d.axis}, {"V", d.speed}, {"message", d.message}});
-  j["diagnostics"] = diags;
+  j["diagnostics"] = std::move(diags);
   return j;
 }
 
 void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
-  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
-    const auto& ax = run.sweep.axes[a];
-    const fs::path sub = dir / std::string(linear::axis_name(ax.axis));
-    fs::create_directories(sub);
-    write_axis(run, a, sub);
-    write_text_file(sub / "summary.json", case_summary(run, &ax.axis).dump(2) + "\n");
-    if (classic) write_classic_listings(run.config, run.sweep, ax, sub);
+  std::vector<fs::path> subs;
+  for (const auto& ax : run.sweep.axes) {
+    subs.push_back(dir / std::string(linear::axis_name(ax.axis)));
+    fs::create_directories(subs.back());
   }
-  write_text_file(dir / "summary.json", case_summary(run, nullptr).dump(2) + "\n");
+  // Task 0 writes the tables, task 1 the JSON summaries: independent, on two threads. With
+  // one axis the axis's summary is the case's (the same axes, the same diagnostics).
+  models::parallel_for(2, 2, [&](std::size_t task) {
+    if (task == 0) {
+      for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+        write_axis(run, a, subs[a]);
+        if (classic) write_classic_listings(run.config, run.sweep, run.sweep.axes[a], subs[a]);
+      }
+      return;
+    }
+    const std::string whole = case_summary(run, nullptr).dump(2) + "\n";
+    for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
+      write_text_file(subs[a] / "summary.json",
+                      run.sweep.axes.size() == 1
+                          ? whole
+                          : case_summary(run, &run.sweep.axes[a].axis).dump(2) + "\n");
+    write_text_file(dir / "summary.json", whole);
+  });
 }
 
 namespace {
@@ -601,14 +640,13 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
                               run.config.source, dir.string());
   if (run.model.contains("description"))
     s += fmt::format("  model: {}\n", run.model["description"].get<std::string>());
-  const auto j = case_summary(run, nullptr);
   if (!run.speeds.empty())
     s += fmt::format("  {} wind speeds, {:g} .. {:g} m/s\n", run.speeds.size(), run.speeds.front(),
                      run.speeds.back());
-  if (j.contains("trim"))
+  if (const nlohmann::json t = trim_json(run); !t.is_null())
     s += fmt::format("  trim angle of attack {:.3f} deg (V = {:g} m/s) .. {:.3f} deg (V = {:g} m/s)\n",
-                     j["trim"]["alpha_min_deg"].get<double>(), j["trim"]["V_at_min"].get<double>(),
-                     j["trim"]["alpha_max_deg"].get<double>(), j["trim"]["V_at_max"].get<double>());
+                     t["alpha_min_deg"].get<double>(), t["V_at_min"].get<double>(),
+                     t["alpha_max_deg"].get<double>(), t["V_at_max"].get<double>());
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
     const auto& ax = run.sweep.axes[a];
     const auto& st = run.stability[a];
@@ -634,7 +672,7 @@ std::string terminal_summary(const CaseRun& run, const fs::path& dir) {
       }
     }
     for (const auto& e : st.events) s += fmt::format("    {}\n", event_text(e));
-    const auto& l = j["least_stable_root"][name];
+    const nlohmann::json l = least_stable_json(run.margins[a]);
     if (!l.is_null()) {
       // "0.289694 +2.17115i 1/s, swing (long-1), at V = 51 m/s" (a real root without "+0i").
       const auto least_text = [](const nlohmann::json& x) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "models/errors.h"
+#include "models/parallel.h"
 
 namespace kytoon::linear {
 
@@ -37,27 +38,30 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
 
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
-                      const LinearOptions& options) {
+                      const LinearOptions& options, unsigned threads) {
   if (speeds.size() > static_cast<std::size_t>(models::kMaxSpeeds))
     throw InputError("", 0, "speeds",
                      fmt::format("{} wind speeds; a sweep may have at most {}", speeds.size(),
                                  models::kMaxSpeeds));
+  // Every speed is independent (trim and cable start afresh): solved in parallel, each into
+  // its own slot, with its diagnostics merged in speed order afterwards.
   SweepResult out;
-  out.equilibria.reserve(speeds.size());
-  for (const Axis axis : axes) {
-    out.axes.push_back({axis, {}});
-    out.axes.back().points.reserve(speeds.size());
-  }
-  for (const double V : speeds) {
+  out.equilibria.resize(speeds.size());
+  for (const Axis axis : axes) out.axes.push_back({axis, std::vector<SpeedPoint>(speeds.size())});
+  std::vector<Diagnostics> diagnostics(speeds.size());
+  models::parallel_for(speeds.size(), threads, [&](std::size_t i) {
+    const double V = speeds[i];
     try {
-      out.equilibria.push_back(models::solve_equilibrium(p, aero, V, out.diagnostics));
+      out.equilibria[i] = models::solve_equilibrium(p, aero, V, diagnostics[i]);
     } catch (const NumericalError& e) {
       throw NumericalError(fmt::format("equilibrium at V = {} m/s: {}", V, e.what()));
     }
     for (auto& ax : out.axes)
-      ax.points.push_back(
-          solve_speed_point(ax.axis, p, aero, out.equilibria.back(), options, out.diagnostics));
-  }
+      ax.points[i] = solve_speed_point(ax.axis, p, aero, out.equilibria[i], options, diagnostics[i]);
+  });
+  for (auto& d : diagnostics)
+    out.diagnostics.insert(out.diagnostics.end(), std::make_move_iterator(d.begin()),
+                           std::make_move_iterator(d.end()));
   return out;
 }
 

@@ -46,10 +46,12 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
                              const models::AeroModel& aero, const models::Equilibrium& eq,
                              const LinearOptions& options, Diagnostics& diagnostics);
 
-// The full sweep of at most models::kMaxSpeeds speeds (InputError beyond). Throws
-// InputError / NumericalError as the solvers do, with the speed in the message.
+// The full sweep of at most models::kMaxSpeeds speeds (InputError beyond), the speeds
+// solved on `threads` threads (0: one per core; the result is the same bit for bit whatever
+// the number). Throws InputError / NumericalError as the solvers do, with the speed in the
+// message: that of the lowest speed that failed.
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
-                      const LinearOptions& options);
+                      const LinearOptions& options, unsigned threads = 0);
 
 }  // namespace kytoon::linear

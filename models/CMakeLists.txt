@@ -9,4 +9,6 @@ add_library(kytoon_models
   turbulence.cc)
 add_library(kytoon::models ALIAS kytoon_models)
 target_include_directories(kytoon_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt Eigen3::Eigen PRIVATE kytoon_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt Eigen3::Eigen Threads::Threads
+                      PRIVATE kytoon_warnings)
