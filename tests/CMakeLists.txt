@@ -24,6 +24,7 @@ kytoon_test(linear_stability_margins_test linear/stability_margins_test.cc)
 kytoon_test(linear_component_synthesis_test linear/component_synthesis_test.cc)
 kytoon_test(linear_spectral_test linear/spectral_test.cc)
 kytoon_test(linear_gust_response_test linear/gust_response_test.cc)
+kytoon_test(linear_parallel_sweep_test linear/parallel_sweep_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(app_sweep_command_test app/sweep_command_test.cc)
