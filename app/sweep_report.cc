@@ -100,6 +100,10 @@ void number_or_empty(CsvTable& t, const std::optional<double>& x) {
   else t.text("");
 }
 
+bool is_report_model(const CaseRun& run) {
+  return run.model.value("name", std::string("report")) == "report";
+}
+
 void write_critical_and_events(const linear::AxisStability& st, const fs::path& dir) {
   CsvTable critical(dir / "critical.csv",
                     {"mode", "V", "re", "im", "kind", "name", "direction", "valid", "reason"});
@@ -165,7 +169,8 @@ void write_margins(const std::vector<linear::SpeedMargin>& margins, const fs::pa
   t.write();
 }
 
-void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
+// The tables of the roots and modes of one axis: roots.csv, modes.csv, mode_table.csv.
+void write_mode_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
   const linear::ModeTracking& tr = run.tracking[a];
   const auto& coords = linear::coordinates(ax.axis);
@@ -174,8 +179,7 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   const double second_scale = ax.axis == Axis::lateral ? kDeg : 1.0;
 
   const auto& parts = linear::shape_components(ax.axis);
-  // The 1973 model's points carry its own tables; another model has its ModeSets only.
-  const bool report = run.model.value("name", std::string("report")) == "report";
+  const bool report = is_report_model(run);
   const Eigen::Vector3d weights = linear::balloon_mode_weights(ax.axis, run.config.params);
   std::vector<std::string> mode_columns = {
       "V", "re", "im", q1 + "_re", q1 + "_im", q2 + "_re", q2 + "_im", "mode", "name",
@@ -187,17 +191,9 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
   CsvTable table(dir / "mode_table.csv",
                  {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
                   "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
-  write_critical_and_events(run.stability[a], dir);
-  write_margins(run.margins[a], dir);
-  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
-  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
-  CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
-  CsvTable tether(dir / "tether.csv",
-                  {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const linear::ModeSet& set = run.modes[a][i];
     const double V = set.V;
-    const auto& eq = run.sweep.equilibria[i];
     std::size_t next_mode = 0;  // pt.modes holds the roots with Im >= 0, in root order
     for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
       const Complex r = set.roots(static_cast<Eigen::Index>(k));
@@ -225,6 +221,27 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
       modes.end_row();
       write_mode_table_row(table, V, branch, name, r);
     }
+  }
+  for (const CsvTable* t : {&roots, &modes, &table}) t->write();
+}
+
+// The tables of one axis by speed: critical.csv, events.csv, margins.csv, tether.csv and,
+// for the 1973 model, aero.csv, springs.csv and uncoupled.csv.
+void write_speed_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
+  const auto& coords = linear::coordinates(ax.axis);
+  // The 1973 model's points carry its own tables; another model has its ModeSets only.
+  const bool report = is_report_model(run);
+  write_critical_and_events(run.stability[a], dir);
+  write_margins(run.margins[a], dir);
+  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
+  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
+  CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
+  CsvTable tether(dir / "tether.csv",
+                  {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
+    const double V = run.modes[a][i].V;
+    const auto& eq = run.sweep.equilibria[i];
     const auto& t = eq.tether;
     tether.number(V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
     tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
@@ -243,7 +260,7 @@ void write_axis(const CaseRun& run, std::size_t a, const fs::path& dir) {
       uncoupled.end_row();
     }
   }
-  for (const CsvTable* t : {&roots, &modes, &table, &tether}) t->write();
+  tether.write();
   if (report)
     for (const CsvTable* t : {&aero, &springs, &uncoupled}) t->write();
 }
@@ -455,12 +472,17 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
     subs.push_back(dir / std::string(linear::axis_name(ax.axis)));
     fs::create_directories(subs.back());
   }
-  // Task 0 writes the tables, task 1 the JSON summaries: independent, on two threads. With
-  // one axis the axis's summary is the case's (the same axes, the same diagnostics).
-  models::parallel_for(2, 2, [&](std::size_t task) {
-    if (task == 0) {
-      for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
-        write_axis(run, a, subs[a]);
+  // The tables of each axis (two groups) and the JSON summaries are independent: written on
+  // the machine's cores, the summaries first (the longest task). With one axis the axis's
+  // summary is the case's (the same axes, the same diagnostics).
+  const std::size_t axes = run.sweep.axes.size();
+  models::parallel_for(1 + 2 * axes, 0, [&](std::size_t task) {
+    if (task > 0) {
+      const std::size_t a = (task - 1) / 2;
+      if ((task - 1) % 2 == 0) {
+        write_mode_tables(run, a, subs[a]);
+      } else {
+        write_speed_tables(run, a, subs[a]);
         if (classic) write_classic_listings(run.config, run.sweep, run.sweep.axes[a], subs[a]);
       }
       return;
