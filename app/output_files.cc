@@ -14,6 +14,7 @@
 #include <set>
 #include <sys/syscall.h>
 #include <unistd.h>
+#include <utility>
 
 #include "app/input_text.h"
 #include "app/version.h"
@@ -420,10 +421,18 @@ void install_staging_cleanup_handlers() {
 
 CsvTable::CsvTable(fs::path file, std::vector<std::string> columns)
     : file_(std::move(file)), columns_(std::move(columns)) {
+  body_.reserve(kFlushBytes + 4096);
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     body_ += columns_[i];
     body_ += i + 1 < columns_.size() ? ',' : '\n';
   }
+}
+
+CsvTable::~CsvTable() {
+  if (!out_) return;
+  std::fclose(out_);
+  std::error_code ignored;
+  fs::remove(file_, ignored);  // write() was not reached: the file is incomplete
 }
 
 CsvTable& CsvTable::number(double x) {
@@ -431,9 +440,9 @@ CsvTable& CsvTable::number(double x) {
     throw NumericalError(fmt::format("{}: the value of column {} at {} = {} is not finite ({})",
                                      file_.string(), columns_.at(cell_), columns_.at(0),
                                      body_.substr(row_start_, row_key_length_), x));
-  // Shortest round-trip form, formatted in place (no string per number).
+  // Shortest round-trip form, formatted in place (no string per number; at most 24 chars).
   char buf[32];
-  const char* end = fmt::format_to_n(buf, sizeof buf, FMT_COMPILE("{}"), x).out;
+  const char* end = fmt::format_to(buf, FMT_COMPILE("{}"), x);
   return text(std::string_view(buf, static_cast<std::size_t>(end - buf)));
 }
 
@@ -455,9 +464,31 @@ void CsvTable::end_row() {
                                        cell_, columns_.size()));
   body_ += '\n';
   cell_ = 0;
+  if (body_.size() >= kFlushBytes) flush();
 }
 
-void CsvTable::write() const { write_text_file(file_, body_); }
+void CsvTable::flush() {
+  if (!out_) {
+    out_ = std::fopen(file_.c_str(), "wb");
+    if (!out_)
+      throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+  }
+  if (std::fwrite(body_.data(), 1, body_.size(), out_) != body_.size())
+    throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+  body_.clear();
+}
+
+void CsvTable::write() {
+  if (!out_) {
+    write_text_file(file_, body_);
+    body_.clear();
+    return;
+  }
+  flush();
+  std::FILE* f = std::exchange(out_, nullptr);
+  if (std::fclose(f) != 0)
+    throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+}
 
 void write_text_file(const fs::path& file, std::string_view content) {
   std::FILE* f = std::fopen(file.c_str(), "wb");

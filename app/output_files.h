@@ -11,6 +11,7 @@
 // --force. Results of versions without the marker are recognised by their JSON summary.
 #pragma once
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -98,19 +99,29 @@ void install_staging_cleanup_handlers();
 
 // A CSV table: a header row, then rows of numbers (shortest round-trip form) or text.
 // Refuses a non-finite number with a NumericalError naming the file, the row's first cell
-// and the column.
+// and the column. Rows are kept in a buffer of kFlushBytes that is written to the file
+// whenever it fills (the file is opened at the first such write), so that a large table
+// costs no more memory than that; write() writes the rest and closes the file. A table
+// destroyed before write() removes the part of its file it wrote (nothing half-written is
+// left, also when an exception ends the command).
 class CsvTable {
  public:
+  static constexpr std::size_t kFlushBytes = 256 * 1024;
   CsvTable(std::filesystem::path file, std::vector<std::string> columns);
+  ~CsvTable();
+  CsvTable(const CsvTable&) = delete;
+  CsvTable& operator=(const CsvTable&) = delete;
   CsvTable& number(double x);
   CsvTable& text(std::string_view s);
   void end_row();
-  void write() const;  // throws InputError naming the file if it cannot be written
+  void write();  // throws InputError naming the file if it cannot be written
 
  private:
+  void flush();  // the complete rows of the buffer to the file
   std::filesystem::path file_;
   std::vector<std::string> columns_;
   std::string body_;
+  std::FILE* out_ = nullptr;
   std::size_t cell_ = 0;
   std::size_t row_start_ = 0, row_key_length_ = 0;  // the row's first cell in body_
 };

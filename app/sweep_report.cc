@@ -222,7 +222,7 @@ void write_mode_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
       write_mode_table_row(table, V, branch, name, r);
     }
   }
-  for (const CsvTable* t : {&roots, &modes, &table}) t->write();
+  for (CsvTable* t : {&roots, &modes, &table}) t->write();
 }
 
 // The tables of one axis by speed: critical.csv, events.csv, margins.csv, tether.csv and,
@@ -262,7 +262,7 @@ void write_speed_tables(const CaseRun& run, std::size_t a, const fs::path& dir) 
   }
   tether.write();
   if (report)
-    for (const CsvTable* t : {&aero, &springs, &uncoupled}) t->write();
+    for (CsvTable* t : {&aero, &springs, &uncoupled}) t->write();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fcntl.h>
@@ -19,6 +20,9 @@
 #include <thread>
 #include <unistd.h>
 #include <vector>
+
+#include "app/output_files.h"
+#include "models/errors.h"
 
 namespace {
 
@@ -465,3 +469,33 @@ TEST_F(OutputSafety, OtherCommandsNumbersNamedByTheirOption) {
 }
 
 }  // namespace
+
+// A table larger than CsvTable's buffer goes to its file in pieces: the file holds every row
+// once, in order; a table whose write() is never reached (an error ended the command) leaves
+// no part of its file behind.
+TEST_F(OutputSafety, LargeTableIsWrittenWholeOrNotAtAll) {
+  const fs::path file = dir_ / "big.csv";
+  std::string expected = "V,x,name\n";
+  {
+    kytoon::app::CsvTable t(file, {"V", "x", "name"});
+    for (int i = 0; i < 40000; ++i) {
+      const double x = 0.1 * i + 1e-7;
+      t.number(i).number(x).text("row");
+      t.end_row();
+      expected += fmt::format("{},{},row\n", i, x);
+    }
+    ASSERT_GT(expected.size(), 2 * kytoon::app::CsvTable::kFlushBytes);  // several pieces
+    t.write();
+  }
+  EXPECT_EQ(slurp(file), expected);
+
+  const fs::path broken = dir_ / "broken.csv";
+  try {
+    kytoon::app::CsvTable t(broken, {"V", "x"});
+    for (int i = 0; i < 40000; ++i) t.number(i).number(i == 39999 ? NAN : 1.0).end_row();
+    FAIL() << "a NaN was written";
+  } catch (const kytoon::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("V = 39999"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(broken));
+}
