@@ -392,7 +392,7 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
        {{"trim_pitch_deg", r.trim_pitch * 180.0 / M_PI},
         {"cm", {r.equilibrium_cm_E.x(), r.equilibrium_cm_E.y(), r.equilibrium_cm_E.z()}}}},
       {"integrator",
-       {{"method", "CVODE BDF, Newton iteration, dense direct solver"},
+       {{"method", fmt::format("CVODE BDF, Newton iteration, {}", st.linear_solver)},
         {"jacobian", request.jacobian},
         {"steps", st.steps},
         {"rhs_evaluations", st.rhs_evaluations},

@@ -5,7 +5,8 @@ add_library(kytoon::sim ALIAS kytoon_sim)
 target_link_libraries(kytoon_sim PUBLIC kytoon::models Eigen3::Eigen PRIVATE PkgConfig::ODE kytoon_warnings)
 
 # The balloon's rigid-body model, loads, equilibrium and the CVODE integrator.
-find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
+  sunmatrixband sunlinsolband)
 target_sources(kytoon_sim PRIVATE
   balloon_body.cc
   balloon_loads.cc
@@ -23,4 +24,5 @@ target_sources(kytoon_sim PRIVATE
   turbulence_ensemble.cc)
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kytoon_sim PUBLIC kytoon::linear fmt::fmt
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband)

@@ -1,16 +1,25 @@
-// SUNDIALS CVODE (BDF, Newton iteration with a dense direct linear solver) behind a small
-// RAII interface (STYLE.md items 6-7). The right-hand side is a C++ callable; an exception
+// SUNDIALS CVODE (BDF, Newton iteration with a dense or banded direct linear solver) behind
+// a small RAII interface (STYLE.md items 6-7). The right-hand side is a C++ callable; an exception
 // thrown from it is caught at the C boundary, the step is refused, and advance() rethrows
 // it as a NumericalError naming the time. Every SUNDIALS return value is checked and the
 // failing function named. The Jacobian is a callable (the simulator's automatic
-// differentiation), CVODE's dense difference quotient, or, given the sparsity of the
-// right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that perturbs
+// differentiation), CVODE's own (dense or band) difference quotient, or, given the sparsity
+// of the right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that perturbs
 // structurally independent columns together.
+//
+// Banded solve: a system whose states couple only to near neighbours in some ordering (a
+// chain of masses, each moving its neighbours) has a Newton matrix I - gamma J that is banded
+// in that ordering. CVODE then integrates the reordered state and factors the band (work
+// n lower (upper + lower) instead of n^3 / 3): the same Newton iteration and the same error
+// test (the weighted RMS norm does not depend on the order of the components); only the
+// rounding of the linear solve differs, which may move CVODE's choices of step and order
+// within its error control. The caller sees its own ordering everywhere.
 #pragma once
 
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,14 +32,35 @@ struct IntegratorStats {
   long nonlinear_iterations = 0;
   long error_test_failures = 0;
   double last_step = 0.0;    // s
+  std::string linear_solver; // e.g. "dense direct solver"
 };
+
+// A banded ordering of the states: order[p] is the caller's index of the state at position p;
+// in that ordering every nonzero of the Jacobian J(i, j) = d(dy_i/dt)/dy_j lies within `upper`
+// diagonals above and `lower` below the main one.
+struct BandLayout {
+  std::vector<int> order;
+  int upper = 0;
+  int lower = 0;
+};
+
+// The narrowest band of `order` that holds the sparsity `rows_of_column` (rows_of_column[j]:
+// the rows that can be nonzero in column j, caller's indices). Throws std::invalid_argument if
+// `order` is not a permutation of the columns.
+BandLayout band_for(std::vector<int> order, const std::vector<std::vector<int>>& rows_of_column);
 
 class OdeIntegrator {
  public:
   // dy/dt = rhs(t, y); `y` and `dydt` have `size` entries.
   using Rhs = std::function<void(double t, const double* y, double* dydt)>;
 
-  OdeIntegrator(std::size_t size, Rhs rhs, double relative_tolerance, double absolute_tolerance);
+  // With `band`, the banded direct solver in that layout (an analytic or grouped
+  // difference-quotient Jacobian must have no nonzero outside the band: one there is a
+  // NumericalError of advance(); CVODE's own difference quotient assumes the band);
+  // otherwise the dense one. Throws std::invalid_argument for a
+  // layout that is not a permutation of the states or whose bandwidths are out of range.
+  OdeIntegrator(std::size_t size, Rhs rhs, double relative_tolerance, double absolute_tolerance,
+                std::optional<BandLayout> band = std::nullopt);
   ~OdeIntegrator();
   OdeIntegrator(const OdeIntegrator&) = delete;
   OdeIntegrator& operator=(const OdeIntegrator&) = delete;
@@ -42,7 +72,8 @@ class OdeIntegrator {
                              std::vector<std::vector<int>> rows_of_column);
 
   // An analytic (e.g. automatic-differentiation) Jacobian: fill the dense n x n matrix J =
-  // d(dy/dt)/dy at (t, y). Replaces the difference quotients.
+  // d(dy/dt)/dy at (t, y), in the caller's ordering (J starts at zero). Replaces the
+  // difference quotients.
   using Jacobian = std::function<void(double t, const double* y, Eigen::Map<Eigen::MatrixXd> J)>;
   void set_jacobian(Jacobian jacobian);
 

@@ -104,9 +104,12 @@ SimulationResult simulate(TetheredSystem& system, const std::vector<double>& y0,
     throw InputError("", 0, "initial state",
                      fmt::format("{} values for a system of {}", y0.size(), system.size()));
   const StaticEquilibrium& eq = system.equilibrium();
+  std::optional<BandLayout> band;
+  if (config.linear_solver == LinearSolverKind::banded && system.tether_state_size() > 0)
+    band = band_for(system.banded_order(), system.rows_of_columns());
   OdeIntegrator ode(y0.size(), [&](double t, const double* y, double* dy) {
     system.derivatives(t, y, dy);
-  }, config.relative_tolerance, config.absolute_tolerance);
+  }, config.relative_tolerance, config.absolute_tolerance, std::move(band));
   if (config.jacobian == JacobianKind::difference_quotient && system.dynamic())
     ode.set_jacobian_sparsity(system.column_groups(), system.rows_of_columns());
   else if (config.jacobian == JacobianKind::automatic)

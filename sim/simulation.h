@@ -25,6 +25,11 @@ namespace kytoon::sim {
 // quasi-static tether through its exact spring matrix), or grouped difference quotients.
 enum class JacobianKind { automatic, difference_quotient };
 
+// The integrator's linear solver: banded, in the node-by-node order of the dynamic tether
+// (TetheredSystem::banded_order(); the quasi-static tether's 13 states are solved dense), or
+// dense in every case.
+enum class LinearSolverKind { banded, dense };
+
 struct Disturbance {
   double pitch_deg = 0.0;      // added to the trim pitch at t = 0, deg
   double yaw_deg = 0.0;        // deg
@@ -54,6 +59,7 @@ struct SimulationConfig {
   bool hull_contact = true;          // the hull (a capsule) collides with the ground
   JacobianKind jacobian = JacobianKind::automatic;  // the hull contact's derivative is left
                                                     // out of it (it only steers Newton)
+  LinearSolverKind linear_solver = LinearSolverKind::banded;
   Disturbance disturbance;
   // The wind of the run (models/wind.h): the mean's height profile (the equilibrium's too),
   // discrete gusts and turbulence on top of the mean speed V + disturbance.gust. A gust's

@@ -377,13 +377,14 @@ void TetheredSystem::jacobian(double t, const double* y, Eigen::Ref<Eigen::Matri
 
 // A node's state moves its own and its neighbours' derivatives (and the balloon's, for the
 // node next to it), so nodes three apart share a group: 3 residues x 6 components; each
-// body state is a group of its own (it moves everything).
+// body state is a group of its own (it moves the balloon's derivatives and those of the node
+// next to it, through the attachment's position and velocity and the wind there).
 std::vector<std::vector<int>> TetheredSystem::column_groups() const {
   const int nb = kBodyStateSize;
   std::vector<std::vector<int>> groups;
   for (int j = 0; j < nb; ++j) groups.push_back({j});
   std::vector<std::vector<int>> tether_groups(18);
-  for (int k = 1; k <= tether_.interior_nodes(); ++k)
+  for (int k = 1; k <= (dynamic() ? tether_.interior_nodes() : 0); ++k)
     for (int c = 0; c < 6; ++c)
       tether_groups[static_cast<std::size_t>(group_of(k, c))].push_back(nb + column_of(k, c));
   std::erase_if(tether_groups, [](const std::vector<int>& g) { return g.empty(); });
@@ -392,11 +393,14 @@ std::vector<std::vector<int>> TetheredSystem::column_groups() const {
 }
 
 std::vector<std::vector<int>> TetheredSystem::rows_of_columns() const {
-  const int nb = kBodyStateSize, n = size(), interior = tether_.interior_nodes();
+  const int nb = kBodyStateSize, n = size();
+  const int interior = dynamic() ? tether_.interior_nodes() : 0;
   std::vector<std::vector<int>> rows(static_cast<std::size_t>(n));
-  std::vector<int> all(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
-  for (int j = 0; j < nb; ++j) rows[static_cast<std::size_t>(j)] = all;
+  std::vector<int> body(static_cast<std::size_t>(nb));
+  for (int i = 0; i < nb; ++i) body[static_cast<std::size_t>(i)] = i;
+  if (interior >= 1)
+    for (int c = 0; c < 6; ++c) body.push_back(nb + column_of(interior, c));
+  for (int j = 0; j < nb; ++j) rows[static_cast<std::size_t>(j)] = body;
   for (int k = 1; k <= interior; ++k) {
     std::vector<int> r;
     for (int m = std::max(1, k - 1); m <= std::min(interior, k + 1); ++m)
@@ -406,6 +410,16 @@ std::vector<std::vector<int>> TetheredSystem::rows_of_columns() const {
     for (int c = 0; c < 6; ++c) rows[static_cast<std::size_t>(nb + column_of(k, c))] = r;
   }
   return rows;
+}
+
+std::vector<int> TetheredSystem::banded_order() const {
+  std::vector<int> order;
+  order.reserve(static_cast<std::size_t>(size()));
+  const int interior = dynamic() ? tether_.interior_nodes() : 0;
+  for (int k = 1; k <= interior; ++k)
+    for (int c = 0; c < 6; ++c) order.push_back(kBodyStateSize + column_of(k, c));
+  for (int j = 0; j < kBodyStateSize; ++j) order.push_back(j);
+  return order;
 }
 
 }  // namespace kytoon::sim

@@ -136,6 +136,11 @@ class TetheredSystem {
   // grouped difference quotient (OdeIntegrator::set_jacobian_sparsity).
   std::vector<std::vector<int>> column_groups() const;
   std::vector<std::vector<int>> rows_of_columns() const;
+  // The dynamic tether's states node by node from the winch (r_1, v_1, r_2, v_2, ...), then
+  // the balloon's 13 after the top node, as indices of the state: each node moves only its
+  // neighbours and the balloon only the top node, so the Jacobian is banded in this order
+  // (OdeIntegrator's banded solve, band_for(banded_order(), rows_of_columns())).
+  std::vector<int> banded_order() const;
 
   // The tether and contact data of the latest derivatives() call.
   const TetherSnapshot& last() const { return last_; }
