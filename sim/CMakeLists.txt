@@ -6,7 +6,7 @@ target_link_libraries(kytoon_sim PUBLIC kytoon::models Eigen3::Eigen PRIVATE Pkg
 
 # The balloon's rigid-body model, loads, equilibrium and the CVODE integrator.
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
-  sunmatrixband sunlinsolband)
+  sunmatrixband)
 target_sources(kytoon_sim PRIVATE
   balloon_body.cc
   balloon_loads.cc
@@ -14,6 +14,7 @@ target_sources(kytoon_sim PRIVATE
   neumark_tether.cc
   static_equilibrium.cc
   ode_integrator.cc
+  sundials_kernels.cc
   response_fit.cc
   tethered_system.cc
   linearization.cc
@@ -25,4 +26,4 @@ target_sources(kytoon_sim PRIVATE
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kytoon_sim PUBLIC kytoon::linear fmt::fmt
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-  SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband)
+  SUNDIALS::sunmatrixband)

@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -15,6 +14,7 @@
 #include <stdexcept>
 
 #include "models/errors.h"
+#include "sim/sundials_kernels.h"
 
 namespace kytoon::sim {
 
@@ -215,6 +215,7 @@ OdeIntegrator::OdeIntegrator(std::size_t size, Rhs rhs, double relative_toleranc
   check(SUNContext_Create(nullptr, &impl_->ctx), "SUNContext_Create");
   const auto n = static_cast<sunindextype>(size);
   impl_->y = check_ptr(N_VNew_Serial(n, impl_->ctx), "N_VNew_Serial");
+  sundials::install_vector_kernels(impl_->y);  // and of CVODE's clones of it
   N_VConst(0.0, impl_->y);
   impl_->cvode = check_ptr(CVodeCreate(CV_BDF, impl_->ctx), "CVodeCreate");
   check(CVodeInit(impl_->cvode, &Impl::f, 0.0, impl_->y), "CVodeInit");
@@ -224,9 +225,10 @@ OdeIntegrator::OdeIntegrator(std::size_t size, Rhs rhs, double relative_toleranc
   check(CVodeSStolerances(impl_->cvode, relative_tolerance, absolute_tolerance),
         "CVodeSStolerances");
   if (impl_->band) {
-    impl_->A = check_ptr(SUNBandMatrix(n, impl_->band->upper, impl_->band->lower, impl_->ctx),
-                         "SUNBandMatrix");
-    impl_->LS = check_ptr(SUNLinSol_Band(impl_->y, impl_->A, impl_->ctx), "SUNLinSol_Band");
+    impl_->A = check_ptr(
+        sundials::band_matrix(n, impl_->band->upper, impl_->band->lower, impl_->ctx),
+        "SUNBandMatrix");
+    impl_->LS = check_ptr(sundials::band_solver(impl_->A, impl_->ctx), "SUNLinSolNewEmpty");
   } else {
     impl_->A = check_ptr(SUNDenseMatrix(n, n, impl_->ctx), "SUNDenseMatrix");
     impl_->LS = check_ptr(SUNLinSol_Dense(impl_->y, impl_->A, impl_->ctx), "SUNLinSol_Dense");

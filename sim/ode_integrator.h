@@ -5,7 +5,8 @@
 // failing function named. The Jacobian is a callable (the simulator's automatic
 // differentiation), CVODE's own (dense or band) difference quotient, or, given the sparsity
 // of the right-hand side, a grouped (Curtis-Powell-Reid) difference quotient that perturbs
-// structurally independent columns together.
+// structurally independent columns together. The vector operations and the band solver run
+// this project's compiled kernels (sim/sundials_kernels.h); the dense solver is SUNDIALS'.
 //
 // Banded solve: a system whose states couple only to near neighbours in some ordering (a
 // chain of masses, each moving its neighbours) has a Newton matrix I - gamma J that is banded
