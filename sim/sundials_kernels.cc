@@ -111,9 +111,15 @@ void compare(double c, N_Vector x, N_Vector z) {
 }
 
 // z = sum c_k X_k, accumulated term by term per element: what N_VLinearCombination does
-// without a fused operation (a scale, then one linear sum per further term), in one pass.
+// without a fused operation (a scale, then one linear sum per further term), in one pass
+// when z is none of X_1 .. X_{nvec-1} (it may be X_0), else that way.
 int linear_combination(int nvec, double* c, N_Vector* X, N_Vector z) {
   if (nvec < 1) return -1;
+  if (std::find(X + 1, X + nvec, z) != X + nvec) {
+    scale(c[0], X[0], z);
+    for (int k = 1; k < nvec; ++k) linear_sum(c[k], X[k], 1.0, z, z);
+    return 0;
+  }
   double* zd = data(z);
   const sunindextype n = length(z);
   for (sunindextype i = 0; i < n; ++i) {

@@ -90,6 +90,13 @@ kytoon_test(sim_linearized_sweep_test sim/linearized_sweep_test.cc)
 kytoon_test(sim_response_fit_test sim/response_fit_test.cc)
 kytoon_test(sim_turbulence_ensemble_test sim/turbulence_ensemble_test.cc)
 kytoon_test(sim_gust_linearization_test sim/gust_linearization_test.cc)
+kytoon_test(sim_ode_integrator_test sim/ode_integrator_test.cc)
+kytoon_test(sim_dynamic_tether_solver_test sim/dynamic_tether_solver_test.cc)
+# The integrator's kernels against SUNDIALS' own.
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode nvecserial sunmatrixband sunlinsolband)
+kytoon_test(sim_sundials_kernels_test sim/sundials_kernels_test.cc)
+target_link_libraries(sim_sundials_kernels_test PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
+  SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband)
 
 # The replay tests of the fuzz targets (fuzz/replay.cmake): corpus and fixed findings.
 include(${PROJECT_SOURCE_DIR}/fuzz/replay.cmake)
