@@ -84,13 +84,15 @@ BENCHMARK(BM_PlotsBothAxes)->Unit(benchmark::kMillisecond);
 
 // 60 s of simulated time at V = 30 m/s with a 20-segment tether, from the equilibrium with
 // a 1 deg pitch disturbance; the counter is the real-time factor.
-void simulate_60s_at_30(benchmark::State& state, sim::TetherKind tether) {
+void simulate_60s_at_30(benchmark::State& state, sim::TetherKind tether,
+                        sim::LinearSolverKind solver = sim::LinearSolverKind::banded) {
   sim::SimulationConfig c;
   c.wind_speed = 30.0;
   c.duration = 60.0;
   c.tether = tether;
   c.segments = 20;
   c.disturbance.pitch_deg = 1.0;
+  c.linear_solver = solver;
   for (auto _ : state)
     benchmark::DoNotOptimize(
         sim::simulate(models::BalloonParameters{}, models::AeroModel::lrc_reference(), c));
@@ -98,11 +100,17 @@ void simulate_60s_at_30(benchmark::State& state, sim::TetherKind tether) {
       60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// The benchmark of the nonlinear simulator: the dynamic tether.
+// The nonlinear simulator with the dynamic tether (127 states, banded Newton matrix).
 void BM_Simulate60sDynamicTether20AtV30(benchmark::State& state) {
   simulate_60s_at_30(state, sim::TetherKind::dynamic);
 }
 BENCHMARK(BM_Simulate60sDynamicTether20AtV30)->Unit(benchmark::kMillisecond);
+
+// The same with the dense Newton matrix (SUNDIALS' dense LU), for comparison.
+void BM_Simulate60sDynamicTether20AtV30Dense(benchmark::State& state) {
+  simulate_60s_at_30(state, sim::TetherKind::dynamic, sim::LinearSolverKind::dense);
+}
+BENCHMARK(BM_Simulate60sDynamicTether20AtV30Dense)->Unit(benchmark::kMillisecond);
 
 // The quasi-static tether: a Newton solve of the node equilibrium in every right-hand side.
 void BM_Simulate60sQuasiStaticTether20AtV30(benchmark::State& state) {
