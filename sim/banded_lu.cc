@@ -1,20 +1,36 @@
 #include "sim/banded_lu.h"
 
 #include <algorithm>
-#include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <stdexcept>
-#include <utility>
+
+#include "sim/sundials_kernels.h"
 
 namespace kytoon::sim {
 
-BandedLu::BandedLu(int n, int lower, int upper) : n_(n), kl_(lower), ku_(upper) {
+struct BandedLu::Factors {
+  std::vector<sunindextype> pivots;
+  sundials::BandExtents extents;
+};
+
+BandedLu::BandedLu() : factors_(std::make_unique<Factors>()) {}
+
+BandedLu::BandedLu(int n, int lower, int upper)
+    : n_(n), kl_(lower), ku_(upper), factors_(std::make_unique<Factors>()) {
   if (n < 0 || lower < 0 || upper < 0)
     throw std::invalid_argument(
         fmt::format("BandedLu: size {} and bandwidths {}, {} must be non-negative", n, lower, upper));
-  a_.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(width()), 0.0);
-  pivot_.assign(static_cast<std::size_t>(n), 0);
+  const std::size_t rows = static_cast<std::size_t>(2 * kl_ + ku_ + 1);
+  a_.assign(static_cast<std::size_t>(n) * rows, 0.0);
+  cols_.resize(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) cols_[static_cast<std::size_t>(j)] = a_.data() + j * rows;
+  factors_->pivots.assign(static_cast<std::size_t>(n), 0);
 }
+
+BandedLu::BandedLu(BandedLu&&) noexcept = default;
+BandedLu& BandedLu::operator=(BandedLu&&) noexcept = default;
+BandedLu::~BandedLu() = default;
 
 void BandedLu::refuse(int i, int j) const {
   if (factorized_) throw std::logic_error("BandedLu::add after the factorisation");
@@ -28,67 +44,29 @@ double BandedLu::operator()(int i, int j) const {
   if (i < 0 || i >= n_ || j < 0 || j >= n_)
     throw std::out_of_range(fmt::format("BandedLu: entry ({}, {}) outside the {} x {} matrix", i,
                                         j, n_, n_));
-  return j - i < -kl_ || j - i > ku_ ? 0.0 : entry(i, j);
+  return j - i < -kl_ || j - i > ku_ ? 0.0 : cols_[static_cast<std::size_t>(j)][i - j + kl_ + ku_];
 }
 
 bool BandedLu::factorize() {
-  if (factorized_) {
-    for (int k = 0; k < n_; ++k)
-      if (row(k)[k] == 0.0) return false;
-    return true;
-  }
+  if (factorized_) return regular_;
   factorized_ = true;
-  bool regular = true;
-  for (int k = 0; k < n_; ++k) {
-    const int last_row = std::min(n_ - 1, k + kl_), last_col = std::min(n_ - 1, k + kl_ + ku_);
-    // The largest candidate of column k (the first of equal ones, as the dense LU).
-    int p = k;
-    double big = std::abs(row(k)[k]);
-    for (int i = k + 1; i <= last_row; ++i)
-      if (std::abs(row(i)[k]) > big) big = std::abs(row(i)[k]), p = i;
-    pivot_[static_cast<std::size_t>(k)] = p;
-    if (big == 0.0) {  // nothing to eliminate below a zero pivot
-      regular = false;
-      continue;
-    }
-    double* const rk = row(k);
-    if (p != k) {
-      double* const rp = row(p);
-      for (int j = k; j <= last_col; ++j) std::swap(rk[j], rp[j]);
-    }
-    const double pivot = rk[k];
-    for (int i = k + 1; i <= last_row; ++i) {
-      double* const ri = row(i);
-      const double l = ri[k] / pivot;
-      ri[k] = l;
-      if (l == 0.0) continue;
-      for (int j = k + 1; j <= last_col; ++j) ri[j] -= l * rk[j];
-    }
-  }
-  return regular;
+  if (n_ == 0) return regular_;
+  regular_ = sundials::band_factor(cols_.data(), n_, ku_, kl_, kl_ + ku_,
+                                   factors_->pivots.data(), &factors_->extents) == 0;
+  return regular_;
 }
 
 void BandedLu::solve_in_place(Eigen::Ref<Eigen::MatrixXd> b) {
   if (b.rows() != n_)
     throw std::invalid_argument(
         fmt::format("BandedLu::solve: {} rows for the {} x {} matrix", b.rows(), n_, n_));
-  factorize();
-  for (Eigen::Index c = 0; c < b.cols(); ++c) {
-    double* x = b.col(c).data();
-    for (int k = 0; k < n_; ++k) {  // L^{-1} P^T b, interchange by interchange
-      const int p = pivot_[static_cast<std::size_t>(k)];
-      if (p != k) std::swap(x[k], x[p]);
-      const double xk = x[k];
-      if (xk == 0.0) continue;
-      for (int i = k + 1, last = std::min(n_ - 1, k + kl_); i <= last; ++i) x[i] -= row(i)[k] * xk;
-    }
-    for (int i = n_ - 1; i >= 0; --i) {  // U^{-1}
-      const double* const ri = row(i);
-      double s = x[i];
-      for (int j = i + 1, last = std::min(n_ - 1, i + kl_ + ku_); j <= last; ++j) s -= ri[j] * x[j];
-      x[i] = s / ri[i];
-    }
+  if (!factorize()) {
+    b.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
   }
+  for (Eigen::Index c = 0; c < b.cols(); ++c)
+    sundials::band_solve(cols_.data(), n_, kl_ + ku_, kl_, factors_->pivots.data(),
+                         b.col(c).data(), &factors_->extents);
 }
 
 }  // namespace kytoon::sim
