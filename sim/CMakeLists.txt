@@ -21,7 +21,6 @@ target_sources(kytoon_sim PRIVATE
   gust_linearization.cc
   linearized_sweep.cc
   crosscheck.cc
-  parallel_jobs.cc
   simulation.cc
   turbulence_ensemble.cc)
 target_include_directories(kytoon_sim PUBLIC ${PROJECT_SOURCE_DIR})

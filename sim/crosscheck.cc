@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <utility>
@@ -12,7 +13,7 @@
 #include "linear/sweep.h"
 #include "models/equilibrium.h"
 #include "models/errors.h"
-#include "sim/parallel_jobs.h"
+#include "models/parallel.h"
 
 namespace kytoon::sim {
 
@@ -228,12 +229,6 @@ int checked_modes(const CrosscheckTask& task) {
   }));
 }
 
-// Rethrows the first error of `errors` (in index order), if any.
-void rethrow_first(const std::vector<std::exception_ptr>& errors) {
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
 }  // namespace
 
 std::vector<CrosscheckPoint> crosscheck_points(const models::BalloonParameters& p,
@@ -246,39 +241,38 @@ std::vector<CrosscheckPoint> crosscheck_points(const models::BalloonParameters& 
   int total = n;
   if (settings.fit)
     for (const CrosscheckTask& t : tasks) total += checked_modes(t);
+  std::mutex progress_lock;
+  int done = 0;  // guarded by progress_lock
+  const auto finished = [&] {
+    const std::lock_guard<std::mutex> lock(progress_lock);
+    ++done;
+    if (progress) progress(done, total);
+  };
+  const auto workers = static_cast<unsigned>(std::max(0, threads));
   std::vector<PreparedPoint> prepared(tasks.size());
-  rethrow_first(run_jobs(
-      n, threads,
-      [&](int i) {
-        const auto k = static_cast<std::size_t>(i);
-        prepared[k] = prepare_point(p, aero, report_options, tasks[k], settings);
-      },
-      [&](int done) {
-        if (progress) progress(done, total);
-      }));
+  models::parallel_for(tasks.size(), workers, [&](std::size_t i) {
+    prepared[i] = prepare_point(p, aero, report_options, tasks[i], settings);
+    finished();
+  });
 
   // The fits: every checked mode of every point, each from its own copy of the point's system.
   std::vector<std::pair<std::size_t, std::size_t>> jobs;  // (point, mode)
   if (settings.fit)
     for (std::size_t t = 0; t < prepared.size(); ++t)
       for (std::size_t k = 0; k < prepared[t].point.modes.size(); ++k) jobs.emplace_back(t, k);
-  rethrow_first(run_jobs(
-      static_cast<int>(jobs.size()), threads,
-      [&](int j) {
-        const auto [t, k] = jobs[static_cast<std::size_t>(j)];
-        PreparedPoint& pp = prepared[t];
-        TetheredSystem system = *pp.system;
-        CrosscheckMode& cm = pp.point.modes[k];
-        fit_mode_response(system, pp.point.linearization, tasks[t].axis, pp.index[k],
-                          pp.normalising[k], settings, cm);
-        if (cm.fitted_ok) {
-          cm.rel_fitted_linearized = relative(cm.fit.root, cm.linearized);
-          cm.level2_pass = cm.rel_fitted_linearized <= kLevel2Tolerance;
-        }
-      },
-      [&](int done) {
-        if (progress) progress(n + done, total);
-      }));
+  models::parallel_for(jobs.size(), workers, [&](std::size_t j) {
+    const auto [t, k] = jobs[j];
+    PreparedPoint& pp = prepared[t];
+    TetheredSystem system = *pp.system;
+    CrosscheckMode& cm = pp.point.modes[k];
+    fit_mode_response(system, pp.point.linearization, tasks[t].axis, pp.index[k],
+                      pp.normalising[k], settings, cm);
+    if (cm.fitted_ok) {
+      cm.rel_fitted_linearized = relative(cm.fit.root, cm.linearized);
+      cm.level2_pass = cm.rel_fitted_linearized <= kLevel2Tolerance;
+    }
+    finished();
+  });
 
   std::vector<CrosscheckPoint> out;
   out.reserve(prepared.size());

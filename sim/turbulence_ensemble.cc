@@ -7,12 +7,13 @@
 #include <exception>
 #include <fmt/format.h>
 #include <memory>
+#include <mutex>
 #include <new>
 
 #include "linear/spectral.h"
 #include "models/errors.h"
+#include "models/parallel.h"
 #include "sim/linearization.h"
-#include "sim/parallel_jobs.h"
 
 namespace kytoon::sim {
 
@@ -183,12 +184,20 @@ EnsembleResult run_turbulence_ensemble(const models::BalloonParameters& p,
   c.validate();
   const int n = c.realizations;
   std::vector<Realization> runs(static_cast<std::size_t>(n));
-  const std::vector<std::exception_ptr> errors = run_jobs(
-      n, c.threads,
-      [&](int i) { runs[static_cast<std::size_t>(i)] = run_one(p, aero, c, i, i == 0); },
-      [&](int done) {
-        if (progress) progress(done, n);
-      });
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(n));
+  std::mutex progress_lock;
+  int done = 0;  // guarded by progress_lock
+  models::parallel_for(static_cast<std::size_t>(n), static_cast<unsigned>(c.threads),
+                       [&](std::size_t i) {
+                         try {
+                           runs[i] = run_one(p, aero, c, static_cast<int>(i), i == 0);
+                         } catch (...) {
+                           errors[i] = std::current_exception();
+                         }
+                         const std::lock_guard<std::mutex> lock(progress_lock);
+                         ++done;
+                         if (progress) progress(done, n);
+                       });
 
   EnsembleResult out;
   out.realizations = n;
