@@ -68,9 +68,10 @@ struct TetherGroundOptions {
   double slip_speed = 0.01;    // friction regularisation speed v_s, m/s (ground_contact.h)
 };
 
-// Most segments a tether may have: the integrator's dense Jacobian (dynamic, 6 (N - 1) + 13
-// states) costs work growing as N^3 (the quasi-static Newton matrix, 4N - 3 unknowns, is
-// banded: N); 500 segments is three times the finest of docs/tether-convergence.md.
+// Most segments a tether may have: the quasi-static Newton matrix (4N - 3 unknowns) is banded,
+// its work grows as N; the integrator's analytic Jacobian (dynamic, 6 (N - 1) + 13 states) is
+// filled as a dense matrix, its storage grows as N^2; 500 segments is three times the finest
+// of docs/tether-convergence.md.
 inline constexpr int kMaxSegments = 500;
 
 // The tether's properties (defaults: the LRC reference tether of the report, table I).
