@@ -19,6 +19,7 @@
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
+#include "render/lazy_library.h"
 
 int main(int argc, char** argv) {
   kytoon::app::install_staging_cleanup_handlers();
@@ -586,6 +587,11 @@ int main(int argc, char** argv) {
               << (e.path2().empty() ? "" : " (and " + e.path2().string() + ")") << ": "
               << e.code().message() << " (while " << doing << ")\n";
     return 2;
+  } catch (const kytoon::render::LibraryUnavailable& e) {
+    // A drawing library (cairo, OSMesa: loaded when the command first draws) that is not
+    // installed or too old; the message says which package to install.
+    std::cerr << "kytoon: error: " << e.what() << " (while " << doing << ")\n";
+    return 1;
   } catch (const std::bad_alloc&) {
     // Sizes taken from the input are checked against stated limits before anything is
     // allocated; what remains is a machine with less memory than the run needs.

@@ -12,6 +12,7 @@ packages=(
   libosmesa6-dev           # off-screen OpenGL rendering
   libcairo2-dev            # 2-D plots
   libpng-dev               # PNG frames
+  libosmesa6 libcairo2 libpng16-16   # the same, loaded at run time (render/lazy_library.h)
   libtomlplusplus-dev      # scenario files
   libcli11-dev             # command line
   libfmt-dev               # formatting
