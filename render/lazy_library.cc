@@ -9,8 +9,9 @@ namespace kytoon::render {
 
 namespace {
 
-std::string install_hint(const LibraryName& library) {
-  return std::string("install the Debian package ") + library.package +
+// `verb` the Debian package (install, update).
+std::string package_hint(const char* verb, const LibraryName& library) {
+  return std::string(verb) + " the Debian package " + library.package +
          " (scripts/install-deps.sh installs every package kytoon needs)";
 }
 
@@ -31,7 +32,7 @@ void* open_library(const LibraryName& library) {
     throw LibraryUnavailable(std::string("cannot load ") + library.soname +
                              ", which kytoon needs " + library.use + ": " +
                              (reason ? reason : "unknown reason") + "; " +
-                             install_hint(library));
+                             package_hint("install", library));
   }
   return handle;
 }
@@ -45,7 +46,7 @@ void* library_symbol(void* handle, const LibraryName& library, const char* symbo
                              (path.empty() ? "" : " (" + path + ")") + " has no function " +
                              symbol + ", which kytoon calls " + library.use +
                              ": the library is older than the one kytoon was built with; " +
-                             install_hint(library) + " in its current version");
+                             package_hint("update", library));
   }
   return address;
 }

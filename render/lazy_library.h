@@ -3,11 +3,11 @@
 // Why: the executable used to link libcairo and libOSMesa, and the dynamic loader then
 // mapped and relocated them with everything they need (libLLVM, libz3, libicu, libxml2,
 // fontconfig, freetype, X11, xcb ...) before main: about 50 ms of every kytoon command,
-// drawing or not. Now render/cairo_library.cc and render/osmesa_library.cc define the C
-// functions that kytoon calls, compiled against the libraries' own headers (so the compiler
-// checks every prototype), and each forwards through a pointer that is resolved, all
-// together, the first time one of them is called. A command that draws nothing never loads
-// the libraries.
+// drawing or not. Now render/cairo_library.cc, osmesa_library.cc and png_library.cc define
+// the C functions that kytoon calls, compiled against the libraries' own headers (so the
+// compiler checks every prototype), and each forwards through a pointer that is resolved,
+// all together, the first time one of them is called. A command that draws nothing never
+// loads the libraries (tests/app/startup_libraries_test.cc).
 //
 // The libraries are opened RTLD_NOW | RTLD_LOCAL and the executable does not export its
 // forwarding definitions (no -rdynamic), so a loaded library binds its calls to itself.

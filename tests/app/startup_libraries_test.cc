@@ -198,7 +198,7 @@ TEST_F(StartupLibraries, AnUnusableCairoIsAnErrorSayingWhatToInstall) {
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("kytoon: error: libcairo.so.2"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("has no function cairo_"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("install the Debian package libcairo2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("update the Debian package libcairo2"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ TEST(LazyLibrary, AMissingFunctionNamesTheLibraryAndTheFunction) {
                    "loader"),
             std::string::npos)
       << m;
-  EXPECT_NE(m.find("install the Debian package libc6"), std::string::npos) << m;
+  EXPECT_NE(m.find("update the Debian package libc6"), std::string::npos) << m;
 }
 
 TEST(LazyLibrary, TheErrorIsARuntimeError) {
