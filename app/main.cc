@@ -588,8 +588,8 @@ int main(int argc, char** argv) {
               << e.code().message() << " (while " << doing << ")\n";
     return 2;
   } catch (const kytoon::render::LibraryUnavailable& e) {
-    // A drawing library (cairo, OSMesa: loaded when the command first draws) that is not
-    // installed or too old; the message says which package to install.
+    // A drawing library (cairo, OSMesa, libpng: loaded when the command first draws) that
+    // is not installed or too old; the message says which package to install.
     std::cerr << "kytoon: error: " << e.what() << " (while " << doing << ")\n";
     return 1;
   } catch (const std::bad_alloc&) {
