@@ -10,11 +10,13 @@
 // library that depends on them, would be caught here and nowhere else.
 #include <dlfcn.h>
 #include <link.h>
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -83,13 +85,12 @@ std::string joined(const std::set<std::string>& s) {
 
 class StartupLibraries : public ::testing::Test {
  protected:
-  // Runs `kytoon args` with LD_DEBUG=`what` and, before it, the environment `env`.
-  LoaderRun run(const std::string& args, const std::string& what = "files",
-          const std::string& env = "") {
+  // Runs `kytoon args` under LD_DEBUG=files with, before it, the environment `env`.
+  LoaderRun run(const std::string& args, const std::string& env = "") {
     const fs::path logs = dir_.path() / ("ld-" + std::to_string(runs_++));
     fs::create_directories(logs);
     const fs::path out = dir_.path() / "o.txt", err = dir_.path() / "e.txt";
-    const std::string command = env + " LD_DEBUG=" + what + " LD_DEBUG_OUTPUT=" +
+    const std::string command = env + " LD_DEBUG=files LD_DEBUG_OUTPUT=" +
                                 (logs / "ld").string() + " " + kExecutable + " " + args + " >" +
                                 out.string() + " 2>" + err.string();
     LoaderRun r;
@@ -192,8 +193,8 @@ TEST_F(StartupLibraries, AnUnusableCairoIsAnErrorSayingWhatToInstall) {
   ASSERT_FALSE(libm.empty());
   fs::create_symlink(libm, fake / "libcairo.so.2");
   const fs::path out = dir_.path() / "sweep";
-  const LoaderRun r = run("sweep " + kScenario + " --plots --out " + out.string(), "files",
-                    "LD_LIBRARY_PATH=" + fake.string());
+  const LoaderRun r = run("sweep " + kScenario + " --plots --out " + out.string(),
+                          "LD_LIBRARY_PATH=" + fake.string());
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("kytoon: error: libcairo.so.2"), std::string::npos) << r.err;
