@@ -22,7 +22,8 @@ add_library(kytoon_app
   render_command.cc
   dynalist_files.cc
   dynalist_command.cc
-  gust_command.cc)
+  gust_command.cc
+  heap_tuning.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app

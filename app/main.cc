@@ -11,6 +11,7 @@
 #include "app/crosscheck_command.h"
 #include "app/dynalist_command.h"
 #include "app/gust_command.h"
+#include "app/heap_tuning.h"
 #include "app/modeplot_command.h"
 #include "app/output_files.h"
 #include "app/plot_command.h"
@@ -22,6 +23,7 @@
 #include "render/lazy_library.h"
 
 int main(int argc, char** argv) {
+  kytoon::app::tune_heap();
   kytoon::app::install_staging_cleanup_handlers();
   CLI::App app{
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
