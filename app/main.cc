@@ -11,6 +11,7 @@
 #include "app/crosscheck_command.h"
 #include "app/dynalist_command.h"
 #include "app/gust_command.h"
+#include "app/heap_tuning.h"
 #include "app/modeplot_command.h"
 #include "app/output_files.h"
 #include "app/plot_command.h"
@@ -19,8 +20,10 @@
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
+#include "render/lazy_library.h"
 
 int main(int argc, char** argv) {
+  kytoon::app::tune_heap();
   kytoon::app::install_staging_cleanup_handlers();
   CLI::App app{
       "kytoon: stability of a balloon tethered in a wind. The linear analysis of the 1973 NASA\n"
@@ -589,6 +592,11 @@ int main(int argc, char** argv) {
               << (e.path2().empty() ? "" : " (and " + e.path2().string() + ")") << ": "
               << e.code().message() << " (while " << doing << ")\n";
     return 2;
+  } catch (const kytoon::render::LibraryUnavailable& e) {
+    // A drawing library (cairo, OSMesa, libpng: loaded when the command first draws) that
+    // is not installed or too old; the message says which package to install.
+    std::cerr << "kytoon: error: " << e.what() << " (while " << doing << ")\n";
+    return 1;
   } catch (const std::bad_alloc&) {
     // Sizes taken from the input are checked against stated limits before anything is
     // allocated; what remains is a machine with less memory than the run needs.
