@@ -32,6 +32,12 @@ BandedLu::BandedLu(BandedLu&&) noexcept = default;
 BandedLu& BandedLu::operator=(BandedLu&&) noexcept = default;
 BandedLu::~BandedLu() = default;
 
+void BandedLu::reset() {
+  std::fill(a_.begin(), a_.end(), 0.0);
+  factorized_ = false;
+  regular_ = true;
+}
+
 void BandedLu::refuse(int i, int j) const {
   if (factorized_) throw std::logic_error("BandedLu::add after the factorisation");
   throw std::out_of_range(fmt::format(

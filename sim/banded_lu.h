@@ -33,6 +33,9 @@ class BandedLu {
   int upper() const { return ku_; }
   bool factorized() const { return factorized_; }
 
+  // The zero matrix again, in the same storage (for a matrix refilled at every iteration).
+  void reset();
+
   // Adds v to A(i, j). Throws std::out_of_range outside the matrix or its band, and
   // std::logic_error once factorised (both are errors of the caller's structure, not input).
   void add(int i, int j, double v) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
 #include <string>
 
 #include "models/errors.h"
@@ -87,15 +88,13 @@ struct QuasiStaticSystem {
   // super-diagonals (BandedLu). band(k) is the place of unknown (or equation) k of X's order.
   static constexpr int kBand = 6;
   int band(int k) const { return k < 3 * m ? 4 * (k / 3) + 1 + k % 3 : 4 * (k - 3 * m); }
-  BandedLu newton_matrix() const { return BandedLu(n, kBand, kBand); }
-  // J^{-1} rhs for J factorised in band order, rhs and result in X's order.
-  Eigen::MatrixXd solve(BandedLu& J, const Eigen::MatrixXd& rhs) const {
-    Eigen::MatrixXd x(rhs.rows(), rhs.cols());
-    for (int k = 0; k < n; ++k) x.row(band(k)) = rhs.row(k);
-    J.solve_in_place(x);
-    Eigen::MatrixXd out(rhs.rows(), rhs.cols());
-    for (int k = 0; k < n; ++k) out.row(k) = x.row(band(k));
-    return out;
+  // rhs := J^{-1} rhs for J factorised in band order, rhs in X's order; `scratch` holds it in
+  // band order (its storage is reused from call to call of the same shape).
+  void solve(BandedLu& J, Eigen::Ref<Eigen::MatrixXd> rhs, Eigen::MatrixXd& scratch) const {
+    scratch.resize(rhs.rows(), rhs.cols());
+    for (int k = 0; k < n; ++k) scratch.row(band(k)) = rhs.row(k);
+    J.solve_in_place(scratch);
+    for (int k = 0; k < n; ++k) rhs.row(k) = scratch.row(band(k));
   }
 
   Vec3 node(const Eigen::VectorXd& X, int j) const {
@@ -104,18 +103,17 @@ struct QuasiStaticSystem {
     return X.segment<3>(3 * (j - 1));
   }
   double q(const Eigen::VectorXd& X, int s) const { return X[3 * m + s]; }
-  // The wind at every node 0 .. N at the positions of X.
-  std::vector<NodeWind> winds(const Eigen::VectorXd& X) const {
-    std::vector<NodeWind> w(static_cast<std::size_t>(N + 1));
+  // The wind at every node 0 .. N at the positions of X, into w.
+  void winds(const Eigen::VectorXd& X, std::vector<NodeWind>& w) const {
+    w.resize(static_cast<std::size_t>(N + 1));
     for (int j = 0; j <= N; ++j) w[static_cast<std::size_t>(j)] = wind(j, node(X, j));
-    return w;
   }
 
-  // Residual only (line search).
-  Eigen::VectorXd residual(const Eigen::VectorXd& X) const {
-    Eigen::VectorXd R = Eigen::VectorXd::Zero(n);
+  // Residual only (line search), into R, with the node winds w.
+  void residual(const Eigen::VectorXd& X, Eigen::VectorXd& R, std::vector<NodeWind>& w) const {
+    R.setZero(n);
     const double hw = 0.5 * t.node_weight(), cd = t.drag_factor();
-    const std::vector<NodeWind> w = winds(X);
+    winds(X, w);
     for (int s = 0; s < N; ++s) {
       const auto eqs = segment_equations<double>(
           node(X, s), node(X, s + 1), q(X, s), L0, EA, hw, cd,
@@ -127,6 +125,11 @@ struct QuasiStaticSystem {
     for (int j = 1; j <= m; ++j)
       R.segment<3>(3 * (j - 1)) +=
           tether_detail::node_ground_force<double>(t, node(X, j), Vec3::Zero());
+  }
+  Eigen::VectorXd residual(const Eigen::VectorXd& X) const {
+    Eigen::VectorXd R;
+    std::vector<NodeWind> w;
+    residual(X, R, w);
     return R;
   }
 
@@ -138,15 +141,16 @@ struct QuasiStaticSystem {
     Eigen::MatrixXd B, F_X;
     Eigen::Matrix3d F_top;
   };
-  Linearisation linearise(const Eigen::VectorXd& X) const {
-    Linearisation L;
-    L.R = Eigen::VectorXd::Zero(n);
-    L.J = newton_matrix();
-    L.B = Eigen::MatrixXd::Zero(n, 3);
-    L.F_X = Eigen::MatrixXd::Zero(3, n);
+  // Into L (its storage reused when it has this system's size), with the node winds w.
+  void linearise(const Eigen::VectorXd& X, Linearisation& L, std::vector<NodeWind>& w) const {
+    L.R.setZero(n);
+    if (L.J.size() == n) L.J.reset();
+    else L.J = BandedLu(n, kBand, kBand);
+    L.B.setZero(n, 3);
+    L.F_X.setZero(3, n);
     L.F_top.setZero();
     const double hw = 0.5 * t.node_weight(), cd = t.drag_factor();
-    const std::vector<NodeWind> w = winds(X);
+    winds(X, w);
     for (int s = 0; s < N; ++s) {
       const Vec3 a = node(X, s), b = node(X, s + 1);
       Vector3<Ad7> A, Bv;
@@ -220,7 +224,6 @@ struct QuasiStaticSystem {
             L.J.add(band(3 * (j - 1) + i), band(3 * (j - 1) + k), f[i].derivatives()[k]);
       }
     }
-    return L;
   }
 
   // Max norm of the residual, forces over force_scale and constraints over L0.
@@ -326,11 +329,11 @@ Eigen::VectorXd touch_down_guess(const QuasiStaticSystem& sys, const TouchDown& 
 // A warm start from the solution `w` at another attachment: its unknowns moved along their
 // rate by the attachment's displacement (the tangent of the solution branch, exact to first
 // order: a Newton iteration from there lands at second order of the one from `w` itself).
-Eigen::VectorXd warm_guess(const QuasiStaticSystem& sys, const QuasiStaticSolution& w) {
-  if (w.unknowns_rate.rows() != sys.n || w.unknowns_rate.cols() != 3 || w.nodes.empty())
-    return w.unknowns;
-  const Eigen::VectorXd moved = w.unknowns + w.unknowns_rate * (sys.top - w.nodes.back());
-  return moved.allFinite() ? moved : w.unknowns;
+void warm_guess(const QuasiStaticSystem& sys, const QuasiStaticSolution& w, Eigen::VectorXd& X) {
+  X = w.unknowns;
+  if (w.unknowns_rate.rows() != sys.n || w.unknowns_rate.cols() != 3 || w.nodes.empty()) return;
+  X.noalias() += w.unknowns_rate * (sys.top - w.nodes.back());
+  if (!X.allFinite()) X = w.unknowns;
 }
 
 Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
@@ -370,6 +373,24 @@ Eigen::VectorXd initial_guess(const QuasiStaticSystem& sys) {
 }
 
 }  // namespace
+
+// The scratch storage of a solve (sim/lumped_tether.h, QuasiStaticWorkspace).
+struct QuasiStaticWorkspace::Impl {
+  Eigen::VectorXd X, Xl, R, step, trial;   // unknowns, residuals and steps
+  QuasiStaticSystem::Linearisation lin;    // the Newton matrix and its factors
+  Eigen::MatrixXd column, columns, dX;     // the solves' band order (n x 1, n x 3), dX/dr_N
+  std::vector<NodeWind> winds;
+};
+
+QuasiStaticWorkspace::QuasiStaticWorkspace() : impl_(std::make_unique<Impl>()) {}
+QuasiStaticWorkspace::QuasiStaticWorkspace(const QuasiStaticWorkspace&)
+    : impl_(std::make_unique<Impl>()) {}
+QuasiStaticWorkspace& QuasiStaticWorkspace::operator=(const QuasiStaticWorkspace&) {
+  return *this;
+}
+QuasiStaticWorkspace::QuasiStaticWorkspace(QuasiStaticWorkspace&&) noexcept = default;
+QuasiStaticWorkspace& QuasiStaticWorkspace::operator=(QuasiStaticWorkspace&&) noexcept = default;
+QuasiStaticWorkspace::~QuasiStaticWorkspace() = default;
 
 void TetherParameters::validate() const {
   auto check = [](bool ok, const char* key, double v, const char* expected) {
@@ -431,7 +452,8 @@ double LumpedTether::node_radius() const {
 QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& attachment,
                                        const TetherWind& wind,
                                        const QuasiStaticSolution* warm_start,
-                                       const QuasiStaticOptions& options) {
+                                       const QuasiStaticOptions& options,
+                                       QuasiStaticWorkspace* workspace) {
   const double wind_speed = wind.speed;
   if (!attachment.allFinite())
     throw InputError("", 0, "attachment", "expected a finite position");
@@ -473,13 +495,15 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
     throw NumericalError(fmt::format("quasi-static tether: no static equilibrium at {}{}", where(),
                                      slack_note()));
 
-  Eigen::VectorXd X;
-  QuasiStaticSystem::Linearisation lin;
+  std::optional<QuasiStaticWorkspace> own;
+  QuasiStaticWorkspace::Impl& ws = (workspace ? *workspace : own.emplace()).impl();
+  Eigen::VectorXd& X = ws.X;
+  QuasiStaticSystem::Linearisation& lin = ws.lin;
   double norm = 0.0;
   int iteration = 0;
   // Damped Newton from X on `s`; throws NumericalError naming where it stopped.
   auto newton = [&](const QuasiStaticSystem& s, auto&& at) {
-    lin = s.linearise(X);
+    s.linearise(X, lin, ws.winds);
     norm = s.scaled_norm(lin.R);
     for (iteration = 0; norm > options.tolerance; ++iteration) {
       if (iteration >= options.max_iterations)
@@ -487,19 +511,21 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
             "quasi-static tether: Newton did not converge in {} iterations at {}: scaled "
             "residual {:.3e} (tolerance {:.1e}){}",
             options.max_iterations, at(), norm, options.tolerance, slack_note()));
-      const Eigen::VectorXd step = s.solve(lin.J, -lin.R);
+      Eigen::VectorXd& step = ws.step;
+      step = -lin.R;
+      s.solve(lin.J, step, ws.column);
       if (!step.allFinite())
         throw NumericalError(fmt::format(
             "quasi-static tether: singular Newton matrix at {}: scaled residual {:.3e}{}", at(),
             norm, slack_note()));
       const double merit = s.merit(lin.R);
       double alpha = 1.0;
-      Eigen::VectorXd trial;
+      Eigen::VectorXd& trial = ws.trial;
       bool accepted = false;
       for (int k = 0; k < 30; ++k, alpha *= 0.5) {
         trial = X + alpha * step;
-        const Eigen::VectorXd R = s.residual(trial);
-        if (R.allFinite() && s.merit(R) <= (1.0 - 1e-4 * alpha) * merit) {
+        s.residual(trial, ws.R, ws.winds);
+        if (ws.R.allFinite() && s.merit(ws.R) <= (1.0 - 1e-4 * alpha) * merit) {
           accepted = true;
           break;
         }
@@ -512,7 +538,7 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
             slack_note()));
       }
       X = trial;
-      lin = s.linearise(X);
+      s.linearise(X, lin, ws.winds);
       const double before = norm;
       norm = s.scaled_norm(lin.R);
       // Newton converges quadratically down to the rounding floor of the node equations,
@@ -524,7 +550,8 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   };
   const bool warm = warm_start != nullptr && warm_start->unknowns.size() == sys.n;
   try {
-    X = warm ? warm_guess(sys, *warm_start) : initial_guess(sys);
+    if (warm) warm_guess(sys, *warm_start, X);
+    else X = initial_guess(sys);
     newton(sys, where);
   } catch (const NumericalError&) {
     // An elastic cable held nearly straight (a balloon at low wind): from the straight or
@@ -585,11 +612,15 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   // tolerance) rather than anywhere below the tolerance, so that the solution depends on the
   // warm start only through rounding. The derivatives below (spring matrix, sensitivities)
   // are those at the last Newton point Xl.
-  const Eigen::VectorXd Xl = X;
+  const Eigen::VectorXd& Xl = ws.Xl = X;
   {
-    const Eigen::VectorXd corrected = Xl + sys.solve(lin.J, -lin.R);
+    Eigen::VectorXd& corrected = ws.step;
+    corrected = -lin.R;
+    sys.solve(lin.J, corrected, ws.column);
+    corrected += Xl;
     if (corrected.allFinite()) {
-      const double after = sys.scaled_norm(sys.residual(corrected));
+      sys.residual(corrected, ws.R, ws.winds);
+      const double after = sys.scaled_norm(ws.R);
       if (after <= std::max(options.tolerance, norm)) {
         X = corrected;
         norm = after;
@@ -613,7 +644,8 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
         tether_detail::node_ground_force<double>(tether, sys.node(X, j), Vec3::Zero());
   // The cable's pull on the winch: the bottom segment's force on node 0 (tension + half
   // loads); the force on the balloon: the top segment's on node N.
-  const std::vector<NodeWind> w = sys.winds(X);
+  std::vector<NodeWind>& w = ws.winds;
+  sys.winds(X, w);
   const auto segment = [&](int s) {
     return segment_equations<double>(sys.node(X, s), sys.node(X, s + 1), sys.q(X, s), sys.L0,
                                      sys.EA, 0.5 * tether.node_weight(), tether.drag_factor(),
@@ -627,13 +659,18 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
   sol.T1 = sol.force_on_balloon.norm();
   sol.gamma1 = elevation(-sol.force_on_balloon);
   // Implicit differentiation: R(X(r_N), r_N) = 0 => dX/dr_N = -J^{-1} B.
-  const Eigen::MatrixXd dX = sys.solve(lin.J, -lin.B);
-  sol.stiffness = -(lin.F_top + lin.F_X * dX);
+  Eigen::MatrixXd& dX = ws.dX;
+  dX = -lin.B;
+  sys.solve(lin.J, dX, ws.columns);
+  Eigen::Matrix3d F_X_dX;
+  F_X_dX.noalias() = lin.F_X * dX;
+  sol.stiffness = -(lin.F_top + F_X_dX);
   sol.unknowns_rate = dX;
   if (!sol.stiffness.allFinite())
     throw NumericalError(fmt::format("quasi-static tether: spring matrix not finite at {}", where()));
   if (!options.wind_sensitivity) return sol;
-  const std::vector<NodeWind> wl = sys.winds(Xl);
+  std::vector<NodeWind> wl;
+  sys.winds(Xl, wl);
 
   // The same for the node winds w_j as inputs at fixed positions (their change with the node
   // positions is in J through the wind's gradient): dX/dw = -J^{-1} dR/dw, and the force on
@@ -665,7 +702,8 @@ QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& a
       if (s == 0) add(P_w, i, eqs.on_a[i]);
     }
   }
-  const Eigen::MatrixXd dX_w = sys.solve(lin.J, -R_w);
+  Eigen::MatrixXd dX_w = -R_w, scratch;
+  sys.solve(lin.J, dX_w, scratch);
   sol.wind_force = F_w + lin.F_X * dX_w;
   // The winch pull's dependence on X (node 1, q_0) and on the attachment (node 1 when N = 1).
   Eigen::MatrixXd P_X = Eigen::MatrixXd::Zero(3, n);

@@ -198,6 +198,26 @@ struct QuasiStaticSolution {
   double residual = 0.0;     // final scaled residual (max norm, see QuasiStaticOptions), -
 };
 
+// Scratch storage of solve_quasi_static kept from one call to the next: the Newton matrix and
+// its factors, the residuals and the steps, so that a simulation's right-hand sides (one solve
+// each) reuse it instead of allocating it anew. It holds no result: a solve gives the same
+// solution with or without one, and a copy starts empty. One thread at a time may use it.
+class QuasiStaticWorkspace {
+ public:
+  QuasiStaticWorkspace();
+  QuasiStaticWorkspace(const QuasiStaticWorkspace&);             // an empty one
+  QuasiStaticWorkspace& operator=(const QuasiStaticWorkspace&);  // keeps its own storage
+  QuasiStaticWorkspace(QuasiStaticWorkspace&&) noexcept;
+  QuasiStaticWorkspace& operator=(QuasiStaticWorkspace&&) noexcept;
+  ~QuasiStaticWorkspace();
+
+  struct Impl;  // sim/lumped_tether.cc
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 // Equilibrium of the massless-node tether with its top at `attachment` (earth axes, m) in the
 // wind `wind` (each node's drag in the wind at its position; the Newton matrix and the spring
 // matrix take the wind's gradient). `warm_start` (same tether size) seeds Newton with its
@@ -209,17 +229,20 @@ struct QuasiStaticSolution {
 // are those at the last Newton point, itself within the tolerance.
 // Throws InputError for a non-finite attachment or wind, NumericalError naming the attachment
 // point and the residual if Newton fails (e.g. an attachment farther than the cable reaches).
+// `workspace`, when given, lends its storage (results are the same without it).
 QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& attachment,
                                        const TetherWind& wind,
                                        const QuasiStaticSolution* warm_start = nullptr,
-                                       const QuasiStaticOptions& options = {});
+                                       const QuasiStaticOptions& options = {},
+                                       QuasiStaticWorkspace* workspace = nullptr);
 // The same in a uniform wind `wind_speed` (m/s, along +x).
 inline QuasiStaticSolution solve_quasi_static(const LumpedTether& tether, const Vec3& attachment,
                                               double wind_speed,
                                               const QuasiStaticSolution* warm_start = nullptr,
-                                              const QuasiStaticOptions& options = {}) {
+                                              const QuasiStaticOptions& options = {},
+                                              QuasiStaticWorkspace* workspace = nullptr) {
   return solve_quasi_static(tether, attachment, TetherWind::uniform(wind_speed), warm_start,
-                            options);
+                            options, workspace);
 }
 
 // --- Dynamic model ---------------------------------------------------------------------------

@@ -167,7 +167,8 @@ QuasiStaticSolution TetheredSystem::quasi_static(const Vec3& attachment, const T
   QuasiStaticOptions options = qs_options_;
   options.wind_sensitivity = wind_sensitivity;
   QuasiStaticSolution sol =
-      solve_quasi_static(tether_, attachment, wind, have_warm_ ? &warm_ : nullptr, options);
+      solve_quasi_static(tether_, attachment, wind, have_warm_ ? &warm_ : nullptr, options,
+                         &qs_workspace_);
   warm_ = sol;
   have_warm_ = true;
   return sol;

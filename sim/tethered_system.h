@@ -169,6 +169,7 @@ class TetheredSystem {
   std::vector<Vec3> equilibrium_nodes_;
   QuasiStaticSolution warm_;
   bool have_warm_ = false;
+  QuasiStaticWorkspace qs_workspace_;  // the solves' scratch storage (no state)
   TetherSnapshot last_;
 };
 
