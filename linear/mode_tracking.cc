@@ -9,25 +9,95 @@
 
 #include "models/errors.h"
 #include "models/neumark_cable.h"
+#include "models/parallel.h"
 
 namespace kytoon::linear {
 namespace {
 
 using Solved = ModeSet;
 
-// Cost of continuing root i of `a` as root j of `b`: the eigenvalue distance relative to
-// |lambda_i| plus the median root magnitude of `a` (relative for large roots, absolute near
-// zero, where a purely relative measure would prefer any far root), plus half the MAC
-// deficit.
-Eigen::MatrixXd pairing_cost(const Solved& a, const Solved& b) {
+// Work space of the Hungarian method, kept between calls on one thread.
+struct AssignmentScratch {
+  std::vector<double> u, v, minv;
+  std::vector<int> match, way;
+  std::vector<char> used;
+};
+
+// min_cost_assignment into `col_of_row`, with its work space in `w`.
+void assign(const Eigen::MatrixXd& cost, AssignmentScratch& w, std::vector<int>& col_of_row) {
+  // Kuhn-Munkres with potentials (rows u, columns v), 1-based internally.
+  const int n = static_cast<int>(cost.rows());
+  const auto size = static_cast<std::size_t>(n + 1);
+  const double inf = std::numeric_limits<double>::infinity();
+  w.u.assign(size, 0.0);
+  w.v.assign(size, 0.0);
+  w.match.assign(size, 0);  // match[column] = row
+  w.way.assign(size, 0);
+  auto &u = w.u, &v = w.v, &minv = w.minv;
+  auto &match = w.match, &way = w.way;
+  auto& used = w.used;
+  for (int i = 1; i <= n; ++i) {
+    match[0] = i;
+    int j0 = 0;
+    minv.assign(size, inf);
+    used.assign(size, false);
+    do {
+      used[j0] = true;
+      const int i0 = match[j0];
+      double delta = inf;
+      int j1 = 0;
+      for (int j = 1; j <= n; ++j)
+        if (!used[j]) {
+          const double cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
+          if (cur < minv[j]) minv[j] = cur, way[j] = j0;
+          if (minv[j] < delta) delta = minv[j], j1 = j;
+        }
+      for (int j = 0; j <= n; ++j)
+        if (used[j]) u[match[j]] += delta, v[j] -= delta;
+        else minv[j] -= delta;
+      j0 = j1;
+    } while (match[j0] != 0);
+    do {
+      const int j1 = way[j0];
+      match[j0] = match[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  col_of_row.resize(static_cast<std::size_t>(n));
+  for (int j = 1; j <= n; ++j) col_of_row[static_cast<std::size_t>(match[j] - 1)] = j - 1;
+}
+
+// Work space of one pairing, kept between the steps a thread links: a step allocates only
+// its result.
+struct PairingScratch {
+  std::vector<double> mag;
+  Eigen::MatrixXcd products;
+  Eigen::MatrixXd macs, cost;
+  AssignmentScratch assignment;
+};
+
+PairingScratch& pairing_scratch() {
+  thread_local PairingScratch scratch;
+  return scratch;
+}
+
+// Cost of continuing root i of `a` as root j of `b` (into w.cost): the eigenvalue distance
+// relative to |lambda_i| plus the median root magnitude of `a` (relative for large roots,
+// absolute near zero, where a purely relative measure would prefer any far root), plus half
+// the MAC deficit.
+const Eigen::MatrixXd& pairing_cost(const Solved& a, const Solved& b, PairingScratch& w) {
   const int n = a.size();
-  std::vector<double> mag(static_cast<std::size_t>(n));
+  std::vector<double>& mag = w.mag;
+  mag.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) mag[static_cast<std::size_t>(k)] = std::abs(a.roots(k));
   std::nth_element(mag.begin(), mag.begin() + n / 2, mag.end());
   const double median = std::max(mag[static_cast<std::size_t>(n / 2)], 1e-12);
   // |a_i^H b_j|^2 for all pairs at once (the vectors are of unit norm).
-  const Eigen::MatrixXd macs = (a.vectors.adjoint() * b.vectors).cwiseAbs2();
-  Eigen::MatrixXd c(n, n);
+  w.products.noalias() = a.vectors.adjoint() * b.vectors;
+  w.macs = w.products.cwiseAbs2();
+  const Eigen::MatrixXd& macs = w.macs;
+  Eigen::MatrixXd& c = w.cost;
+  c.resize(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       c(i, j) = std::abs(a.roots(i) - b.roots(j)) / (std::abs(a.roots(i)) + median) +
@@ -48,8 +118,10 @@ int conjugate_of(const Eigen::VectorXcd& roots, int k) {
 
 // The pairing of a's roots with b's, and whether it is ambiguous.
 std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
-  const Eigen::MatrixXd c = pairing_cost(a, b);
-  std::vector<int> to = min_cost_assignment(c);
+  PairingScratch& w = pairing_scratch();
+  const Eigen::MatrixXd& c = pairing_cost(a, b, w);
+  std::vector<int> to;
+  assign(c, w.assignment, to);
   const int n = a.size();
 
   // Mirror symmetry: a conjugate pair of `a` meeting two real roots of `b` (a split), or two
@@ -92,36 +164,32 @@ std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
   return to;
 }
 
-struct Tracker {
-  const TrackingProblem& problem;
-  int refinements = 0;
+Solved solve_at(const TrackingProblem& problem, double V) {
+  Solved s = problem.solve(V);
+  s.V = V;
+  return s;
+}
 
-  Solved solve(double V) const {
-    Solved s = problem.solve(V);
-    s.V = V;
-    return s;
-  }
-
-  // Pairing from a to b, halving the step where ambiguous (down to min_step), with at most
-  // `budget` re-solved speeds; `unresolved` is set when an ambiguity is left.
-  std::vector<int> link(const Solved& a, const Solved& b, double min_step, int& budget,
-                        bool& unresolved) {
-    bool ambiguous = false;
-    std::vector<int> to = pair_roots(a, b, ambiguous);
-    if (!ambiguous) return to;
-    if (std::abs(b.V - a.V) <= min_step || budget <= 0) {
-      unresolved = true;
-      return to;
-    }
-    --budget;
-    ++refinements;
-    const Solved mid = solve(0.5 * (a.V + b.V));
-    const std::vector<int> first = link(a, mid, min_step, budget, unresolved),
-                           second = link(mid, b, min_step, budget, unresolved);
-    for (std::size_t i = 0; i < to.size(); ++i) to[i] = second[static_cast<std::size_t>(first[i])];
+// Pairing from a to b, halving the step where ambiguous (down to min_step), with at most
+// `budget` re-solved speeds (counted in `refinements`); `unresolved` is set when an
+// ambiguity is left.
+std::vector<int> link(const TrackingProblem& problem, const Solved& a, const Solved& b,
+                      double min_step, int& budget, bool& unresolved, int& refinements) {
+  bool ambiguous = false;
+  std::vector<int> to = pair_roots(a, b, ambiguous);
+  if (!ambiguous) return to;
+  if (std::abs(b.V - a.V) <= min_step || budget <= 0) {
+    unresolved = true;
     return to;
   }
-};
+  --budget;
+  ++refinements;
+  const Solved mid = solve_at(problem, 0.5 * (a.V + b.V));
+  const std::vector<int> first = link(problem, a, mid, min_step, budget, unresolved, refinements),
+                         second = link(problem, mid, b, min_step, budget, unresolved, refinements);
+  for (std::size_t i = 0; i < to.size(); ++i) to[i] = second[static_cast<std::size_t>(first[i])];
+  return to;
+}
 
 }  // namespace
 
@@ -156,40 +224,9 @@ double mac(const Eigen::Vector3cd& a, const Eigen::Vector3cd& b) {
 }
 
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost) {
-  // Kuhn-Munkres with potentials (rows u, columns v), 1-based internally.
-  const int n = static_cast<int>(cost.rows());
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> u(n + 1, 0.0), v(n + 1, 0.0);
-  std::vector<int> match(n + 1, 0), way(n + 1, 0);  // match[column] = row
-  for (int i = 1; i <= n; ++i) {
-    match[0] = i;
-    int j0 = 0;
-    std::vector<double> minv(n + 1, inf);
-    std::vector<char> used(n + 1, false);
-    do {
-      used[j0] = true;
-      const int i0 = match[j0];
-      double delta = inf;
-      int j1 = 0;
-      for (int j = 1; j <= n; ++j)
-        if (!used[j]) {
-          const double cur = cost(i0 - 1, j - 1) - u[i0] - v[j];
-          if (cur < minv[j]) minv[j] = cur, way[j] = j0;
-          if (minv[j] < delta) delta = minv[j], j1 = j;
-        }
-      for (int j = 0; j <= n; ++j)
-        if (used[j]) u[match[j]] += delta, v[j] -= delta;
-        else minv[j] -= delta;
-      j0 = j1;
-    } while (match[j0] != 0);
-    do {
-      const int j1 = way[j0];
-      match[j0] = match[j1];
-      j0 = j1;
-    } while (j0 != 0);
-  }
-  std::vector<int> col_of_row(n);
-  for (int j = 1; j <= n; ++j) col_of_row[match[j] - 1] = j - 1;
+  AssignmentScratch w;
+  std::vector<int> col_of_row;
+  assign(cost, w, col_of_row);
   return col_of_row;
 }
 
@@ -224,19 +261,24 @@ std::vector<double> balloon_singular_values(Axis axis, const AxisModel& model,
 
 }  // namespace
 
+ModeSet point_modes(Axis axis, const SpeedPoint& point, const models::Equilibrium* eq,
+                    const Eigen::Vector3d& weights) {
+  ModeSet m = second_order_modes(point.V, point.model.system, point.eigen.roots, weights);
+  if (eq) {
+    m.tether_elevation = eq->tether.gamma1;
+    m.singular_values = balloon_singular_values(axis, point.model, *eq);
+  }
+  return m;
+}
+
 std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
                                  const std::vector<models::Equilibrium>& equilibria,
                                  const Eigen::Vector3d& weights) {
   std::vector<ModeSet> out;
   out.reserve(sweep.points.size());
-  for (std::size_t i = 0; i < sweep.points.size(); ++i) {
-    const auto& pt = sweep.points[i];
-    out.push_back(second_order_modes(pt.V, pt.model.system, pt.eigen.roots, weights));
-    if (i < equilibria.size()) {
-      out.back().tether_elevation = equilibria[i].tether.gamma1;
-      out.back().singular_values = balloon_singular_values(sweep.axis, pt.model, equilibria[i]);
-    }
-  }
+  for (std::size_t i = 0; i < sweep.points.size(); ++i)
+    out.push_back(point_modes(sweep.axis, sweep.points[i],
+                              i < equilibria.size() ? &equilibria[i] : nullptr, weights));
   return out;
 }
 
@@ -246,6 +288,8 @@ TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParamet
   TrackingProblem problem;
   problem.prefix = axis == Axis::longitudinal ? "long" : "lat";
   problem.axis = axis;
+  // Each call solves its speed afresh from the captured copies.
+  problem.concurrent = true;
   const Eigen::Vector3d w = balloon_mode_weights(axis, p);
   problem.solve = [axis, p, aero, options, w](double V) {
     Diagnostics scratch;  // diagnostics at intermediate speeds are not the sweep's
@@ -281,10 +325,10 @@ TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParamet
   return problem;
 }
 
-ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem) {
+ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem,
+                         unsigned threads) {
   ModeTracking t;
   if (points.empty()) return t;
-  Tracker tracker{problem};
   const std::string& prefix = problem.prefix;
   const int n = points.front().size();
   for (const auto& p : points)
@@ -320,34 +364,48 @@ ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProbl
     }
   t.branch_of.push_back(b0);
 
+  // Every step's pairing depends only on its two mode sets and the problem: linked in
+  // parallel, each into its own slot, then chained in sweep order.
+  struct StepLink {
+    std::vector<int> to;
+    int solves = 0;  // re-solved speeds
+    bool unresolved = false;
+  };
+  std::vector<StepLink> links(points.size() - 1);
+  models::parallel_for(links.size(), problem.concurrent ? threads : 1, [&](std::size_t i) {
+    const Solved& prev = points[i];
+    const Solved& next = points[i + 1];
+    const double step = std::abs(next.V - prev.V);
+    int budget = kMaxRefinementsPerStep;
+    StepLink& l = links[i];
+    l.to = link(problem, prev, next, step / 1024.0, budget, l.unresolved, l.solves);
+  });
+  t.branch_of.reserve(points.size());
   for (std::size_t s = 1; s < points.size(); ++s) {
     const Solved& prev = points[s - 1];
     const Solved& next = points[s];
-    const double step = std::abs(next.V - prev.V);
-    int budget = kMaxRefinementsPerStep;
-    bool unresolved = false;
-    const std::vector<int> to = tracker.link(prev, next, step / 1024.0, budget, unresolved);
-    if (unresolved)
+    const StepLink& l = links[s - 1];
+    if (l.unresolved)
       t.diagnostics.push_back(
           {"tracking-ambiguous", std::string(axis_name(problem.axis)), next.V,
            fmt::format("{} modes between V = {} and {} m/s: the pairing of the roots stayed "
                        "ambiguous after {} re-solved speeds; the branches may swap names there",
-                       axis_name(problem.axis), prev.V, next.V,
-                       kMaxRefinementsPerStep - budget)});
+                       axis_name(problem.axis), prev.V, next.V, l.solves)});
     std::vector<int> b(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i)
-      b[static_cast<std::size_t>(to[static_cast<std::size_t>(i)])] = t.branch_of.back()[static_cast<std::size_t>(i)];
-    t.branch_of.push_back(b);
+      b[static_cast<std::size_t>(l.to[static_cast<std::size_t>(i)])] = t.branch_of.back()[static_cast<std::size_t>(i)];
+    t.branch_of.push_back(std::move(b));
+    t.refinements += l.solves;
   }
-  t.refinements = tracker.refinements;
   return t;
 }
 
 std::vector<int> link_modes(const ModeSet& a, const ModeSet& b, const TrackingProblem& problem,
                             int& solves, bool& unresolved, int budget) {
-  Tracker tracker{problem};
-  std::vector<int> to = tracker.link(a, b, std::abs(b.V - a.V) / 1024.0, budget, unresolved);
-  solves += tracker.refinements;
+  int refinements = 0;
+  std::vector<int> to =
+      link(problem, a, b, std::abs(b.V - a.V) / 1024.0, budget, unresolved, refinements);
+  solves += refinements;
   return to;
 }
 

@@ -95,6 +95,11 @@ struct TrackingProblem {
   // Optional: the model's diagnostics at any speed (the same codes as the sweep's), to
   // place the ends of the speed ranges where the model does not hold between sweep speeds.
   std::function<Diagnostics(double V)> diagnostics;
+  // `solve`, `singularities` and `diagnostics` may run on several threads at once and give
+  // the same result whatever the order of the calls: the steps of the sweep are then
+  // tracked and classified in parallel. False for a solver that keeps state between calls
+  // (one that starts from the nearest speed it solved before).
+  bool concurrent = false;
 };
 
 // The ModeSet of a 3 x 3 quadratic pencil: its roots and mode_vector()s, coordinate i
@@ -110,6 +115,10 @@ Eigen::Vector3d balloon_mode_weights(Axis axis, const models::BalloonParameters&
 std::vector<ModeSet> sweep_modes(const AxisSweep& sweep,
                                  const std::vector<models::Equilibrium>& equilibria,
                                  const Eigen::Vector3d& weights);
+// The ModeSet of one point of an axis's sweep as sweep_modes gives it (`eq` the point's
+// equilibrium, or null to leave the tether's elevation and the singular values unset).
+ModeSet point_modes(Axis axis, const SpeedPoint& point, const models::Equilibrium* eq,
+                    const Eigen::Vector3d& weights);
 
 // The problem of the 1973 model of one axis (linear/axis_model.h), with its singular speeds
 // (the determinant of the equations' leading matrix, AxisModel::leading_determinant; for the
@@ -119,7 +128,12 @@ TrackingProblem balloon_tracking_problem(Axis axis, const models::BalloonParamet
                                          const models::AeroModel& aero,
                                          const LinearOptions& options);
 
-ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem);
+// The steps between neighbouring speeds are linked on `threads` threads (0: one per core)
+// where the problem is concurrent, else on one; the tracking is the same bit for bit
+// whatever the number (each step's pairing depends only on its two mode sets and the
+// problem; the branches are then chained in sweep order).
+ModeTracking track_modes(const std::vector<ModeSet>& points, const TrackingProblem& problem,
+                         unsigned threads = 0);
 
 // The pairing of a's roots with b's as track_modes makes it: root i of `a` continues as root
 // to[i] of `b`, the step halved and the model re-solved where the pairing is ambiguous (at
