@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <map>
 #include <numeric>
 
 namespace kytoon::linear {
@@ -38,13 +37,15 @@ ModeShares mode_shares(Axis axis, const ModeSet& m, int k) {
 std::vector<std::string> physical_names(Axis axis, const ModeSet& m) {
   const int n = m.size();
   std::vector<std::string> names(static_cast<std::size_t>(n));
-  // One entry per mode: a root with Im >= 0 (its conjugate is named after it below).
+  // One entry per mode: a root with Im >= 0 (its conjugate is named after it below). Its
+  // base name as a number: 2 c + aperiodic, c the balloon component (0..2) or 3 for tether.
   struct Entry {
     int k;
-    std::string base;
-    bool tether;
+    int base;
   };
+  constexpr int kTether = 3;
   std::vector<Entry> entries;
+  entries.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     if (m.roots[k].imag() < 0.0) continue;
     const ModeShares s = mode_shares(axis, m, k);
@@ -53,21 +54,30 @@ std::vector<std::string> physical_names(Axis axis, const ModeSet& m) {
     if (!(total > 0.5)) continue;
     const bool tether = s.tether > 0.5;
     const auto top = std::max_element(s.balloon.begin(), s.balloon.end()) - s.balloon.begin();
-    std::string base = tether ? "tether" : std::string(shape_components(axis)[static_cast<std::size_t>(top)]);
-    if (m.roots[k].imag() == 0.0) base += "-aperiodic";
-    entries.push_back({k, std::move(base), tether});
+    const int component = tether ? kTether : static_cast<int>(top);
+    entries.push_back({k, 2 * component + (m.roots[k].imag() == 0.0 ? 1 : 0)});
   }
-  // Ascending |lambda| (then frequency): the order in which equal names are numbered.
-  std::stable_sort(entries.begin(), entries.end(), [&](const Entry& a, const Entry& b) {
+  // Ascending |lambda| (then frequency): the order in which equal names are numbered. A
+  // stable insertion sort: a few entries, and no buffer to allocate.
+  const auto before = [&](const Entry& a, const Entry& b) {
     const double ma = std::abs(m.roots[a.k]), mb = std::abs(m.roots[b.k]);
     return ma != mb ? ma < mb : m.roots[a.k].imag() < m.roots[b.k].imag();
-  });
-  std::map<std::string, int> seen;
+  };
+  for (std::size_t i = 1; i < entries.size(); ++i)
+    for (std::size_t j = i; j > 0 && before(entries[j], entries[j - 1]); --j)
+      std::swap(entries[j], entries[j - 1]);
+  std::array<int, 2 * (kTether + 1)> seen{};
   for (const Entry& e : entries) {
-    const int count = ++seen[e.base];
-    names[static_cast<std::size_t>(e.k)] =
-        e.tether ? fmt::format("{}-{}", e.base, count)
-                 : (count == 1 ? e.base : fmt::format("{}-{}", e.base, count));
+    const int count = ++seen[static_cast<std::size_t>(e.base)];
+    const int component = e.base / 2;
+    std::string& name = names[static_cast<std::size_t>(e.k)];
+    name = component == kTether ? std::string_view("tether")
+                                : shape_components(axis)[static_cast<std::size_t>(component)];
+    if (e.base % 2 == 1) name += "-aperiodic";
+    if (component == kTether || count > 1) {
+      name += '-';
+      name += std::to_string(count);
+    }
   }
   // A root with Im < 0: its partner's name (the root with Im > 0 nearest its conjugate).
   for (int k = 0; k < n; ++k) {
@@ -78,7 +88,7 @@ std::vector<std::string> physical_names(Axis axis, const ModeSet& m) {
           (partner < 0 || std::abs(m.roots[j] - std::conj(m.roots[k])) <
                               std::abs(m.roots[partner] - std::conj(m.roots[k]))))
         partner = j;
-    names[static_cast<std::size_t>(k)] = partner >= 0 ? names[static_cast<std::size_t>(partner)] : "";
+    if (partner >= 0) names[static_cast<std::size_t>(k)] = names[static_cast<std::size_t>(partner)];
   }
   return names;
 }
