@@ -13,8 +13,12 @@
 #include "app/scenario_file.h"
 #include "app/simulate_command.h"
 #include "app/sweep_report.h"
+#include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
+#include "linear/stability_events.h"
+#include "linear/stability_margins.h"
 #include "models/errors.h"
+#include "models/parallel.h"
 #include "sim/linearized_sweep.h"
 
 namespace kytoon::app {
@@ -100,32 +104,57 @@ ModelChoice model_choice(const SweepRequest& r) {
   return m;
 }
 
-// Tracking, physical names, classified stability events and margins of every axis of `run` from its mode sets.
+// Tracking, physical names, classified stability events and margins of every axis of `run`
+// from its mode sets. The physical names, per speed, are taken as given where `run.names`
+// has them already (the 1973 model names its speeds inside the sweep's loop).
 void track(CaseRun& run, const std::vector<linear::TrackingProblem>& problems) {
+  if (run.names.size() != problems.size()) {
+    run.names.assign(problems.size(), {});
+    for (std::size_t a = 0; a < problems.size(); ++a) {
+      auto& names = run.names[a];
+      names.resize(run.modes[a].size());
+      models::parallel_for(names.size(), 0, [&](std::size_t i) {
+        names[i] = linear::physical_names(problems[a].axis, run.modes[a][i]);
+      });
+    }
+  }
   for (std::size_t a = 0; a < problems.size(); ++a) {
     run.tracking.push_back(linear::track_modes(run.modes[a], problems[a]));
-    run.names.push_back(linear::physical_names(problems[a].axis, run.modes[a]));
     // The tracker's own diagnostics (an ambiguous pairing kept) go with the sweep's.
     const Diagnostics& td = run.tracking.back().diagnostics;
     run.sweep.diagnostics.insert(run.sweep.diagnostics.end(), td.begin(), td.end());
     run.stability.push_back(linear::classify_stability(run.modes[a], run.tracking.back(),
-                                                       problems[a], run.sweep.diagnostics));
+                                                       problems[a], run.sweep.diagnostics,
+                                                       run.names[a]));
     run.margins.push_back(linear::stability_margins(run.modes[a], run.tracking.back(),
-                                                    run.names.back(),
+                                                    run.names[a],
                                                     run.stability.back().invalid_regions));
   }
 }
 
-// The 1973 model: the linear module's sweep.
+// The 1973 model: the linear module's sweep, each speed's mode sets and physical names
+// taken inside its parallel loop.
 void sweep_report_model(const CaseConfig& config, CaseRun& run) {
-  run.sweep = linear::run_sweep(config.params, config.aero, run.speeds, config.axes, config.options);
+  const std::size_t axes = config.axes.size(), speeds = run.speeds.size();
+  std::vector<Eigen::Vector3d> weights;
+  for (const linear::Axis axis : config.axes)
+    weights.push_back(linear::balloon_mode_weights(axis, config.params));
+  run.modes.assign(axes, std::vector<linear::ModeSet>(speeds));
+  run.names.assign(axes, std::vector<std::vector<std::string>>(speeds));
+  run.sweep = linear::run_sweep(
+      config.params, config.aero, run.speeds, config.axes, config.options, 0,
+      [&](const linear::SweepResult& sweep, std::size_t i) {
+        for (std::size_t a = 0; a < axes; ++a) {
+          const linear::Axis axis = sweep.axes[a].axis;
+          run.modes[a][i] =
+              linear::point_modes(axis, sweep.axes[a].points[i], &sweep.equilibria[i], weights[a]);
+          run.names[a][i] = linear::physical_names(axis, run.modes[a][i]);
+        }
+      });
   std::vector<linear::TrackingProblem> problems;
-  for (const auto& ax : run.sweep.axes) {
+  for (const auto& ax : run.sweep.axes)
     problems.push_back(
         linear::balloon_tracking_problem(ax.axis, config.params, config.aero, config.options));
-    run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria,
-                                            linear::balloon_mode_weights(ax.axis, config.params)));
-  }
   track(run, problems);
 }
 

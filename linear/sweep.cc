@@ -12,6 +12,7 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
                              const LinearOptions& options, Diagnostics& diagnostics) {
   SpeedPoint pt;
   pt.V = eq.V;
+  pt.modes.reserve(6);
   pt.model = axis_model(axis, p, aero, eq, options);
   try {
     pt.eigen = solve_quadratic_eigen(pt.model.system);
@@ -38,7 +39,8 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
 
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
-                      const LinearOptions& options, unsigned threads) {
+                      const LinearOptions& options, unsigned threads,
+                      const SpeedTask& per_speed) {
   if (speeds.size() > static_cast<std::size_t>(models::kMaxSpeeds))
     throw InputError("", 0, "speeds",
                      fmt::format("{} wind speeds; a sweep may have at most {}", speeds.size(),
@@ -58,6 +60,7 @@ SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroMode
     }
     for (auto& ax : out.axes)
       ax.points[i] = solve_speed_point(ax.axis, p, aero, out.equilibria[i], options, diagnostics[i]);
+    if (per_speed) per_speed(out, i);
   });
   for (auto& d : diagnostics)
     out.diagnostics.insert(out.diagnostics.end(), std::make_move_iterator(d.begin()),

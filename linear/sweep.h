@@ -4,6 +4,7 @@
 // uncoupled roots (tape 33) and the report's conditioning diagnostics.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "linear/axis_model.h"
@@ -50,8 +51,15 @@ SpeedPoint solve_speed_point(Axis axis, const models::BalloonParameters& p,
 // solved on `threads` threads (0: one per core; the result is the same bit for bit whatever
 // the number). Throws InputError / NumericalError as the solvers do, with the speed in the
 // message: that of the lowest speed that failed.
+//
+// `per_speed`, if given, is the caller's own work on each speed inside the same parallel
+// loop: per_speed(result, i) runs once for every speed i, on any thread, as soon as speed i
+// is solved; it may read that speed's equilibrium and points (result.equilibria[i],
+// result.axes[a].points[i]) and write only slots of its own for speed i.
+using SpeedTask = std::function<void(const SweepResult& result, std::size_t speed)>;
 SweepResult run_sweep(const models::BalloonParameters& p, const models::AeroModel& aero,
                       const std::vector<double>& speeds, const std::vector<Axis>& axes,
-                      const LinearOptions& options, unsigned threads = 0);
+                      const LinearOptions& options, unsigned threads = 0,
+                      const SpeedTask& per_speed = {});
 
 }  // namespace kytoon::linear
