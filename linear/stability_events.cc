@@ -11,6 +11,7 @@
 
 #include "linear/mode_names.h"
 #include "models/errors.h"
+#include "models/parallel.h"
 
 namespace kytoon::linear {
 
@@ -228,11 +229,31 @@ struct Pole {
   std::vector<int> branches;
 };
 
+// A step in which classify_step finds nothing, told from its two ends alone: no
+// singularity's value changes sign, and no branch's root changes the sign of its Re (but a
+// root with Im < 0 at both ends, whose partner reports it) or changes between real and
+// complex. Nothing is then solved inside it.
+bool quiet_step(const Collector& c, std::size_t s,
+                const std::vector<std::vector<double>>& sing_values) {
+  for (const auto& v : sing_values)
+    if (v[s] * v[s + 1] < 0.0) return false;
+  const ModeSet& A = c.points[s];
+  const ModeSet& B = c.points[s + 1];
+  for (int b = 0; b < A.size(); ++b) {
+    const Complex ra = A.roots(index_of(c.t.branch_of[s], b)),
+                  rb = B.roots(index_of(c.t.branch_of[s + 1], b));
+    if (unstable(ra) != unstable(rb) && !(ra.imag() < 0.0 && rb.imag() < 0.0)) return false;
+    if (is_real(ra) != is_real(rb)) return false;
+  }
+  return true;
+}
+
 void classify_step(Collector& c, std::size_t s, const std::vector<std::vector<double>>& sing_values,
                    int& solves) {
   const ModeSet& A = c.points[s];
   const ModeSet& B = c.points[s + 1];
   if (A.V == B.V) return;
+  if (quiet_step(c, s, sing_values)) return;
   StepRefiner R(A, c.t.branch_of[s], B, c.t.branch_of[s + 1], c.problem, solves);
   const double lo = R.lo(), hi = R.hi();
   const bool ascending = A.V < B.V;
@@ -542,7 +563,15 @@ std::vector<InvalidRegion> invalid_regions(const std::vector<ModeSet>& points,
 }
 
 AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeTracking& t,
-                                 const TrackingProblem& given, const Diagnostics& diagnostics) {
+                                 const TrackingProblem& problem, const Diagnostics& diagnostics) {
+  return classify_stability(points, t, problem, diagnostics,
+                            physical_names(problem.axis, points));
+}
+
+AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeTracking& t,
+                                 const TrackingProblem& given, const Diagnostics& diagnostics,
+                                 const std::vector<std::vector<std::string>>& names,
+                                 unsigned threads) {
   AxisStability out;
   out.invalid_regions = invalid_regions(points, given, diagnostics);
   // Refinements converge on singular speeds, where a model may not be solvable (an exactly
@@ -572,12 +601,26 @@ AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeT
     sing_values.push_back(std::move(v));
   }
 
+  // Each step is classified from its own two ends and its own solves: in parallel, each
+  // into its own slot, then the events collected in step order.
+  struct StepEvents {
+    std::vector<StabilityEvent> events;
+    int solves = 0;
+  };
+  std::vector<StepEvents> steps(N - 1);
+  models::parallel_for(steps.size(), problem.concurrent ? threads : 1, [&](std::size_t s) {
+    Collector local{points, t, problem, {}, {}};
+    classify_step(local, s, sing_values, steps[s].solves);
+    steps[s].events = std::move(local.events);
+  });
   Collector c{points, t, problem, {}, {}};
-  for (std::size_t s = 0; s + 1 < N; ++s) classify_step(c, s, sing_values, out.solves);
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    for (auto& e : steps[s].events) c.add(std::move(e), s);
+    out.solves += steps[s].solves;
+  }
 
   // Instability intervals of each branch: walk the sweep, the state (Re > 0, counted for the
   // root with Im >= 0 of a pair) changing at the branch's events.
-  const auto names = physical_names(problem.axis, points);
   const int n = points.front().size();
   struct Open {
     IntervalEnd start;

@@ -159,6 +159,14 @@ struct AxisStability {
 // throws what problem.solve throws.
 AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeTracking& t,
                                  const TrackingProblem& problem, const Diagnostics& diagnostics);
+// The same with the physical names of every root of every point given (names[speed][k], as
+// physical_names(problem.axis, points) gives them). The steps between neighbouring speeds
+// are classified on `threads` threads (0: one per core) where the problem is concurrent,
+// else on one; the result is the same bit for bit whatever the number.
+AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeTracking& t,
+                                 const TrackingProblem& problem, const Diagnostics& diagnostics,
+                                 const std::vector<std::vector<std::string>>& names,
+                                 unsigned threads = 0);
 
 // The invalid regions alone (classify_stability's).
 std::vector<InvalidRegion> invalid_regions(const std::vector<ModeSet>& points,
