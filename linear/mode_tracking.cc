@@ -98,10 +98,11 @@ const Eigen::MatrixXd& pairing_cost(const Solved& a, const Solved& b, PairingScr
   const Eigen::MatrixXd& macs = w.macs;
   Eigen::MatrixXd& c = w.cost;
   c.resize(n, n);
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
+    const double scale = std::abs(a.roots(i)) + median;
     for (int j = 0; j < n; ++j)
-      c(i, j) = std::abs(a.roots(i) - b.roots(j)) / (std::abs(a.roots(i)) + median) +
-                0.5 * (1.0 - macs(i, j));
+      c(i, j) = std::abs(a.roots(i) - b.roots(j)) / scale + 0.5 * (1.0 - macs(i, j));
+  }
   return c;
 }
 
@@ -127,9 +128,9 @@ std::vector<int> pair_roots(const Solved& a, const Solved& b, bool& ambiguous) {
   // Mirror symmetry: a conjugate pair of `a` meeting two real roots of `b` (a split), or two
   // real roots meeting a conjugate pair (a merge), costs the same either way: fix the choice.
   for (int i = 0; i < n; ++i) {
+    if (!(a.roots[i].imag() > 0.0 && is_real(b.roots[to[i]]))) continue;
     const int ic = conjugate_of(a.roots, i);
-    if (a.roots[i].imag() > 0.0 && is_real(b.roots[to[i]]) && is_real(b.roots[to[ic]]) &&
-        b.roots[to[i]].real() < b.roots[to[ic]].real())
+    if (is_real(b.roots[to[ic]]) && b.roots[to[i]].real() < b.roots[to[ic]].real())
       std::swap(to[i], to[ic]);
   }
   for (int i = 0; i < n; ++i)
@@ -208,7 +209,7 @@ Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double 
     // r . v = 0 holds bilinearly, i.e. M v = 0.
     const Eigen::Vector3cd c =
         M.row(a).transpose().cross(M.row((a + 1) % 3).transpose()).conjugate();
-    if (c.norm() / scale > best) best = c.norm() / scale, v = c;
+    if (const double r = c.norm() / scale; r > best) best = r, v = c;
   }
   if (best < 1e-8) {
     Eigen::JacobiSVD<Eigen::Matrix3cd> svd(M, Eigen::ComputeFullV);

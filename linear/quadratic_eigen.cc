@@ -10,11 +10,19 @@
 
 namespace kytoon::linear {
 
-double turing_condition(const Eigen::MatrixXd& m) {
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(m);
+namespace {
+
+// Turing's condition number of any matrix type: the LU and the inverse in the same type.
+template <class Matrix>
+double turing_condition_of(const Matrix& m) {
+  Eigen::FullPivLU<Matrix> lu(m);
   if (!lu.isInvertible()) return std::numeric_limits<double>::infinity();
-  return m.norm() * lu.inverse().norm() / static_cast<double>(m.rows());
+  return m.norm() * Matrix(lu.inverse()).norm() / static_cast<double>(m.rows());
 }
+
+}  // namespace
+
+double turing_condition(const Eigen::MatrixXd& m) { return turing_condition_of(m); }
 
 QuadraticEigenSolution solve_quadratic_eigen(const SecondOrderSystem& s) {
   const Eigen::PartialPivLU<Eigen::Matrix3d> lu(s.A);
@@ -28,7 +36,10 @@ QuadraticEigenSolution solve_quadratic_eigen(const SecondOrderSystem& s) {
   E.topLeftCorner<3, 3>() = -Ainv * s.B;
   E.topRightCorner<3, 3>() = -Ainv * s.C;
   E.bottomLeftCorner<3, 3>().setIdentity();
-  out.cond_companion = turing_condition(E);
+  // The companion matrix's in storage of its own size: the same operations as on a
+  // MatrixXd (sizes known at run time), without allocating.
+  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  out.cond_companion = turing_condition_of(Companion(E));
 
   Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> solver(E, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success)
