@@ -12,7 +12,9 @@
 #include <map>
 #include <numeric>
 
+#include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
+#include "linear/stability_events.h"
 
 namespace kytoon::linear {
 namespace {
@@ -234,14 +236,65 @@ TEST(ModeTracking, SyntheticCrossingAndCoalescenceKeepTheirIdentity) {
 
 }
 
+// Two trackings are the same: branch names, the branch of every root at every speed, the
+// re-solved speeds and the diagnostics, all compared exactly (no tolerance: the steps are
+// linked independently and chained in sweep order, whatever the number of threads).
+void expect_same_tracking(const ModeTracking& a, const ModeTracking& b, unsigned threads) {
+  EXPECT_EQ(a.names, b.names) << threads << " threads";
+  EXPECT_EQ(a.branch_of, b.branch_of) << threads << " threads";
+  EXPECT_EQ(a.refinements, b.refinements) << threads << " threads";
+  ASSERT_EQ(a.diagnostics.size(), b.diagnostics.size()) << threads << " threads";
+  for (std::size_t k = 0; k < a.diagnostics.size(); ++k) {
+    EXPECT_EQ(a.diagnostics[k].code, b.diagnostics[k].code);
+    EXPECT_EQ(a.diagnostics[k].axis, b.diagnostics[k].axis);
+    EXPECT_EQ(a.diagnostics[k].speed, b.diagnostics[k].speed);
+    EXPECT_EQ(a.diagnostics[k].message, b.diagnostics[k].message);
+  }
+}
+
+// The report's case over a fine sweep (ambiguous steps re-solved in it), with the report's
+// cable and a long one: tracked and classified on one thread and on several, the same.
+TEST(ModeTracking, SameOnOneThreadAndOnSeveral) {
+  for (const double cable : {61.0, 300.0}) {
+    models::BalloonParameters p = kParams;
+    p.CLC = cable;
+    const SweepResult r =
+        run_sweep(p, kAero, range(1.0, 0.05, 600), {Axis::longitudinal, Axis::lateral}, {});
+    int refinements = 0;
+    for (const auto& ax : r.axes) {
+      const TrackingProblem problem = balloon_tracking_problem(ax.axis, p, kAero, {});
+      ASSERT_TRUE(problem.concurrent);
+      const std::vector<ModeSet> modes = sweep_modes(ax, r.equilibria, balloon_mode_weights(ax.axis, p));
+      const auto names = physical_names(ax.axis, modes);
+      const ModeTracking serial = track_modes(modes, problem, 1);
+      const AxisStability serial_stability =
+          classify_stability(modes, serial, problem, r.diagnostics, names, 1);
+      refinements += serial.refinements;
+      for (const unsigned threads : {2u, 3u, 0u}) {
+        const ModeTracking parallel = track_modes(modes, problem, threads);
+        expect_same_tracking(serial, parallel, threads);
+        const AxisStability stability =
+            classify_stability(modes, parallel, problem, r.diagnostics, names, threads);
+        EXPECT_EQ(stability.solves, serial_stability.solves);
+        ASSERT_EQ(stability.events.size(), serial_stability.events.size());
+        for (std::size_t i = 0; i < stability.events.size(); ++i) {
+          EXPECT_EQ(stability.events[i].V, serial_stability.events[i].V);
+          EXPECT_EQ(stability.events[i].kind, serial_stability.events[i].kind);
+        }
+        EXPECT_EQ(stability.branch_intervals.size(), serial_stability.branch_intervals.size());
+      }
+    }
+    EXPECT_GT(refinements, 0) << "the sweep has no ambiguous step to re-solve (CLC = " << cable << ")";
+  }
+}
+
 // A model whose roots jump about with the speed (each speed its own pseudo-random damped
 // oscillators) keeps every pairing ambiguous: the tracker stops after its work cap of
 // re-solved speeds per step and names each such step in a diagnostic, instead of halving
 // down to 1/1024 of every step.
 TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
   int solves = 0;
-  const auto system_at = [&solves](double V) {
-    ++solves;
+  const auto random_system = [](double V) {
     const auto random = [V](int k) {  // in [0, 1), a different number for each V and k
       const double u = std::sin(V * 12.9898 * (k + 1) + 78.233) * 43758.5453;
       return u - std::floor(u);
@@ -256,6 +309,10 @@ TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
     s.B = Q * b.asDiagonal() * Q.transpose();
     s.C = Q * c.asDiagonal() * Q.transpose();
     return s;
+  };
+  const auto system_at = [&solves, &random_system](double V) {
+    ++solves;
+    return random_system(V);
   };
   AxisSweep sweep;
   for (int i = 0; i < 6; ++i) {
@@ -274,6 +331,19 @@ TEST(ModeTracking, AmbiguousPairingStopsAtTheWorkCap) {
   };
   const ModeTracking t = track(sweep, problem, Eigen::Vector3d::Ones());
   EXPECT_LE(solves, 5 * kMaxRefinementsPerStep);
+  {
+    // Linked in parallel (the counter is left alone: the solver is not shared then), the
+    // same tracking with its diagnostics and re-solved speeds.
+    TrackingProblem concurrent = problem;
+    concurrent.concurrent = true;
+    concurrent.solve = [random_system](double V) {
+      const SecondOrderSystem s = random_system(V);
+      return second_order_modes(V, s, solve_quadratic_eigen(s).roots, Eigen::Vector3d::Ones());
+    };
+    const auto modes = sweep_modes(sweep, {}, Eigen::Vector3d::Ones());
+    for (const unsigned threads : {1u, 2u, 5u})
+      expect_same_tracking(t, track_modes(modes, concurrent, threads), threads);
+  }
   EXPECT_EQ(t.refinements, solves);
   EXPECT_FALSE(t.diagnostics.empty());
   for (const auto& d : t.diagnostics) {
