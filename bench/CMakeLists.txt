@@ -15,3 +15,7 @@ target_compile_definitions(kytoon_dynalist_bench PRIVATE KYTOON_SOURCE_DIR="${PR
 # the turbulence synthesis of a 10-minute run.
 add_executable(kytoon_gust_bench gust_bench.cc)
 target_link_libraries(kytoon_gust_bench PRIVATE kytoon::sim benchmark::benchmark kytoon_warnings)
+
+# The computation of a 1000-speed sweep of one axis, part by part (docs in the source).
+add_executable(kytoon_compute_bench compute_bench.cc)
+target_link_libraries(kytoon_compute_bench PRIVATE kytoon::linear benchmark::benchmark kytoon_warnings)

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -19,6 +22,90 @@ inline unsigned thread_count(std::size_t tasks, unsigned requested = 0) {
   const std::size_t want = requested > 0 ? requested : cores;
   return static_cast<unsigned>(std::max<std::size_t>(1, std::min(want, tasks)));
 }
+
+namespace detail {
+
+// Threads kept for parallel_for, started at its first use and parked between loops, so
+// that a loop of a few milliseconds does not pay for starting and joining its threads.
+// One loop at a time: a loop started while another runs (from one of its tasks, or from
+// another thread) gets threads of its own.
+class WorkerPool {
+ public:
+  static WorkerPool& instance() {
+    static WorkerPool pool;
+    return pool;
+  }
+
+  // Runs job(arg) on the calling thread and on up to `helpers` of the pool's threads, and
+  // returns when every one that started it has finished; a helper that has not started
+  // when the calling thread's own run returns is not started (the job's work is then all
+  // taken). False, with nothing run, if the pool is busy or this is one of its threads.
+  bool run(unsigned helpers, void (*job)(void*), void* arg) {
+    if (in_pool()) return false;
+    std::unique_lock lock(mutex_);
+    if (busy_) return false;
+    busy_ = true;
+    while (threads_.size() < helpers) threads_.emplace_back([this] { serve(); });
+    job_ = job;
+    arg_ = arg;
+    wanted_ = helpers;
+    started_ = finished_ = 0;
+    ++generation_;
+    lock.unlock();
+    wake_.notify_all();
+    job(arg);
+    lock.lock();
+    wanted_ = started_;
+    done_.wait(lock, [this] { return finished_ == wanted_; });
+    busy_ = false;
+    return true;
+  }
+
+  ~WorkerPool() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+  }  // the jthreads join here
+
+ private:
+  WorkerPool() = default;
+
+  static bool& in_pool() {
+    thread_local bool flag = false;
+    return flag;
+  }
+
+  void serve() {
+    in_pool() = true;
+    std::uint64_t taken = 0;  // the generation of the last job this thread ran
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || (generation_ != taken && started_ < wanted_); });
+      if (stop_) return;
+      taken = generation_;
+      ++started_;
+      void (*job)(void*) = job_;
+      void* arg = arg_;
+      lock.unlock();
+      job(arg);
+      lock.lock();
+      if (++finished_ == wanted_) done_.notify_one();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::vector<std::jthread> threads_;
+  bool busy_ = false, stop_ = false;
+  std::uint64_t generation_ = 0;
+  unsigned wanted_ = 0, started_ = 0, finished_ = 0;
+  void (*job_)(void*) = nullptr;
+  void* arg_ = nullptr;
+};
+
+}  // namespace detail
 
 // Runs task(i) for every i in [0, n) on thread_count(n, threads) threads (the calling thread
 // is one of them); the next free thread takes the next index. When tasks throw, every
@@ -33,7 +120,7 @@ void parallel_for(std::size_t n, unsigned threads, Task&& task) {
   }
   std::vector<std::exception_ptr> errors(n);
   std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
+  auto worker = [&] {
     for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < n;) {
       try {
         task(i);
@@ -42,7 +129,9 @@ void parallel_for(std::size_t n, unsigned threads, Task&& task) {
       }
     }
   };
-  {
+  using Worker = decltype(worker);
+  const auto job = [](void* w) { (*static_cast<Worker*>(w))(); };
+  if (!detail::WorkerPool::instance().run(k - 1, job, &worker)) {
     std::vector<std::jthread> pool;
     pool.reserve(k - 1);
     for (unsigned t = 1; t < k; ++t) pool.emplace_back(worker);
