@@ -230,9 +230,9 @@ struct Pole {
 };
 
 // A step in which classify_step finds nothing, told from its two ends alone: no
-// singularity's value changes sign, and no branch's root changes the sign of its Re (but a
-// root with Im < 0 at both ends, whose partner reports it) or changes between real and
-// complex. Nothing is then solved inside it.
+// singularity's value changes sign, no branch's root changes the sign of its Re (a root
+// with Im < 0 at both ends aside: its partner reports it), and none changes between real
+// and complex. Nothing is then solved inside it.
 bool quiet_step(const Collector& c, std::size_t s,
                 const std::vector<std::vector<double>>& sing_values) {
   for (const auto& v : sing_values)
