@@ -10,6 +10,8 @@ add_library(kytoon_app
   dynalist_deck.cc
   scenario_file.cc
   output_files.cc
+  number_text.cc
+  json_writer.cc
   csv_file.cc
   classic_listing.cc
   sweep_report.cc

@@ -5,10 +5,14 @@
 #include <boost/version.hpp>
 #include <cmath>
 #include <fmt/format.h>
+#include <exception>
+#include <functional>
 #include <numbers>
+#include <numeric>
 #include <utility>
 
 #include "app/classic_listing.h"
+#include "app/json_writer.h"
 #include "app/output_files.h"
 #include "app/version.h"
 #include "models/parallel.h"
@@ -169,10 +173,30 @@ void write_margins(const std::vector<linear::SpeedMargin>& margins, const fs::pa
   t.write();
 }
 
-// The tables of the roots and modes of one axis: roots.csv, modes.csv, mode_table.csv.
-void write_mode_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
-  const linear::AxisSweep& ax = run.sweep.axes[a];
+// The branch (tracked mode) of root k at speed i of axis a.
+const std::string& branch_name(const CaseRun& run, std::size_t a, std::size_t i, std::size_t k) {
   const linear::ModeTracking& tr = run.tracking[a];
+  return tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
+}
+
+// roots.csv: every root of every speed.
+void write_roots(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode", "name"});
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
+    const linear::ModeSet& set = run.modes[a][i];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
+      const Complex r = set.roots(static_cast<Eigen::Index>(k));
+      roots.number(set.V).number(r.real()).number(r.imag());
+      roots.text(branch_name(run, a, i, k)).text(run.names[a][i][k]);
+      roots.end_row();
+    }
+  }
+  roots.write();
+}
+
+// modes.csv: the roots with Im >= 0, their modal ratios and the shares of the motion.
+void write_modes(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
   const auto& coords = linear::coordinates(ax.axis);
   const std::string q1(coords[0]), q2(coords[1]);
   // Lateral phi/psi is written in deg/deg (the tape-8 number is rad/deg, see docs).
@@ -186,21 +210,13 @@ void write_mode_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
       "share_" + std::string(parts[0]), "share_" + std::string(parts[1]),
       "share_" + std::string(parts[2])};
   if (!report) mode_columns.push_back("share_tether");
-  CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode", "name"});
   CsvTable modes(dir / "modes.csv", mode_columns);
-  CsvTable table(dir / "mode_table.csv",
-                 {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
-                  "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const linear::ModeSet& set = run.modes[a][i];
     const double V = set.V;
     std::size_t next_mode = 0;  // pt.modes holds the roots with Im >= 0, in root order
     for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
       const Complex r = set.roots(static_cast<Eigen::Index>(k));
-      const std::string& branch = tr.names[static_cast<std::size_t>(tr.branch_of[i][k])];
-      const std::string& name = run.names[a][i][k];
-      roots.number(V).number(r.real()).number(r.imag()).text(branch).text(name);
-      roots.end_row();
       if (r.imag() < 0.0) continue;
       modes.number(V).number(r.real()).number(r.imag());
       if (report) {
@@ -214,29 +230,34 @@ void write_mode_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
       } else {  // the mode does not move theta (psi): no tape-8 ratios
         for (int c = 0; c < 4; ++c) modes.text("");
       }
-      modes.text(branch).text(name);
+      modes.text(branch_name(run, a, i, k)).text(run.names[a][i][k]);
       const linear::ModeShares sh = linear::mode_shares(ax.axis, set, static_cast<int>(k));
       for (const double v : sh.balloon) modes.number(v);
       if (!report) modes.number(sh.tether);
       modes.end_row();
-      write_mode_table_row(table, V, branch, name, r);
     }
   }
-  for (CsvTable* t : {&roots, &modes, &table}) t->write();
+  modes.write();
 }
 
-// The tables of one axis by speed: critical.csv, events.csv, margins.csv, tether.csv and,
-// for the 1973 model, aero.csv, springs.csv and uncoupled.csv.
-void write_speed_tables(const CaseRun& run, std::size_t a, const fs::path& dir) {
-  const linear::AxisSweep& ax = run.sweep.axes[a];
-  const auto& coords = linear::coordinates(ax.axis);
-  // The 1973 model's points carry its own tables; another model has its ModeSets only.
-  const bool report = is_report_model(run);
-  write_critical_and_events(run.stability[a], dir);
-  write_margins(run.margins[a], dir);
-  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
-  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
-  CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
+// mode_table.csv: frequencies, damping and times of the roots with Im >= 0.
+void write_mode_table(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  CsvTable table(dir / "mode_table.csv",
+                 {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
+                  "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
+    const linear::ModeSet& set = run.modes[a][i];
+    for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
+      const Complex r = set.roots(static_cast<Eigen::Index>(k));
+      if (r.imag() < 0.0) continue;
+      write_mode_table_row(table, set.V, branch_name(run, a, i, k), run.names[a][i][k], r);
+    }
+  }
+  table.write();
+}
+
+// tether.csv: the tether's equilibrium at each speed.
+void write_tether(const CaseRun& run, std::size_t a, const fs::path& dir) {
   CsvTable tether(dir / "tether.csv",
                   {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
@@ -246,23 +267,48 @@ void write_speed_tables(const CaseRun& run, std::size_t a, const fs::path& dir) 
     tether.number(V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
     tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
     tether.end_row();
-    if (!report) continue;
+  }
+  tether.write();
+}
+
+// The 1973 model's own tables (its points; another model has its ModeSets only):
+// aero.csv, springs.csv, uncoupled.csv.
+void write_aero(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
+  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const auto& pt = ax.points[i];
     aero.number(pt.V);
     for (double v : pt.model.aero) aero.number(v);
     aero.end_row();
+  }
+  aero.write();
+}
+
+void write_springs(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
+  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
+    const auto& pt = ax.points[i];
     springs.number(pt.V);
     for (double v : pt.model.springs) springs.number(v);
     springs.end_row();
+  }
+  springs.write();
+}
+
+void write_uncoupled(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  const linear::AxisSweep& ax = run.sweep.axes[a];
+  const auto& coords = linear::coordinates(ax.axis);
+  CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
+  for (std::size_t i = 0; i < run.modes[a].size(); ++i)
     for (std::size_t k = 0; k < 6; ++k) {
+      const auto& pt = ax.points[i];
       uncoupled.number(pt.V).text(coords[k / 2]);
       uncoupled.number(pt.uncoupled[k].real()).number(pt.uncoupled[k].imag());
       uncoupled.end_row();
     }
-  }
-  tether.write();
-  if (report)
-    for (CsvTable* t : {&aero, &springs, &uncoupled}) t->write();
+  uncoupled.write();
 }
 
 }  // namespace
@@ -314,7 +360,11 @@ nlohmann::json least_stable_json(const std::vector<linear::SpeedMargin>& mg) {
 
 }  // namespace
 
-nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
+namespace {
+
+// The summary but its "margins" (an entry a speed: margins_json builds them as a json value,
+// write_margins_json writes the same text directly).
+nlohmann::json summary_without_margins(const CaseRun& run, const Axis* axis) {
   using nlohmann::json;
   const CaseConfig& c = run.config;
   json j;
@@ -346,7 +396,7 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
 
   json least = json::object();
   json crit = json::array(), events = json::array(), intervals = json::array();
-  json regions = json::array(), margins = json::array();
+  json regions = json::array();
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
     const auto& ax = run.sweep.axes[a];
     if (axis && ax.axis != *axis) continue;
@@ -418,31 +468,6 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
       intervals.push_back({{"axis", axis_text}, {"lo", end_json(u.lo)}, {"hi", end_json(u.hi)},
                            {"branches", branches}});
     }
-
-    const auto mode_json = [](const linear::MarginMode& m) {
-      if (m.root < 0) return json(nullptr);
-      json e = json::object();
-      e["mode"] = m.mode;
-      e["name"] = m.name;
-      json& root = e["root"];
-      root["re"] = m.lambda.real();
-      root["im"] = m.lambda.imag();
-      e["damping_ratio"] = optional_json(m.damping_ratio);
-      return e;
-    };
-    // One entry a speed: built in place (an initializer list would copy every member).
-    for (const auto& m : mg) {
-      json& e = margins.emplace_back(json::object());
-      e["axis"] = axis_text;
-      e["V"] = m.V;
-      e["least_stable"] = mode_json(m.least_stable);
-      e["time_to_double_s"] = optional_json(m.time_to_double);
-      e["time_to_half_s"] = optional_json(m.time_to_half);
-      e["nearest_neutral"] = mode_json(m.nearest_neutral);
-      e["near_neutral"] = m.near_neutral;
-      e["valid"] = m.valid;
-      e["invalid_reason"] = m.invalid_reason;
-    }
   }
   j["least_stable_root"] = std::move(least);
   j["invalid_regions"] = std::move(regions);
@@ -450,7 +475,6 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
   j["critical_speeds"] = std::move(crit);
   j["events"] = std::move(events);
   j["near_neutral_damping"] = linear::kNearNeutralDamping;
-  j["margins"] = std::move(margins);
   json refinements = json::object();
   for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
     if (!axis || run.sweep.axes[a].axis == *axis)
@@ -466,35 +490,179 @@ nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
   return j;
 }
 
+// The margins of the axes of a summary, one entry a speed.
+nlohmann::json margins_json(const CaseRun& run, const Axis* axis) {
+  using nlohmann::json;
+  json margins = json::array();
+  const auto mode_json = [](const linear::MarginMode& m) {
+    if (m.root < 0) return json(nullptr);
+    json e = json::object();
+    e["mode"] = m.mode;
+    e["name"] = m.name;
+    json& root = e["root"];
+    root["re"] = m.lambda.real();
+    root["im"] = m.lambda.imag();
+    e["damping_ratio"] = optional_json(m.damping_ratio);
+    return e;
+  };
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+    if (axis && run.sweep.axes[a].axis != *axis) continue;
+    const std::string axis_text(linear::axis_name(run.sweep.axes[a].axis));
+    // One entry a speed: built in place (an initializer list would copy every member).
+    for (const auto& m : run.margins[a]) {
+      json& e = margins.emplace_back(json::object());
+      e["axis"] = axis_text;
+      e["V"] = m.V;
+      e["least_stable"] = mode_json(m.least_stable);
+      e["time_to_double_s"] = optional_json(m.time_to_double);
+      e["time_to_half_s"] = optional_json(m.time_to_half);
+      e["nearest_neutral"] = mode_json(m.nearest_neutral);
+      e["near_neutral"] = m.near_neutral;
+      e["valid"] = m.valid;
+      e["invalid_reason"] = m.invalid_reason;
+    }
+  }
+  return margins;
+}
+
+// The text of margins_json(run, axis) as dump(2) writes it inside the summary, written
+// without its tree; the keys in the sorted order of nlohmann's objects.
+void write_margins_json(JsonWriter& w, const CaseRun& run, const Axis* axis) {
+  const auto mode = [&w](const linear::MarginMode& m) {
+    if (m.root < 0) {
+      w.null();
+      return;
+    }
+    w.begin_object();
+    w.key("damping_ratio").number(m.damping_ratio);
+    w.key("mode").string(m.mode);
+    w.key("name").string(m.name);
+    w.key("root").begin_object();
+    w.key("im").number(m.lambda.imag());
+    w.key("re").number(m.lambda.real());
+    w.end_object();
+    w.end_object();
+  };
+  w.begin_array();
+  for (std::size_t a = 0; a < run.sweep.axes.size(); ++a) {
+    if (axis && run.sweep.axes[a].axis != *axis) continue;
+    const std::string_view axis_text = linear::axis_name(run.sweep.axes[a].axis);
+    for (const auto& m : run.margins[a]) {
+      w.begin_object();
+      w.key("V").number(m.V);
+      w.key("axis").string(axis_text);
+      w.key("invalid_reason").string(m.invalid_reason);
+      w.key("least_stable");
+      mode(m.least_stable);
+      w.key("near_neutral").boolean(m.near_neutral);
+      w.key("nearest_neutral");
+      mode(m.nearest_neutral);
+      w.key("time_to_double_s").number(m.time_to_double);
+      w.key("time_to_half_s").number(m.time_to_half);
+      w.key("valid").boolean(m.valid);
+      w.end_object();
+    }
+  }
+  w.end_array();
+}
+
+}  // namespace
+
+nlohmann::json case_summary(const CaseRun& run, const Axis* axis) {
+  nlohmann::json j = summary_without_margins(run, axis);
+  j["margins"] = margins_json(run, axis);
+  return j;
+}
+
+std::string summary_text(const CaseRun& run, const Axis* axis) {
+  nlohmann::json j = summary_without_margins(run, axis);
+  j["margins"] = nullptr;  // its place among the sorted keys; written below
+  std::string text;
+  // About the size of the file: a few hundred bytes of margins a speed.
+  text.reserve(8192 + 720 * run.speeds.size() * (axis ? 1 : run.sweep.axes.size()));
+  JsonWriter w(text);
+  w.begin_object();
+  for (const auto& [name, value] : j.items()) {
+    w.key(name);
+    if (name == "margins") write_margins_json(w, run, axis);
+    else w.value(value);
+  }
+  w.end_object();
+  text += '\n';
+  return text;
+}
+
+namespace {
+
+// One file of the result (a table, a group of small tables, a summary) to be written.
+struct WriteTask {
+  double bytes;                 // about its size: the largest are started first
+  std::function<void()> write;
+};
+
+}  // namespace
+
 void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
   std::vector<fs::path> subs;
   for (const auto& ax : run.sweep.axes) {
     subs.push_back(dir / std::string(linear::axis_name(ax.axis)));
     fs::create_directories(subs.back());
   }
-  // The tables of each axis (two groups) and the JSON summaries are independent: written on
-  // the machine's cores, the summaries first (the longest task). With one axis the axis's
-  // summary is the case's (the same axes, the same diagnostics).
+  // Every table and every summary is independent of the others: each is a task, and the
+  // tasks are shared out over the machine's cores, the largest first (by the bytes a speed
+  // of each writes), so that those that end last are small. With one axis the axis's summary
+  // is the case's (the same axes, the same diagnostics): one text, two files.
+  const bool report = is_report_model(run);
+  const double n = static_cast<double>(run.speeds.size());
   const std::size_t axes = run.sweep.axes.size();
-  models::parallel_for(1 + 2 * axes, 0, [&](std::size_t task) {
-    if (task > 0) {
-      const std::size_t a = (task - 1) / 2;
-      if ((task - 1) % 2 == 0) {
-        write_mode_tables(run, a, subs[a]);
-      } else {
-        write_speed_tables(run, a, subs[a]);
-        if (classic) write_classic_listings(run.config, run.sweep, run.sweep.axes[a], subs[a]);
-      }
-      return;
+  std::vector<WriteTask> tasks;  // in the order of the files: that of their errors
+  for (std::size_t a = 0; a < axes; ++a) {
+    const fs::path& sub = subs[a];
+    tasks.push_back({360.0 * n, [&run, &sub, a] { write_roots(run, a, sub); }});
+    tasks.push_back({700.0 * n, [&run, &sub, a] { write_modes(run, a, sub); }});
+    tasks.push_back({500.0 * n, [&run, &sub, a] { write_mode_table(run, a, sub); }});
+    tasks.push_back({180.0 * n + 1000.0, [&run, &sub, a] {
+                       write_critical_and_events(run.stability[a], sub);
+                       write_margins(run.margins[a], sub);
+                     }});
+    tasks.push_back({140.0 * n, [&run, &sub, a] { write_tether(run, a, sub); }});
+    if (report) {
+      tasks.push_back({210.0 * n, [&run, &sub, a] { write_aero(run, a, sub); }});
+      tasks.push_back({200.0 * n, [&run, &sub, a] { write_springs(run, a, sub); }});
+      tasks.push_back({290.0 * n, [&run, &sub, a] { write_uncoupled(run, a, sub); }});
     }
-    const std::string whole = case_summary(run, nullptr).dump(2) + "\n";
-    for (std::size_t a = 0; a < run.sweep.axes.size(); ++a)
-      write_text_file(subs[a] / "summary.json",
-                      run.sweep.axes.size() == 1
-                          ? whole
-                          : case_summary(run, &run.sweep.axes[a].axis).dump(2) + "\n");
-    write_text_file(dir / "summary.json", whole);
+    if (classic)
+      tasks.push_back({1000.0 * n, [&run, &sub, a] {
+                         write_classic_listings(run.config, run.sweep, run.sweep.axes[a], sub);
+                       }});
+    if (axes > 1)
+      tasks.push_back({700.0 * n, [&run, &sub, a] {
+                         write_text_file(sub / "summary.json",
+                                         summary_text(run, &run.sweep.axes[a].axis));
+                       }});
+  }
+  tasks.push_back({700.0 * n * static_cast<double>(axes), [&] {
+                     const std::string whole = summary_text(run, nullptr);
+                     if (axes == 1) write_text_file(subs[0] / "summary.json", whole);
+                     write_text_file(dir / "summary.json", whole);
+                   }});
+  std::vector<std::size_t> order(tasks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return tasks[x].bytes > tasks[y].bytes;
   });
+  // When tasks fail, the error reported is that of the first failing file in file order
+  // (whatever the order they ran in).
+  std::vector<std::exception_ptr> errors(tasks.size());
+  models::parallel_for(order.size(), 0, [&](std::size_t i) {
+    try {
+      tasks[order[i]].write();
+    } catch (...) {
+      errors[order[i]] = std::current_exception();
+    }
+  });
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 namespace {

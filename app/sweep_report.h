@@ -51,6 +51,9 @@ void write_case(const CaseRun& run, const std::filesystem::path& dir, bool class
 // versions, speeds, diagnostics, trim range, least-stable root, critical speeds, events,
 // instability intervals, invalid regions and margins.
 nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
+// The text of summary.json: case_summary(run, axis).dump(2) and a line break, written without
+// building the tree of its largest part (the margins, an entry a speed).
+std::string summary_text(const CaseRun& run, const linear::Axis* axis);
 
 // Every NAMELIST variable of the case: {NAME: {value, unit, given}} (summary.json
 // "inputs.parameters").
