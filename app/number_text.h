@@ -7,16 +7,16 @@
 
 namespace kytoon::app {
 
-// Room for any number written by these functions.
-inline constexpr int kNumberTextBytes = 32;
+// The room each of these functions needs at `out`: a number is at most 25 characters, but
+// they copy fixed-size blocks (faster than a copy of the exact length) past its end.
+inline constexpr int kNumberTextBytes = 56;
 
 // Shortest round-trip decimal form of a finite `x`, exactly as fmt::format("{}", x) writes
-// it: "0.25", "-3", "1e-05", "1.2345e+20". Writes at most 24 characters at `out`; returns the
-// end.
+// it: "0.25", "-3", "1e-05", "1.2345e+20". Returns the end of the text.
 char* write_shortest(char* out, double x);
 
 // The JSON form of a double as nlohmann::json's dump writes it: "1.0", "0.25", "1e-05",
-// "null" when not finite. At most 25 characters.
+// "null" when not finite.
 char* write_json_number(char* out, double x);
 
 // A signed integer in decimal.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include <utility>
 
 #include "app/input_text.h"
+#include "app/number_text.h"
 #include "app/version.h"
 #include "models/errors.h"
 
@@ -419,41 +421,111 @@ void install_staging_cleanup_handlers() {
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
 }
 
+namespace {
+
+[[noreturn]] void cannot_write(const fs::path& file, int error) {
+  throw InputError(file.string(), 0, "", fmt::format("cannot write: {}", std::strerror(error)));
+}
+
+// Creates (or truncates) `file` for writing; -1 with errno set on failure.
+int open_for_writing(const fs::path& file) {
+  return ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+}
+
+// All of `data` to `fd` (in as few system calls as the kernel takes); false with errno set.
+bool write_all(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
 CsvTable::CsvTable(fs::path file, std::vector<std::string> columns)
-    : file_(std::move(file)), columns_(std::move(columns)) {
-  body_.reserve(kFlushBytes + 4096);
+    : file_(std::move(file)), columns_(std::move(columns)), last_(columns_.size()) {
+  // Not cleared: only the bytes written are ever read (no page touched before its use).
+  capacity_ = kFlushBytes + 4096;
+  body_ = std::make_unique_for_overwrite<char[]>(capacity_);
   for (std::size_t i = 0; i < columns_.size(); ++i) {
-    body_ += columns_[i];
-    body_ += i + 1 < columns_.size() ? ',' : '\n';
+    const std::string& c = columns_[i];
+    char* p = room(c.size() + 1);
+    std::memcpy(p, c.data(), c.size());
+    p[c.size()] = i + 1 < columns_.size() ? ',' : '\n';
+    size_ += c.size() + 1;
   }
 }
 
 CsvTable::~CsvTable() {
-  if (!out_) return;
-  std::fclose(out_);
+  if (fd_ < 0) return;
+  ::close(fd_);
   std::error_code ignored;
   fs::remove(file_, ignored);  // write() was not reached: the file is incomplete
 }
 
+char* CsvTable::room(std::size_t bytes) {
+  if (size_ + bytes > capacity_) {  // a row longer than the slack: grow
+    const std::size_t capacity = std::max(2 * capacity_, size_ + bytes);
+    auto body = std::make_unique_for_overwrite<char[]>(capacity);
+    std::memcpy(body.get(), body_.get(), size_);
+    body_ = std::move(body);
+    capacity_ = capacity;
+  }
+  return body_.get() + size_;
+}
+
+void CsvTable::not_finite(double x) const {
+  throw NumericalError(fmt::format("{}: the value of column {} at {} = {} is not finite ({})",
+                                   file_.string(), columns_.at(cell_), columns_.at(0),
+                                   std::string_view(body_.get() + row_start_, row_key_length_),
+                                   x));
+}
+
 CsvTable& CsvTable::number(double x) {
-  if (!std::isfinite(x))
-    throw NumericalError(fmt::format("{}: the value of column {} at {} = {} is not finite ({})",
-                                     file_.string(), columns_.at(cell_), columns_.at(0),
-                                     body_.substr(row_start_, row_key_length_), x));
-  // Shortest round-trip form, formatted in place (no string per number; at most 24 chars).
-  char buf[32];
-  const char* end = fmt::format_to(buf, FMT_COMPILE("{}"), x);
-  return text(std::string_view(buf, static_cast<std::size_t>(end - buf)));
+  if (!std::isfinite(x)) not_finite(x);
+  // Shortest round-trip form, formatted in place (no string per number), or the text of the
+  // column's previous number when it is the same.
+  char* p = room(1 + kNumberTextBytes);
+  char* const start = p;
+  if (cell_ == 0) row_start_ = size_;
+  else *p++ = ',';
+  char* end;
+  LastNumber* const last = cell_ < last_.size() ? &last_[cell_] : nullptr;
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  if (last && last->bits == bits) {
+    std::memcpy(p, last->text, sizeof last->text);
+    end = p + last->length;
+  } else {
+    end = write_shortest(p, x);
+    if (last) {
+      last->bits = bits;
+      last->length = static_cast<unsigned char>(end - p);
+      std::memcpy(last->text, p, static_cast<std::size_t>(end - p));
+    }
+  }
+  if (cell_ == 0) row_key_length_ = static_cast<std::size_t>(end - p);
+  size_ += static_cast<std::size_t>(end - start);
+  ++cell_;
+  return *this;
 }
 
 CsvTable& CsvTable::text(std::string_view s) {
+  char* p = room(1 + s.size());
   if (cell_ == 0) {
-    row_start_ = body_.size();
+    row_start_ = size_;
     row_key_length_ = s.size();
   } else {
-    body_ += ',';
+    *p++ = ',';
+    ++size_;
   }
-  body_ += s;
+  std::memcpy(p, s.data(), s.size());
+  size_ += s.size();
   ++cell_;
   return *this;
 }
@@ -462,45 +534,39 @@ void CsvTable::end_row() {
   if (cell_ != columns_.size())
     throw std::logic_error(fmt::format("{}: row has {} cells for {} columns", file_.string(),
                                        cell_, columns_.size()));
-  body_ += '\n';
+  *room(1) = '\n';
+  ++size_;
   cell_ = 0;
-  if (body_.size() >= kFlushBytes) flush();
+  if (size_ >= kFlushBytes) flush();
 }
 
 void CsvTable::flush() {
-  if (!out_) {
-    out_ = std::fopen(file_.c_str(), "wb");
-    if (!out_)
-      throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+  if (fd_ < 0) {
+    fd_ = open_for_writing(file_);
+    if (fd_ < 0) cannot_write(file_, errno);
   }
-  if (std::fwrite(body_.data(), 1, body_.size(), out_) != body_.size())
-    throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
-  body_.clear();
+  if (!write_all(fd_, body_.get(), size_)) cannot_write(file_, errno);
+  size_ = 0;
 }
 
 void CsvTable::write() {
-  if (!out_) {
-    write_text_file(file_, body_);
-    body_.clear();
+  if (fd_ < 0) {
+    write_text_file(file_, std::string_view(body_.get(), size_));
+    size_ = 0;
     return;
   }
   flush();
-  std::FILE* f = std::exchange(out_, nullptr);
-  if (std::fclose(f) != 0)
-    throw InputError(file_.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+  const int fd = std::exchange(fd_, -1);
+  if (::close(fd) != 0) cannot_write(file_, errno);
 }
 
 void write_text_file(const fs::path& file, std::string_view content) {
-  std::FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f)
-    throw InputError(file.string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
-  const std::size_t n = std::fwrite(content.data(), 1, content.size(), f);
+  const int fd = open_for_writing(file);
+  if (fd < 0) cannot_write(file, errno);
+  const bool written = write_all(fd, content.data(), content.size());
   const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (n != content.size() || !closed)
-    throw InputError(file.string(), 0, "",
-                     fmt::format("cannot write: {}",
-                                 std::strerror(n != content.size() ? write_errno : errno)));
+  const bool closed = ::close(fd) == 0;
+  if (!written || !closed) cannot_write(file, !written ? write_errno : errno);
 }
 
 nlohmann::json read_result_json(const fs::path& file, const std::string& key,

@@ -11,10 +11,12 @@
 // --force. Results of versions without the marker are recognised by their JSON summary.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -117,11 +119,22 @@ class CsvTable {
   void write();  // throws InputError naming the file if it cannot be written
 
  private:
-  void flush();  // the complete rows of the buffer to the file
+  void flush();                      // the complete rows of the buffer to the file
+  char* room(std::size_t bytes);     // where to write `bytes` more (the buffer grows)
+  [[noreturn]] void not_finite(double x) const;
+  // The last number written in a column and its text: a column that repeats its value from
+  // row to row (the speed of the rows of one speed, a constant coefficient) reuses it.
+  struct LastNumber {
+    std::uint64_t bits = ~std::uint64_t{0};  // a NaN: never a number written
+    unsigned char length = 0;
+    char text[31];
+  };
   std::filesystem::path file_;
   std::vector<std::string> columns_;
-  std::string body_;
-  std::FILE* out_ = nullptr;
+  std::vector<LastNumber> last_;
+  std::unique_ptr<char[]> body_;     // the rows not yet written: body_[0, size_)
+  std::size_t size_ = 0, capacity_ = 0;
+  int fd_ = -1;                      // the file, once opened
   std::size_t cell_ = 0;
   std::size_t row_start_ = 0, row_key_length_ = 0;  // the row's first cell in body_
 };

@@ -15,3 +15,8 @@ target_compile_definitions(kytoon_dynalist_bench PRIVATE KYTOON_SOURCE_DIR="${PR
 # the turbulence synthesis of a 10-minute run.
 add_executable(kytoon_gust_bench gust_bench.cc)
 target_link_libraries(kytoon_gust_bench PRIVATE kytoon::sim benchmark::benchmark kytoon_warnings)
+
+# Writing a sweep's result files: write_case of 1000 speeds, the summary's text, the number format.
+add_executable(kytoon_output_bench output_bench.cc)
+target_link_libraries(kytoon_output_bench PRIVATE kytoon::app benchmark::benchmark kytoon_warnings)
+target_compile_definitions(kytoon_output_bench PRIVATE KYTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
