@@ -106,3 +106,5 @@ target_link_libraries(sim_sundials_kernels_test PRIVATE SUNDIALS::cvode SUNDIALS
 
 # The replay tests of the fuzz targets (fuzz/replay.cmake): corpus and fixed findings.
 include(${PROJECT_SOURCE_DIR}/fuzz/replay.cmake)
+set(KYTOON_TEST_LIBS kytoon::app)
+kytoon_test(app_result_text_test app/result_text_test.cc)
