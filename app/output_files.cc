@@ -490,17 +490,27 @@ void CsvTable::not_finite(double x) const {
 CsvTable& CsvTable::number(double x) {
   if (!std::isfinite(x)) not_finite(x);
   // Shortest round-trip form, formatted in place (no string per number), or the text of the
-  // column's previous number when it is the same.
+  // column's previous number when it is the same or its negative.
   char* p = room(1 + kNumberTextBytes);
   char* const start = p;
   if (cell_ == 0) row_start_ = size_;
   else *p++ = ',';
+  char* const cell = p;
   char* end;
   LastNumber* const last = cell_ < last_.size() ? &last_[cell_] : nullptr;
   const auto bits = std::bit_cast<std::uint64_t>(x);
+  constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
   if (last && last->bits == bits) {
     std::memcpy(p, last->text, sizeof last->text);
     end = p + last->length;
+  } else if (last && (last->bits ^ kSign) == bits) {
+    // The previous number negated (the other root of a complex pair): its text with the
+    // sign changed, as the shortest form of -x is '-' and that of x.
+    const bool negative = last->text[0] == '-';
+    const std::size_t from = negative ? 1 : 0;
+    if (!negative) *p++ = '-';
+    std::memcpy(p, last->text + from, sizeof last->text - 1);
+    end = p + (last->length - from);
   } else {
     end = write_shortest(p, x);
     if (last) {
@@ -509,7 +519,7 @@ CsvTable& CsvTable::number(double x) {
       std::memcpy(last->text, p, static_cast<std::size_t>(end - p));
     }
   }
-  if (cell_ == 0) row_key_length_ = static_cast<std::size_t>(end - p);
+  if (cell_ == 0) row_key_length_ = static_cast<std::size_t>(end - cell);
   size_ += static_cast<std::size_t>(end - start);
   ++cell_;
   return *this;

@@ -122,8 +122,9 @@ class CsvTable {
   void flush();                      // the complete rows of the buffer to the file
   char* room(std::size_t bytes);     // where to write `bytes` more (the buffer grows)
   [[noreturn]] void not_finite(double x) const;
-  // The last number written in a column and its text: a column that repeats its value from
-  // row to row (the speed of the rows of one speed, a constant coefficient) reuses it.
+  // The last number formatted in a column and its text: a column that repeats its value from
+  // row to row (the speed of the rows of one speed, a constant coefficient) or negates it
+  // (the imaginary parts of a complex pair) reuses it.
   struct LastNumber {
     std::uint64_t bits = ~std::uint64_t{0};  // a NaN: never a number written
     unsigned char length = 0;

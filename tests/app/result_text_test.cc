@@ -252,7 +252,7 @@ class ResultFiles : public ::testing::Test {
   fs::path dir_;
 };
 
-// A column that repeats its value, cells longer than the buffer's slack, empty cells: the
+// A column that repeats or negates its value, cells longer than the buffer's slack, empty cells: the
 // text is that of fmt's "{}" for each number, whatever was written before it.
 TEST_F(ResultFiles, TableTextIsFmtsForEveryCell) {
   const fs::path file = dir_ / "t.csv";
@@ -263,7 +263,8 @@ TEST_F(ResultFiles, TableTextIsFmtsForEveryCell) {
     const auto values = random_values(20000);
     for (std::size_t i = 0; i < values.size(); ++i) {
       const double V = static_cast<double>(i / 7) * 0.05 + 1.0;  // repeated 7 times
-      const double x = i % 5 == 0 ? values[i] : 0.25;            // repeated, then changed
+      // new, negated (as the roots of a complex pair), repeated, then changed
+      const double x = i % 5 == 0 ? values[i] : i % 5 == 1 ? -values[i - 1] : 0.25;
       const std::string name = i % 997 == 0 ? long_text : i % 3 == 0 ? "" : "lat-2";
       t.number(V).number(x).text(name);
       t.end_row();
@@ -280,12 +281,12 @@ TEST_F(ResultFiles, NonFiniteNumberNamesFileRowAndColumn) {
   try {
     app::CsvTable t(file, {"V", "re", "im"});
     t.number(2.5).number(-0.125).number(1.0).end_row();
-    t.number(3.5).number(-0.125).number(INFINITY);
+    t.number(-2.5).number(-0.125).number(INFINITY);  // the row's key is the negated 2.5
     FAIL() << "an infinite number was written";
   } catch (const NumericalError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("roots.csv"), std::string::npos) << what;
-    EXPECT_NE(what.find("column im at V = 3.5"), std::string::npos) << what;
+    EXPECT_NE(what.find("column im at V = -2.5 is"), std::string::npos) << what;
   }
   EXPECT_FALSE(fs::exists(file));
 }
