@@ -19,3 +19,8 @@ target_link_libraries(kytoon_gust_bench PRIVATE kytoon::sim benchmark::benchmark
 # The computation of a 1000-speed sweep of one axis, part by part (docs in the source).
 add_executable(kytoon_compute_bench compute_bench.cc)
 target_link_libraries(kytoon_compute_bench PRIVATE kytoon::linear benchmark::benchmark kytoon_warnings)
+
+# Writing a sweep's result files: write_case of 1000 speeds, the summary's text, the number format.
+add_executable(kytoon_output_bench output_bench.cc)
+target_link_libraries(kytoon_output_bench PRIVATE kytoon::app benchmark::benchmark kytoon_warnings)
+target_compile_definitions(kytoon_output_bench PRIVATE KYTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
