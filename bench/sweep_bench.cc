@@ -53,6 +53,21 @@ void BM_EquilibriumOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_EquilibriumOnly)->Unit(benchmark::kMicrosecond);
 
+// Neumark's flying cable alone (eqs. 12-15, 23) at the top conditions of the 1000 speeds of
+// the 1000-speed sweeps (1 to 50.95 m/s by 0.05), found once by the equilibrium beforehand.
+void BM_FlyingCable1000Speeds(benchmark::State& state) {
+  const models::BalloonParameters p;
+  const auto aero = models::AeroModel::lrc_reference();
+  std::vector<models::Equilibrium> equilibria;
+  Diagnostics d;
+  for (int k = 0; k < 1000; ++k) equilibria.push_back(models::solve_equilibrium(p, aero, 1.0 + 0.05 * k, d));
+  for (auto _ : state)
+    for (const auto& eq : equilibria)
+      benchmark::DoNotOptimize(models::solve_flying_cable(eq.cable, eq.tether.T1, eq.tether.gamma1));
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_FlyingCable1000Speeds)->Unit(benchmark::kMicrosecond);
+
 void BM_TrackingAndCrossingsBothAxes(benchmark::State& state) {
   const models::BalloonParameters p;
   const auto aero = models::AeroModel::lrc_reference();
