@@ -16,7 +16,7 @@ namespace {
 
 // Relative accuracy asked of every cable quadrature (sum of the pieces' error estimates over
 // the integral's L1 norm): far below the report's 6 printed digits and well above the
-// rounding floor of a 15-point Gauss-Kronrod rule. The integrands peak sharply at one end
+// rounding floor of the Gauss-Kronrod rules. The integrands peak sharply at one end
 // in a strong wind (near gamma = 0, width sqrt(2p)) or a weak one (near pi/2, width 1/(2p)),
 // so the bisection is global, always of the piece with the largest error; at most
 // kMaxPieces pieces bound the work of one quadrature, and an estimate still above

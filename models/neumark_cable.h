@@ -9,8 +9,9 @@
 //   tau(g) = ((q + p - cos g) / (q - p + cos g))^(p/q)                            (12e)
 // so that the cable length l_c = T1/(n tau1) * Integral_{g0}^{g1} tau/(sin^2 g + 2p cos g) dg
 // (eqs. 12d, 13), x1 = T1/(n tau1) Integral tau cos g/(...) dg (15), z1 = (T1 - T0)/w (14b).
-// Integrals use adaptive 15-point Gauss-Kronrod (Boost.Math's rule); g0 is found by Newton's
-// method on eq. (13), each step adding the integral over that step only.
+// Integrals use adaptive Gauss-Kronrod rules (Boost.Math's), of an order chosen from where
+// the integrand stops being analytic; g0 is found by Halley's method on eq. (13) from a
+// Runge-Kutta estimate, each step adding the integral over that step only.
 #pragma once
 
 #include <vector>

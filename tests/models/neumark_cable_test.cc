@@ -3,6 +3,8 @@
 // differences of the statics for the springs of eqs. (16)-(17), and the on-ground clamp.
 #include <gtest/gtest.h>
 
+#include <boost/math/quadrature/gauss_kronrod.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -208,6 +210,79 @@ TEST(NeumarkCable, LateralSpringReproducesTape31) {
         ++found;
       }
     EXPECT_EQ(found, 1);
+  }
+}
+
+// --- The same equations in long double -------------------------------------------------
+// Eq. (13) solved by Newton's method to convergence on Boost's adaptive 61-point
+// Gauss-Kronrod rule in long double (64-bit mantissa) asked for 1e-16, and eqs. (14), (15)
+// and the k_yy integral on the same rule: an independent computation within about 1e-16 of
+// the exact solution, 100 times below the tolerance of the test that uses it.
+struct LongDoubleCable {
+  long double gamma0, x1, z1, lateral_integral;
+};
+
+LongDoubleCable long_double_cable(const CableProperties& cable, double T1, double gamma1) {
+  using R = long double;
+  const R n = cable.drag_per_length, w = cable.weight_per_length, p = w / (2 * n);
+  const R q = std::sqrt(1 + p * p), e = p / q;
+  const auto tau = [&](R g) {
+    return std::pow((q + p - std::cos(g)) / (q - p + std::cos(g)), e);
+  };
+  // sin^2 g + 2p cos g = (q + p - cos g)(q - p + cos g); sin^2 directly, no cancellation.
+  const auto f = [&](R g) {
+    return tau(g) / (std::sin(g) * std::sin(g) + 2 * p * std::cos(g));
+  };
+  const R g1 = gamma1, tau1 = tau(g1), target = n * tau1 * cable.length / T1;
+  using Rule = boost::math::quadrature::gauss_kronrod<R, 61>;
+  const auto integral = [](auto&& h, R a, R b) { return Rule::integrate(h, a, b, 12, 1e-16L); };
+  R lo = 0, hi = g1, g = g1 / 2;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const R miss = integral(f, g, g1) - target;
+    if (miss > 0) lo = g;
+    else hi = g;
+    R next = g + miss / f(g);
+    if (!(next > lo && next < hi)) next = (lo + hi) / 2;
+    // Converged when the step is below 1e-17 of the angle (the long double rounding of the
+    // miss, ~1e-19 of the integral, moves the root by less).
+    const bool done = std::abs(next - g) <= 1e-17L * g1;
+    g = next;
+    if (done) break;
+  }
+  const R sigma = integral([&](R a) { return f(a) * std::cos(a); }, g, g1);
+  const R lateral = integral([&](R a) { return std::sqrt(f(a)); }, g, g1);
+  return {g, T1 * sigma / (n * tau1), (T1 - T1 * tau(g) / tau1) / w, lateral};
+}
+
+TEST(NeumarkCable, AgreesWithTheSameEquationsInLongDoubleToRounding) {
+  // The quadratures' own accuracy (1e-12 of each integral asked; the rules converge far
+  // past it) and a root to the last bit make gamma0, x1, z1 and the k_yy integral agree
+  // with the long double solution to the double solution's rounding: <= 1.2e-15 observed
+  // (the sums of ~40 nodes and the Newton increments). 1e-14 of each quantity's scale
+  // (gamma1; the cable length; the integral) leaves that margin, and is below the 1e-12
+  // by which a root accepted anywhere within the quadrature's tolerance would miss: the
+  // roots of the linear model amplify such errors 100-fold and more at low speeds, where
+  // the springs' Delta (eq. 17) is a difference of nearly equal terms.
+  constexpr double kTolerance = 1e-14;
+  std::vector<CableCase> cases = ode_cases();
+  // Top conditions between tape 32's rows (strong, moderate and weak wind, 61 and 30 m).
+  for (const double V : {5.85, 20.7}) {
+    const TopCondition top = lrc_top(std::round(V));
+    for (const double l : {61.0, 30.0})
+      cases.push_back({fmt::format("LRC V={} l={}", V, l), {l, 0.343, lrc_drag_per_length(V)},
+                       top.T1, top.gamma1});
+  }
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const CableEquilibrium eq = solve_flying_cable(c.cable, c.T1, c.gamma1);
+    const LongDoubleCable ref = long_double_cable(c.cable, c.T1, c.gamma1);
+    ASSERT_FALSE(eq.on_ground);
+    const double l = c.cable.length;
+    EXPECT_NEAR(eq.gamma0, static_cast<double>(ref.gamma0), kTolerance * c.gamma1);
+    EXPECT_NEAR(eq.x1, static_cast<double>(ref.x1), kTolerance * l);
+    EXPECT_NEAR(eq.z1, static_cast<double>(ref.z1), kTolerance * l);
+    EXPECT_NEAR(eq.lateral_integral, static_cast<double>(ref.lateral_integral),
+                kTolerance * static_cast<double>(ref.lateral_integral));
   }
 }
 
