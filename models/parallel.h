@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <exception>
 #include <mutex>
+#include <pthread.h>
+#include <sched.h>
 #include <thread>
 #include <vector>
 
@@ -24,6 +26,39 @@ inline unsigned thread_count(std::size_t tasks, unsigned requested = 0) {
 }
 
 namespace detail {
+
+// For the length of one loop, the calling thread is kept on the CPU it runs on and the
+// pool's threads on the other CPUs it may use: a woken thread may otherwise be queued
+// behind the caller on one CPU while another CPU idles, until the scheduler moves it
+// (on a 2-CPU machine a loop of 1000 tasks of 20 us took 11 to 22 ms so, 10 to 12 ms
+// placed). Nothing is changed when the process may use one CPU only or the placement is
+// refused; the caller's own set of CPUs is restored at the end of the loop.
+class LoopPlacement {
+ public:
+  explicit LoopPlacement(std::vector<std::jthread>& helpers) : self_(pthread_self()) {
+    if (helpers.empty() || pthread_getaffinity_np(self_, sizeof allowed_, &allowed_) != 0) return;
+    const int cpu = sched_getcpu();
+    if (cpu < 0 || cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed_) || CPU_COUNT(&allowed_) < 2)
+      return;
+    cpu_set_t mine, others = allowed_;
+    CPU_ZERO(&mine);
+    CPU_SET(cpu, &mine);
+    CPU_CLR(cpu, &others);
+    if (pthread_setaffinity_np(self_, sizeof mine, &mine) != 0) return;
+    placed_ = true;
+    for (auto& t : helpers) pthread_setaffinity_np(t.native_handle(), sizeof others, &others);
+  }
+  ~LoopPlacement() {
+    if (placed_) pthread_setaffinity_np(self_, sizeof allowed_, &allowed_);
+  }
+  LoopPlacement(const LoopPlacement&) = delete;
+  LoopPlacement& operator=(const LoopPlacement&) = delete;
+
+ private:
+  pthread_t self_;
+  cpu_set_t allowed_{};
+  bool placed_ = false;
+};
 
 // Threads kept for parallel_for, started at its first use and parked between loops, so
 // that a loop of a few milliseconds does not pay for starting and joining its threads.
@@ -52,6 +87,7 @@ class WorkerPool {
     started_ = finished_ = 0;
     ++generation_;
     lock.unlock();
+    const LoopPlacement placement(threads_);
     wake_.notify_all();
     job(arg);
     lock.lock();
