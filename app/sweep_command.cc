@@ -217,6 +217,8 @@ CaseRun run_case(CaseConfig config, const ModelChoice& model) {
 
 }  // namespace
 
+CaseRun sweep_report_case(CaseConfig config) { return run_case(std::move(config), ModelChoice{}); }
+
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   const ModelChoice model = model_choice(request);
   std::vector<CaseConfig> cases = load_input(request.input);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/case_config.h"
+#include "app/sweep_report.h"
 
 namespace kytoon::app {
 
@@ -34,6 +35,11 @@ struct SweepRequest {
 // Applies one --set NAME=VALUE to a case (InputError naming the key if NAME is unknown or
 // VALUE not a number).
 void apply_parameter_override(const std::string& assignment, CaseConfig& c);
+
+// One case through the 1973 model as `kytoon sweep` computes it: the equilibria, roots and
+// mode sets of its speeds, their tracking, physical names, stability events and margins
+// (what write_case writes). Throws as run_sweep_command does.
+CaseRun sweep_report_case(CaseConfig config);
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
 // or NumericalError (exit 1); writes nothing unless every case succeeded. The result folder

@@ -29,23 +29,7 @@ app::CaseRun deck_run(const std::string& deck, bool thousand_speeds) {
   app::CaseConfig c = app::read_card_deck(app::read_input_file(file, "", "a card deck"), file).at(0);
   if (thousand_speeds)
     for (const char* s : {"VMIN=1.", "NVEL=1000", "DELV=.05"}) app::apply_parameter_override(s, c);
-  app::CaseRun run;
-  run.speeds = app::case_speeds(c);
-  run.sweep = linear::run_sweep(c.params, c.aero, run.speeds, c.axes, c.options);
-  for (const auto& ax : run.sweep.axes) {
-    const auto problem = linear::balloon_tracking_problem(ax.axis, c.params, c.aero, c.options);
-    run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria,
-                                            linear::balloon_mode_weights(ax.axis, c.params)));
-    run.tracking.push_back(linear::track_modes(run.modes.back(), problem));
-    run.names.push_back(linear::physical_names(ax.axis, run.modes.back()));
-    run.stability.push_back(linear::classify_stability(run.modes.back(), run.tracking.back(),
-                                                       problem, run.sweep.diagnostics));
-    run.margins.push_back(linear::stability_margins(run.modes.back(), run.tracking.back(),
-                                                    run.names.back(),
-                                                    run.stability.back().invalid_regions));
-  }
-  run.config = std::move(c);
-  return run;
+  return app::sweep_report_case(std::move(c));
 }
 
 fs::path scratch_dir() {

@@ -191,23 +191,7 @@ TEST(ResultText, JsonWriterIsNlohmannsDump) {
 app::CaseRun sweep_run(const std::string& input, const std::vector<std::string>& sets) {
   app::CaseConfig c = app::load_input(std::string(KYTOON_SOURCE_DIR) + "/scenarios/" + input).at(0);
   for (const auto& s : sets) app::apply_parameter_override(s, c);
-  app::CaseRun run;
-  run.speeds = app::case_speeds(c);
-  run.sweep = linear::run_sweep(c.params, c.aero, run.speeds, c.axes, c.options);
-  for (const auto& ax : run.sweep.axes) {
-    const auto problem = linear::balloon_tracking_problem(ax.axis, c.params, c.aero, c.options);
-    run.modes.push_back(linear::sweep_modes(ax, run.sweep.equilibria,
-                                            linear::balloon_mode_weights(ax.axis, c.params)));
-    run.tracking.push_back(linear::track_modes(run.modes.back(), problem));
-    run.names.push_back(linear::physical_names(ax.axis, run.modes.back()));
-    run.stability.push_back(linear::classify_stability(run.modes.back(), run.tracking.back(),
-                                                       problem, run.sweep.diagnostics));
-    run.margins.push_back(linear::stability_margins(run.modes.back(), run.tracking.back(),
-                                                    run.names.back(),
-                                                    run.stability.back().invalid_regions));
-  }
-  run.config = std::move(c);
-  return run;
+  return app::sweep_report_case(std::move(c));
 }
 
 // The summaries as written are the dump of the summaries as json values: of the report's
