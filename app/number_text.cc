@@ -1,6 +1,5 @@
 #include "app/number_text.h"
 
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <fmt/format.h>

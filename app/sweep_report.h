@@ -49,7 +49,8 @@ void write_case(const CaseRun& run, const std::filesystem::path& dir, bool class
 
 // summary.json of one axis (or of the whole case when axis is null): inputs as used,
 // versions, speeds, diagnostics, trim range, least-stable root, critical speeds, events,
-// instability intervals, invalid regions and margins.
+// instability intervals, invalid regions and margins; as a JSON value, for a program that
+// takes it as data (summary_text writes the same document's text faster).
 nlohmann::json case_summary(const CaseRun& run, const linear::Axis* axis);
 // The text of summary.json: case_summary(run, axis).dump(2) and a line break, written without
 // building the tree of its largest part (the margins, an entry a speed).

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "linear/mode_names.h"
 #include "models/errors.h"
@@ -572,6 +573,11 @@ AxisStability classify_stability(const std::vector<ModeSet>& points, const ModeT
                                  const TrackingProblem& given, const Diagnostics& diagnostics,
                                  const std::vector<std::vector<std::string>>& names,
                                  unsigned threads) {
+  bool names_fit = names.size() == points.size();
+  for (std::size_t i = 0; names_fit && i < points.size(); ++i)
+    names_fit = names[i].size() == static_cast<std::size_t>(points[i].size());
+  if (!names_fit)
+    throw std::logic_error("stability events: the physical names are not those of the speeds' roots");
   AxisStability out;
   out.invalid_regions = invalid_regions(points, given, diagnostics);
   // Refinements converge on singular speeds, where a model may not be solvable (an exactly

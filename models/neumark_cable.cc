@@ -118,7 +118,7 @@ Piece<M> gauss_kronrod_piece(F& f, double a, double b, const Values<M>& scale) {
 // Integral_a^b f (a <= b) of every component by (2n+1)-point rules (N = 2n + 1), bisecting
 // the piece of largest (normalised) error until each component's summed error is within
 // kQuadratureTolerance of its L1 norm, or of `part_of`'s when the integral is a part of a
-// larger one (a Newton step's increment of the flying cable's integrals, whose accuracy is
+// larger one (a Halley step's increment of the flying cable's integrals, whose accuracy is
 // that of the whole).
 template <std::size_t M, unsigned N, class F>
 Values<M> integrate_all(F f, double a, double b, const char* what, const Values<M>& part_of = {}) {
@@ -279,6 +279,10 @@ bool ground_angle(const FlyingIntegrands& flying, double gamma1, double target, 
     } else {
       hi = g;
     }
+    // A miss within a few roundings of the target: a further step would chase the noise of
+    // the summed integrals (reached only for a nearly vertical top of a very heavy cable,
+    // where the steps stay above the last step's bound).
+    if (std::abs(h) <= 4.0 * std::numeric_limits<double>::epsilon() * target) return true;
     const double s = std::sin(g), c = std::cos(g);
     const double f = shape.lambda_integrand(s, c), df = f * shape.log_slope(s, c);
     // Halley's step 2hf/(2f^2 + h f'), Newton's h/f where the correction is not small.
@@ -310,7 +314,7 @@ bool ground_angle(const FlyingIntegrands& flying, double gamma1, double target, 
     for (std::size_t k = 0; k < 3; ++k) above[k] += step < 0.0 ? d[k] : -d[k];
     g = next;
   }
-  throw NumericalError(fmt::format("ground cable angle did not converge in {} Newton steps "
+  throw NumericalError(fmt::format("ground cable angle did not converge in {} Halley steps "
                                    "(T1={} N, gamma1={} rad)",
                                    kMaxIterations, T1, gamma1));
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <pthread.h>
 #include <sched.h>
 #include <thread>
@@ -31,33 +32,63 @@ namespace detail {
 // pool's threads on the other CPUs it may use: a woken thread may otherwise be queued
 // behind the caller on one CPU while another CPU idles, until the scheduler moves it
 // (on a 2-CPU machine a loop of 1000 tasks of 20 us took 11 to 22 ms so, 10 to 12 ms
-// placed). Nothing is changed when the process may use one CPU only or the placement is
-// refused; the caller's own set of CPUs is restored at the end of the loop.
+// placed). Nothing is pinned when the caller may use one CPU only or the placement is
+// refused; at the end of the loop the caller and the pool's threads get the caller's own
+// set of CPUs back. Threads that a task starts meanwhile (a nested loop's) are given that
+// set too (unplaced_cpus), not the single CPU of the thread that starts them.
 class LoopPlacement {
  public:
-  explicit LoopPlacement(std::vector<std::jthread>& helpers) : self_(pthread_self()) {
+  explicit LoopPlacement(std::vector<std::jthread>& helpers)
+      : helpers_(helpers), self_(pthread_self()) {
     if (helpers.empty() || pthread_getaffinity_np(self_, sizeof allowed_, &allowed_) != 0) return;
+    known_ = true;
     const int cpu = sched_getcpu();
-    if (cpu < 0 || cpu >= CPU_SETSIZE || !CPU_ISSET(cpu, &allowed_) || CPU_COUNT(&allowed_) < 2)
-      return;
     cpu_set_t mine, others = allowed_;
     CPU_ZERO(&mine);
-    CPU_SET(cpu, &mine);
-    CPU_CLR(cpu, &others);
-    if (pthread_setaffinity_np(self_, sizeof mine, &mine) != 0) return;
-    placed_ = true;
-    for (auto& t : helpers) pthread_setaffinity_np(t.native_handle(), sizeof others, &others);
+    if (cpu >= 0 && cpu < CPU_SETSIZE && CPU_ISSET(cpu, &allowed_) && CPU_COUNT(&allowed_) > 1) {
+      CPU_SET(cpu, &mine);
+      CPU_CLR(cpu, &others);
+      placed_ = pthread_setaffinity_np(self_, sizeof mine, &mine) == 0;
+    }
+    if (placed_) {
+      loop_cpus() = allowed_;
+      in_placed_loop().store(true);
+    }
+    for (auto& t : helpers_)
+      pthread_setaffinity_np(t.native_handle(), sizeof others, placed_ ? &others : &allowed_);
   }
   ~LoopPlacement() {
-    if (placed_) pthread_setaffinity_np(self_, sizeof allowed_, &allowed_);
+    if (!known_) return;
+    if (placed_) {
+      in_placed_loop().store(false);
+      pthread_setaffinity_np(self_, sizeof allowed_, &allowed_);
+      for (auto& t : helpers_) pthread_setaffinity_np(t.native_handle(), sizeof allowed_, &allowed_);
+    }
   }
   LoopPlacement(const LoopPlacement&) = delete;
   LoopPlacement& operator=(const LoopPlacement&) = delete;
 
+  // While a placed loop runs (one at a time: the pool's), true and in `cpus` the CPUs its
+  // caller may use outside it.
+  static bool unplaced_cpus(cpu_set_t& cpus) {
+    if (!in_placed_loop().load()) return false;
+    cpus = loop_cpus();
+    return true;
+  }
+
  private:
+  static std::atomic<bool>& in_placed_loop() {
+    static std::atomic<bool> flag{false};
+    return flag;
+  }
+  static cpu_set_t& loop_cpus() {
+    static cpu_set_t set{};
+    return set;
+  }
+  std::vector<std::jthread>& helpers_;
   pthread_t self_;
   cpu_set_t allowed_{};
-  bool placed_ = false;
+  bool known_ = false, placed_ = false;
 };
 
 // Threads kept for parallel_for, started at its first use and parked between loops, so
@@ -79,8 +110,12 @@ class WorkerPool {
     if (in_pool()) return false;
     std::unique_lock lock(mutex_);
     if (busy_) return false;
+    try {
+      while (threads_.size() < helpers) threads_.emplace_back([this] { serve(); });
+    } catch (const std::system_error&) {
+      return false;  // no thread to be had: the loop starts its own or runs alone
+    }
     busy_ = true;
-    while (threads_.size() < helpers) threads_.emplace_back([this] { serve(); });
     job_ = job;
     arg_ = arg;
     wanted_ = helpers;
@@ -97,6 +132,8 @@ class WorkerPool {
     return true;
   }
 
+  // At the end of the process (no loop runs after main returns: the program's loops are
+  // all inside its commands).
   ~WorkerPool() {
     {
       std::lock_guard lock(mutex_);
@@ -170,7 +207,12 @@ void parallel_for(std::size_t n, unsigned threads, Task&& task) {
   if (!detail::WorkerPool::instance().run(k - 1, job, &worker)) {
     std::vector<std::jthread> pool;
     pool.reserve(k - 1);
-    for (unsigned t = 1; t < k; ++t) pool.emplace_back(worker);
+    cpu_set_t cpus;
+    const bool unplace = detail::LoopPlacement::unplaced_cpus(cpus);
+    for (unsigned t = 1; t < k; ++t) {
+      pool.emplace_back(worker);
+      if (unplace) pthread_setaffinity_np(pool.back().native_handle(), sizeof cpus, &cpus);
+    }
     worker();
   }  // the jthreads join here
   for (const auto& e : errors)
