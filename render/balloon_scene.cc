@@ -479,8 +479,7 @@ BalloonGeometry BalloonGeometry::from(const models::BalloonParameters& p) {
       plan.load_band[kHullTail].s / ft, side.load_band.front().s / ft,
       side.load_band.back().s / ft));
   g.notes.push_back(
-      "fins: four (upper, starboard, lower, port) as both listings' DATA show, not the three of "
-      "the issue text");
+      "fins: four (upper, starboard, lower, port), as both listings' DATA show");
   return g;
 }
 

@@ -17,8 +17,8 @@
 //    has an upper fin, the two side fins seen edge on and a lower fin; CALBLM2 gives four
 //    closed fins at 90 deg (upper, starboard, lower, port), each the triangle root leading
 //    edge (17.22 ft, on the hull) - tip (25.93 ft, 4.25 ft from the axis) - root trailing
-//    edge (25 ft, on the tail). The "three fins" disagrees with the DATA; the DATA
-//    win. The plates are 0.06 ft thick: CALBALM draws the side fins edge on as a strip
+//    edge (25 ft, on the tail). A description with three fins disagrees with the DATA; the
+//    DATA win. The plates are 0.06 ft thick: CALBALM draws the side fins edge on as a strip
 //    0.03 ft either side of the axis;
 //  - load band: CALBLM2's outline of the load band is where the plane 2.33 ft below the axis
 //    meets the hull (checked: at the 13 of its 23 stations that are also XBAL stations,

@@ -117,7 +117,9 @@ TEST(StaticEquilibrium, WithTheLumpedTetherItConvergesToTheReportsAsNGrows) {
       EXPECT_GT(previous / worst, 3.0) << "N=" << N;  // ~4 per doubling
     }
     if (N == 80) {
-      EXPECT_LT(worst, 1e-4);  // the 1e-4 relative
+      // 80 segments: the lumped tether's discretisation error is then below 1e-4 relative of
+      // the continuous cable's equilibrium (it falls about 4 x per doubling, checked above).
+      EXPECT_LT(worst, 1e-4);
     }
     previous = worst;
   }
