@@ -279,11 +279,13 @@ using VectorX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 // axes) for the attachment at `r_top` moving with `v_top`, with `wind[j]` the wind at node
 // j = 0 .. N (earth axes, m/s; for automatic differentiation its dependence on the node's
 // position or on the wind may be carried in the scalar). `ydot` is resized to the state size.
-// Usable with S = double or Eigen::AutoDiffScalar.
+// `ground_force`, when given, receives the sum of the magnitudes of the ground's forces on
+// the nodes (N). Usable with S = double or Eigen::AutoDiffScalar.
 template <class S>
 void dynamic_derivatives(const LumpedTether& tether, const VectorX<S>& y, const Vector3<S>& r_top,
                          const Vector3<S>& v_top, const std::vector<Vector3<S>>& wind,
-                         VectorX<S>& ydot, Vector3<S>& force_on_balloon);
+                         VectorX<S>& ydot, Vector3<S>& force_on_balloon,
+                         double* ground_force = nullptr);
 // The same in a uniform wind `wind_speed` (m/s, +x).
 template <class S>
 void dynamic_derivatives(const LumpedTether& tether, const VectorX<S>& y, const Vector3<S>& r_top,
@@ -329,7 +331,7 @@ Vector3<S> node_ground_force(const LumpedTether& t, const Vector3<S>& r, const V
 template <class S>
 void dynamic_derivatives(const LumpedTether& t, const VectorX<S>& y, const Vector3<S>& r_top,
                          const Vector3<S>& v_top, const std::vector<Vector3<S>>& wind,
-                         VectorX<S>& ydot, Vector3<S>& force_on_balloon) {
+                         VectorX<S>& ydot, Vector3<S>& force_on_balloon, double* ground_force) {
   using std::sqrt;
   const int N = t.segments();
   const int m = N - 1;
@@ -372,10 +374,14 @@ void dynamic_derivatives(const LumpedTether& t, const VectorX<S>& y, const Vecto
     fb += (0.5 * lambda) * tether_detail::normal_drag<S>(e, wb - vb, c_d);
   }
   const double mass = t.node_mass();
+  if (ground_force) *ground_force = 0.0;
   for (int j = 1; j < N; ++j) {
     const Vector3<S> v = velocity(j);
-    const Vector3<S> f = force[static_cast<std::size_t>(j)] +
-                         tether_detail::node_ground_force<S>(t, position(j), v);
+    const Vector3<S> ground = tether_detail::node_ground_force<S>(t, position(j), v);
+    if (ground_force)
+      *ground_force += Vec3(scalar_value(ground.x()), scalar_value(ground.y()),
+                            scalar_value(ground.z())).norm();
+    const Vector3<S> f = force[static_cast<std::size_t>(j)] + ground;
     ydot.template segment<3>(3 * (j - 1)) = v;
     ydot.template segment<3>(3 * (m + j - 1)) = f / mass;
   }

@@ -219,7 +219,8 @@ void TetheredSystem::derivatives(double t, const double* y, double* dy) {
     Eigen::VectorXd yt = Eigen::Map<const Eigen::VectorXd>(y + nb, nt);
     Eigen::VectorXd ydot_t(nt);
     Vector3<double> force;
-    dynamic_derivatives<double>(tether_, yt, rc, vc, node_winds(t, yt, rc), ydot_t, force);
+    dynamic_derivatives<double>(tether_, yt, rc, vc, node_winds(t, yt, rc), ydot_t, force,
+                                &contact);
     F_tether = force;
     std::copy(ydot_t.data(), ydot_t.data() + nt, dy + nb);
     last_.nodes.assign(1, Vec3::Zero());

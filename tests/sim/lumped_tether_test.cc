@@ -709,6 +709,35 @@ TEST(DynamicTether, StartsAtRestInEquilibrium) {
   }
 }
 
+TEST(DynamicTether, ReportsTheGroundsForceOnItsNodes) {
+  // At rest on the ground (2 m/s, the attachment 50 m out and 20 m up: several nodes lie on
+  // it) the nodes are where the quasi-static solve put them and do not move, so the ground's
+  // forces are the solve's contact forces: their magnitudes add up to the same total, to
+  // the rounding of a sum of 20 terms (1e-12 relative). In flight (20 m/s) no node touches.
+  models::BalloonParameters bp;
+  const LumpedTether t(TetherParameters::from(bp, 20));
+  const NeumarkCase c20 = neumark_case(20.0);
+  for (const auto& [V, top] : {std::pair{2.0, Vec3(50, 0, -20)},
+                               std::pair{20.0, attachment_of(c20.eq.tether)}}) {
+    SCOPED_TRACE(fmt::format("V = {}", V));
+    QuasiStaticSolution s;
+    const Eigen::VectorXd y = equilibrium_dynamic_state(t, top, V, &s);
+    double expected = 0.0;
+    for (const Vec3& f : s.contact_forces) expected += f.norm();
+    const std::vector<Vec3> wind(static_cast<std::size_t>(t.segments() + 1), Vec3(V, 0.0, 0.0));
+    Eigen::VectorXd ydot;
+    Vec3 force;
+    double ground = -1.0;
+    dynamic_derivatives<double>(t, y, top, Vec3::Zero(), wind, ydot, force, &ground);
+    if (V < 10.0) {
+      ASSERT_GT(expected, 0.0) << "the cable must lie on the ground";
+      EXPECT_NEAR(ground, expected, 1e-12 * expected);
+    } else {
+      EXPECT_EQ(ground, 0.0);
+    }
+  }
+}
+
 // An elastic cable held nearly straight up (the balloon at 2.5 m/s pulls the attachment
 // 3.5 mm beyond the unstretched length): from its straight start Newton stalled at a
 // scaled residual of 0.62; the solve continues from a sagging cable instead. Its solution
