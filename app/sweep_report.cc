@@ -273,28 +273,29 @@ void write_tether(const CaseRun& run, std::size_t a, const fs::path& dir) {
 
 // The 1973 model's own tables (its points; another model has its ModeSets only):
 // aero.csv, springs.csv, uncoupled.csv.
-void write_aero(const CaseRun& run, std::size_t a, const fs::path& dir) {
+// aero.csv or springs.csv: V and one of the model's value lists at each speed.
+template <class Values>
+void write_point_table(const CaseRun& run, std::size_t a, const fs::path& file,
+                       const std::vector<std::string_view>& columns, Values values) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
-  CsvTable aero(dir / "aero.csv", with_v(linear::aero_columns(ax.axis)));
+  CsvTable table(file, with_v(columns));
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const auto& pt = ax.points[i];
-    aero.number(pt.V);
-    for (double v : pt.model.aero) aero.number(v);
-    aero.end_row();
+    table.number(pt.V);
+    for (double v : values(pt.model)) table.number(v);
+    table.end_row();
   }
-  aero.write();
+  table.write();
+}
+
+void write_aero(const CaseRun& run, std::size_t a, const fs::path& dir) {
+  write_point_table(run, a, dir / "aero.csv", linear::aero_columns(run.sweep.axes[a].axis),
+                    [](const linear::AxisModel& m) -> const auto& { return m.aero; });
 }
 
 void write_springs(const CaseRun& run, std::size_t a, const fs::path& dir) {
-  const linear::AxisSweep& ax = run.sweep.axes[a];
-  CsvTable springs(dir / "springs.csv", with_v(linear::spring_columns(ax.axis)));
-  for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
-    const auto& pt = ax.points[i];
-    springs.number(pt.V);
-    for (double v : pt.model.springs) springs.number(v);
-    springs.end_row();
-  }
-  springs.write();
+  write_point_table(run, a, dir / "springs.csv", linear::spring_columns(run.sweep.axes[a].axis),
+                    [](const linear::AxisModel& m) -> const auto& { return m.springs; });
 }
 
 void write_uncoupled(const CaseRun& run, std::size_t a, const fs::path& dir) {
