@@ -26,6 +26,7 @@
 #include "linear/sweep.h"
 #include "models/errors.h"
 #include "render/crosscheck_plot.h"
+#include "render/crosscheck_response_plot.h"
 
 namespace kytoon::app {
 
@@ -314,6 +315,104 @@ std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const Che
   return points;
 }
 
+// The stem of a mode's response table and plot at its speed: response-<mode>-V<speed>.
+std::string response_stem(const sim::CrosscheckMode& m) {
+  return fmt::format("response-{}-V{:g}", m.mode, m.V);
+}
+
+// A coordinate's column in response.csv (lengths in m, angles in deg) and its plot label.
+std::string response_column(const sim::ResponseHistory& h, std::size_t i, const char* part) {
+  return fmt::format("{}{}{}", h.coordinates[i], part, h.rotation[i] ? "_deg" : "");
+}
+std::string response_label(const sim::ResponseHistory& h, std::size_t i) {
+  static const std::map<std::string, std::string> greek = {
+      {"theta", "\u03b8"}, {"phi", "\u03c6"}, {"psi", "\u03c8"}};
+  const auto it = greek.find(h.coordinates[i]);
+  return fmt::format("{} ({})", it == greek.end() ? h.coordinates[i] : it->second,
+                     h.rotation[i] ? "deg" : "m");
+}
+
+// The poles of a mode's fit, by descending energy: root, energy share, whether it is the
+// selected one, and its terms in each coordinate in response.csv's units (m, deg):
+// exp(re (t - t_ref)) (cos cos(im t) + sin sin(im t)), t in s from the perturbation.
+json poles_json(const sim::CrosscheckMode& m, Axis axis) {
+  const sim::ResponseHistory h = sim::response_history(m, axis);
+  json poles = json::array();
+  for (std::size_t p = 0; p < m.fit.poles.size(); ++p) {
+    const sim::FittedPole& f = m.fit.poles[p];
+    json terms = json::object();
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double unit = h.rotation[i] ? m.arc_length * M_PI / 180.0 : 1.0;  // channel per CSV
+      terms[response_column(h, i, "")] = {{"cos", f.cos_amplitude.at(i) / unit},
+                                          {"sin", f.sin_amplitude.at(i) / unit}};
+    }
+    poles.push_back({{"re", f.root.real()},
+                     {"im", f.root.imag()},
+                     {"energy_fraction", f.energy_fraction},
+                     {"selected", p == m.fit.selected},
+                     {"t_ref", f.t_ref},
+                     {"terms", terms}});
+  }
+  return poles;
+}
+
+// Writes the mode's response-<mode>-V<speed>.csv and .png/.svg into `folder`: the record of
+// its perturbed simulation, the fitted sum and the selected term's envelope in the window.
+// Returns the files' json entry, or null when the simulation did not run.
+json write_response(const sim::CrosscheckMode& m, Axis axis, const std::string& name,
+                    const std::string& note, const fs::path& folder) {
+  if (m.record_t.empty()) return nullptr;
+  const sim::ResponseHistory h = sim::response_history(m, axis);
+  const std::string stem = response_stem(m);
+  std::vector<std::string> cols = {"t", "in_window"};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (const char* part : {"", "_fitted", "_envelope"}) cols.push_back(response_column(h, i, part));
+  CsvTable csv(folder / (stem + ".csv"), cols);
+  const auto shown = [&](std::size_t i, double v) { return h.rotation[i] ? v * 180.0 / M_PI : v; };
+  for (std::size_t k = 0; k < h.t.size(); ++k) {
+    const bool in = k < h.window;
+    csv.number(h.t[k]).number(in ? 1 : 0);
+    for (std::size_t i = 0; i < 3; ++i) {
+      csv.number(shown(i, h.response[i][k]));
+      if (in) csv.number(shown(i, h.fitted[i][k])).number(shown(i, h.envelope[i][k]));
+      else csv.text("").text("");
+    }
+    csv.end_row();
+  }
+  csv.write();
+
+  render::ResponsePlotData d;
+  d.mode = m.mode;
+  d.name = name;
+  d.V = m.V;
+  d.t = h.t;
+  d.window = h.window;
+  for (std::size_t i = 0; i < 3; ++i) {
+    render::ResponseChannel c;
+    c.label = response_label(h, i);
+    for (double v : h.response[i]) c.response.push_back(shown(i, v));
+    for (double v : h.fitted[i]) c.fitted.push_back(shown(i, v));
+    for (double v : h.envelope[i]) c.envelope.push_back(shown(i, v));
+    d.channels.push_back(std::move(c));
+  }
+  d.report = m.report;
+  d.linearized = m.linearized;
+  if (m.fitted_ok) {
+    d.fitted = m.fit.root;
+    d.spread_re = m.fit.uncertainty_re;
+    d.spread_im = m.fit.uncertainty_im;
+  }
+  d.note = note;
+  render::write_response_plot(d, {}, folder / stem);
+  json j = {{"csv", stem + ".csv"},
+            {"plot", stem + ".png"},
+            {"samples", h.t.size()},
+            {"dt", h.t.size() > 1 ? h.t[1] - h.t[0] : 0.0},
+            {"window_samples", h.window}};
+  if (h.window > 0) j["window"] = {h.t.front(), h.t[h.window - 1]};
+  return j;
+}
+
 // Writes one case's cross-check into `folder` (existing), shown to the user as `shown`;
 // returns the text to print once the result is in place.
 std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
@@ -329,6 +428,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                 "rel_linearized_report", "rel_fitted_linearized", "level1", "level2"});
   json rows = json::array();
   std::string table, weak_lines;
+  int responses = 0;
   const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
   for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
@@ -351,7 +451,9 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"peak_amplitude_deg", m.peak_amplitude_deg},
                   {"normalising_coordinate", m.normalising},
                   {"residual_rms", m.fit.residual_rms},
-                  {"samples", m.fit.samples}};
+                  {"samples", m.fit.samples},
+                  {"model_order", m.fit.model_order},
+                  {"poles", poles_json(m, axis)}};
       } else {
         for (int i = 0; i < 8; ++i) csv.text("");
       }
@@ -380,6 +482,15 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"level1", l1},
                   {"level2", l2}};
       if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
+      const json response = write_response(
+          m, axis, name,
+          fmt::format("{:g} deg perturbation of {}, {} tether; {}", m.amplitude_deg,
+                      m.normalising, request.tether, c.title),
+          folder);
+      if (!response.is_null()) {
+        row["response"] = response;
+        ++responses;
+      }
       rows.push_back(row);
       table += fmt::format("  {:5g}  {:24s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
                            linear::describe_mode(name, m.mode), z(m.report), z(m.consistent), z(m.linearized), m.mac,
@@ -396,8 +507,14 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
   std::vector<render::CrosscheckPlotRow> plot_rows;
   for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
-      render::CrosscheckPlotRow row{m.V, m.mode, m.report, m.linearized, std::nullopt,
-                                    std::nullopt, std::nullopt};
+      render::CrosscheckPlotRow row;
+      row.V = m.V;
+      row.mode = m.mode;
+      const auto found = physical.find(m.mode);
+      row.name = found == physical.end() ? std::string() : found->second;
+      row.axis = k.axes.size() > 1 ? std::string(linear::axis_name(axis)) : std::string();
+      row.report = m.report;
+      row.linearized = m.linearized;
       if (m.fitted_ok) {
         row.fitted = m.fit.root;
         row.fitted_spread_re = m.fit.uncertainty_re;
@@ -468,12 +585,17 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
       "pitch-rate drag);\n  consistent: the same in the nonlinear model's aerodynamic axes, "
       "with the pitch rate's drag;\n  MAC: of the linearized and the linear mode vectors (! "
       "below {:g}: a weak match);\n  L1: linearized vs consistent within {:g} %, L2: fitted vs "
-      "linearized within {:g} % (docs/validation.md)\n{}",
+      "linearized within {:g} % (docs/validation.md)\n{}{}",
       c.title, axes_text(k.axes), k.axes.size() > 1 ? "axes" : "axis", request.tether,
       settings.segments, request.added_mass, linear::option_name(settings.aero_axes),
       settings.amplitude_deg, shown.string(), header, table, weak_lines,
       linear::option_name(c.options.aero_axes), linear::option_name(c.options.pitch_rate_drag),
-      sim::kWeakMac, 100 * sim::kLevel1Tolerance, 100 * sim::kLevel2Tolerance, movies);
+      sim::kWeakMac, 100 * sim::kLevel1Tolerance, 100 * sim::kLevel2Tolerance,
+      responses == 0 ? std::string()
+                     : fmt::format("  the nonlinear response and its fit: response-<mode>-V<speed>"
+                                   ".csv and .png ({} mode{})\n",
+                                   responses, responses == 1 ? "" : "s"),
+      movies);
 }
 
 // Where a command writes each chosen case: the result folder itself for one case, its case

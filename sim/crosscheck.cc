@@ -97,13 +97,22 @@ void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear:
   }
 
   // Channels: the axis's coordinates, rotations weighted by `length` (comparable to metres),
-  // up to the first sample beyond the amplitude bound.
+  // up to the first sample beyond the amplitude bound. The record keeps every sample.
   const auto c = axis_coordinates(axis);
   std::vector<std::vector<double>> channels(3);
   double peak = 0.0;
-  for (const Sample& s : r.samples) {
+  bool inside = true;
+  out.arc_length = length;
+  out.record_t.clear();
+  for (auto& q : out.record) q.clear();
+  for (std::size_t j = 0; j < r.samples.size(); ++j) {
+    const Sample& s = r.samples[j];
     const auto q = report_coordinates(lin.equilibrium, s.cm_E, s.attitude);
-    if (std::abs(q(normalising)) > bound) break;
+    // The output times as the fit takes them (sample j at j dt).
+    out.record_t.push_back(static_cast<double>(j) * dt);
+    for (std::size_t i = 0; i < 3; ++i) out.record[i].push_back(q(c[i]));
+    inside = inside && std::abs(q(normalising)) <= bound;
+    if (!inside) continue;
     peak = std::max(peak, std::abs(q(normalising)));
     for (int i = 0; i < 3; ++i)
       channels[static_cast<std::size_t>(i)].push_back(q(c[i]) * (is_rotation(c[i]) ? length : 1.0));
@@ -130,6 +139,31 @@ void fit_mode_response(TetheredSystem& system, const Linearization& lin, linear:
     r.samples.resize(std::min(r.samples.size(), n));  // the fitted window
     out.response = std::move(r.samples);
   }
+}
+
+ResponseHistory response_history(const CrosscheckMode& mode, linear::Axis axis) {
+  ResponseHistory h;
+  h.axis = axis;
+  const auto c = axis_coordinates(axis);
+  for (std::size_t i = 0; i < 3; ++i) {
+    h.coordinates[i] = coordinate_name(c[i]);
+    h.rotation[i] = is_rotation(c[i]);
+    h.response[i] = mode.record[i];
+  }
+  h.t = mode.record_t;
+  if (!mode.fitted_ok) return h;
+  const ResponseFit& f = mode.fit;
+  h.window = std::min(h.t.size(), static_cast<std::size_t>(f.samples));
+  const FittedPole& pole = f.poles.at(f.selected);
+  for (std::size_t i = 0; i < 3; ++i) {
+    // The fit's channels hold the rotations as arcs of arc_length.
+    const double unit = h.rotation[i] ? mode.arc_length : 1.0;
+    for (std::size_t k = 0; k < h.window; ++k) {
+      h.fitted[i].push_back(f.fitted.at(i).at(k) / unit);
+      h.envelope[i].push_back(pole_envelope(pole, i, h.t[k]) / unit);
+    }
+  }
+  return h;
 }
 
 SystemConfig crosscheck_system(const CrosscheckSettings& settings,

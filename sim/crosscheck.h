@@ -13,7 +13,9 @@
 // the difference of linearized from report is the physics gap (Level 3).
 #pragma once
 
+#include <array>
 #include <complex>
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -70,12 +72,40 @@ struct CrosscheckMode {
   // nonlinear response's samples.
   Eigen::Matrix<Complex, 6, 1> perturbation = Eigen::Matrix<Complex, 6, 1>::Zero();
   std::vector<Sample> response;
+  // The whole perturbed simulation as the fit reads it (kept whenever the simulation ran,
+  // also when the fit failed): the output times t_k = k dt, s, and the axis's three
+  // coordinates (axis_coordinates order: x, z, theta or y, phi, psi) as deviations from the
+  // equilibrium, m and rad. The fit window is its first fit.samples samples; the fit's
+  // channels are these with the rotations as arcs of `arc_length` (m per rad).
+  std::vector<double> record_t;
+  std::array<std::vector<double>, 3> record;
+  double arc_length = 0.0;                      // m, CBAR / 2
   // |a - b| / |b|.
   double rel_linearized_consistent = 0.0, rel_linearized_report = 0.0;
   double rel_fitted_linearized = 0.0;
   bool level1_applicable = false;  // quasi-static tether, report added mass
   bool level1_pass = false, level2_pass = false;
 };
+
+// A mode's response as a table and a plot show it (response_history): the record at every
+// output time and, inside the fit window, the fitted sum of exponentials and the envelope of
+// the selected pole's term (its other poles included in the sum: harmonics, weakly excited
+// modes), rotations in rad.
+struct ResponseHistory {
+  linear::Axis axis = linear::Axis::longitudinal;
+  std::array<std::string, 3> coordinates;  // "x", "z", "theta" or "y", "phi", "psi"
+  std::array<bool, 3> rotation{};          // coordinate is an angle (rad), else a length (m)
+  std::vector<double> t;                   // s
+  std::array<std::vector<double>, 3> response;  // the nonlinear response, m or rad
+  std::size_t window = 0;                  // samples [0, window) are the fit window
+  // Inside the window (size `window`, empty without a fit): the fitted sum of all poles'
+  // terms and the envelope (>= 0) of the selected pole's term, m or rad.
+  std::array<std::vector<double>, 3> fitted, envelope;
+};
+
+// The history of a mode whose simulation ran (record_t not empty); without a fit
+// (fitted_ok false) the window is empty.
+ResponseHistory response_history(const CrosscheckMode& mode, linear::Axis axis);
 
 // The nonlinear model the cross-check linearizes at wind speed V: the settings' tether,
 // segments, added mass and aerodynamic axes, with the case's Cm,alphadot factor.

@@ -90,7 +90,8 @@ int automatic_order(const Eigen::VectorXd& s, double threshold, int cap) {
 }
 
 struct WindowFit {
-  std::vector<FittedPole> poles;  // Im >= 0, by descending energy
+  std::vector<FittedPole> poles;  // Im >= 0, by descending energy; t_ref as a sample index
+  Eigen::MatrixXd fitted;         // the fitted sum of all terms, sample x channel
   double residual_rms = 0.0;
   int order = 0;
   int pencil = 0;
@@ -183,9 +184,9 @@ WindowFit fit_window(const std::vector<std::vector<double>>& channels, int begin
   const Eigen::MatrixXd X = Phi.completeOrthogonalDecomposition().solve(data);
   if (!X.allFinite())
     throw NumericalError("response fit: the least-squares amplitudes are not finite");
-  const Eigen::MatrixXd residual = data - Phi * X;
-
   WindowFit w;
+  w.fitted = Phi * X;
+  const Eigen::MatrixXd residual = data - w.fitted;
   w.order = M;
   w.pencil = L;
   w.decimation = q;
@@ -195,7 +196,17 @@ WindowFit fit_window(const std::vector<std::vector<double>>& channels, int begin
   for (const Group& g : groups) {
     const double e =
         (Phi.middleCols(g.column, g.width) * X.middleRows(g.column, g.width)).squaredNorm();
-    w.poles.push_back({g.root, e});
+    // The amplitudes on the unnormalised basis exp((k - k_ref) log rho) (cos, sin)(k theta).
+    FittedPole f;
+    f.root = g.root;
+    f.energy_fraction = e;
+    f.t_ref = g.root.real() > 0.0 ? n - 1 : 0;  // k_ref of the basis above
+    for (Eigen::Index c = 0; c < X.cols(); ++c) {
+      f.cos_amplitude.push_back(X(g.column, c) / column_norm(g.column));
+      f.sin_amplitude.push_back(g.width == 2 ? X(g.column + 1, c) / column_norm(g.column + 1)
+                                             : 0.0);
+    }
+    w.poles.push_back(std::move(f));
     total += e;
   }
   for (FittedPole& f : w.poles)
@@ -230,6 +241,17 @@ void check_options(const FitOptions& o) {
 }
 
 }  // namespace
+
+double pole_term(const FittedPole& pole, std::size_t c, double t, double t0) {
+  const double phase = pole.root.imag() * (t - t0);
+  return std::exp(pole.root.real() * (t - pole.t_ref)) *
+         (pole.cos_amplitude.at(c) * std::cos(phase) + pole.sin_amplitude.at(c) * std::sin(phase));
+}
+
+double pole_envelope(const FittedPole& pole, std::size_t c, double t) {
+  return std::exp(pole.root.real() * (t - pole.t_ref)) *
+         std::hypot(pole.cos_amplitude.at(c), pole.sin_amplitude.at(c));
+}
 
 ResponseFit fit_response(const std::vector<std::vector<double>>& channels, double t0, double dt,
                          std::optional<std::complex<double>> expected, const FitOptions& options) {
@@ -298,10 +320,17 @@ ResponseFit fit_response(const std::vector<std::vector<double>>& channels, doubl
 
   ResponseFit fit;
   fit.poles = full.poles;
+  for (FittedPole& f : fit.poles) f.t_ref = t0 + f.t_ref * dt;
   const FittedPole& selected =
       expected ? nearest(full.poles, {expected->real(), std::abs(expected->imag())})
                : full.poles.front();
   fit.root = selected.root;
+  fit.selected = static_cast<std::size_t>(&selected - full.poles.data());
+  fit.fitted.resize(channels.size());
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    const Eigen::VectorXd column = full.fitted.col(static_cast<Eigen::Index>(c));
+    fit.fitted[c].assign(column.data(), column.data() + column.size());
+  }
   fit.uncertainty_re = 0.0;
   fit.uncertainty_im = 0.0;
   for (int w = 0; w < kSubWindows; ++w) {

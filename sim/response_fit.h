@@ -59,6 +59,7 @@
 #pragma once
 
 #include <complex>
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -85,17 +86,36 @@ struct FittedPole {
   // Share of the signal energy carried by this pole's terms (both of a conjugate pair):
   // sum over channels and samples of the squared term, over the sum of those of all poles
   // (the terms are not orthogonal, so this is not a share of the data's energy). 0 .. 1.
-  double energy_fraction;
+  double energy_fraction = 0.0;
+  // The pole's term in channel c, as the amplitude fit found it (both members of a pair):
+  //   y_c(t) = exp(sigma (t - t_ref)) (cos_amplitude[c] cos(omega (t - t0))
+  //                                    + sin_amplitude[c] sin(omega (t - t0))),
+  // t0 the time of the first sample; t_ref is the last sample's time for a growing term and
+  // t0 otherwise (so that no amplitude overflows). A real pole has sin_amplitude 0; a real
+  // negative z (omega = pi / dt) alternates in sign through the cosine. Units of the data.
+  double t_ref = 0.0;  // s
+  std::vector<double> cos_amplitude, sin_amplitude;  // one per channel
 };
+
+// The value of `pole`'s term in channel c at time t (s) of a fit whose first sample is at t0.
+double pole_term(const FittedPole& pole, std::size_t c, double t, double t0);
+// The envelope of that term, exp(sigma (t - t_ref)) sqrt(cos_amplitude^2 + sin_amplitude^2),
+// >= 0: the term lies within +-envelope.
+double pole_envelope(const FittedPole& pole, std::size_t c, double t);
 
 struct ResponseFit {
   std::vector<FittedPole> poles;  // all with Im >= 0 (conjugates merged), by descending energy
   std::complex<double> root;      // the selected pole's lambda, 1/s
+  std::size_t selected = 0;       // its index in `poles`
   double uncertainty_re;          // spread of Re(root) over the sub-window fits, 1/s (see above)
   double uncertainty_im;          // spread of Im(root) over the sub-window fits, 1/s
   // rms over all channels and samples of the data minus the fitted sum of exponentials (all
   // poles), relative to the rms of the data; near 1 means nothing was fitted.
   double residual_rms;
+  // The fitted sum of exponentials (all poles) of each channel at each sample, as the
+  // residual above measures it: fitted[c][k] = sum over poles of pole_term(pole, c, t_k, t0)
+  // up to rounding.
+  std::vector<std::vector<double>> fitted;
   int model_order;                // M used (poles counted with their conjugates)
   int pencil;                     // L used for the full window
   int decimation;                 // q used for the full window's pencil (see above)

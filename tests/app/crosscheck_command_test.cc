@@ -3,12 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "models/errors.h"
+#include "render/chart.h"
 #include "support/temp_dir.h"
 
 namespace kytoon::app {
@@ -19,6 +24,28 @@ const std::string kScenario = std::string(KYTOON_SOURCE_DIR) + "/scenarios/lrc-r
 nlohmann::json read_json(const std::filesystem::path& f) {
   std::ifstream in(f);
   return nlohmann::json::parse(in);
+}
+
+// A CSV file as its header and rows of cells (no quoting: kytoon's tables have none here).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+Csv read_csv(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  Csv csv;
+  std::string line;
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line)) csv.rows.push_back(split(line));
+  return csv;
 }
 
 TEST(CrosscheckCommand, WritesOneRowPerModeAndSpeed) {
@@ -187,8 +214,8 @@ TEST(CrosscheckCommand, BadInputWritesNothing) {
 }
 
 // The linearizations and the modes' simulations run in parallel, each mode from its own copy
-// of its point's system: the tables, the summary and the printed report are the same byte for
-// byte for any number of threads (both axes at one speed: two linearizations, eight fits; ten
+// of its point's system: the tables (with every mode's response table), the summary and the
+// printed report are the same byte for byte for any number of threads (both axes at one speed: two linearizations, eight fits; ten
 // segments keep it short).
 TEST(CrosscheckCommand, ResultsDoNotDependOnTheThreads) {
   testing::TempDir tmp;
@@ -202,6 +229,7 @@ TEST(CrosscheckCommand, ResultsDoNotDependOnTheThreads) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   std::string csv, json, printed;
+  std::vector<std::string> response_csv;
   for (int threads : {1, 2, 3}) {
     SCOPED_TRACE(::testing::Message() << threads << " threads");
     r.threads = threads;
@@ -213,14 +241,22 @@ TEST(CrosscheckCommand, ResultsDoNotDependOnTheThreads) {
     for (std::size_t at; (at = text.find(name)) != std::string::npos;) text.replace(at, name.size(), "cc");
     const std::string c = read(tmp.path() / name / "crosscheck.csv"),
                       j = read(tmp.path() / name / "crosscheck.json");
-    ASSERT_EQ(read_json(tmp.path() / name / "crosscheck.json")["modes"].size(), 8u);
+    const auto modes = read_json(tmp.path() / name / "crosscheck.json")["modes"];
+    ASSERT_EQ(modes.size(), 8u);
+    std::vector<std::string> responses;  // every mode's response.csv
+    for (const auto& m : modes) {
+      ASSERT_TRUE(m.contains("response")) << m["mode"];
+      responses.push_back(read(tmp.path() / name / m["response"]["csv"].get<std::string>()));
+      EXPECT_GT(responses.back().size(), 100u) << m["mode"];
+    }
     if (threads == 1) {
-      csv = c, json = j, printed = text;
+      csv = c, json = j, printed = text, response_csv = responses;
       continue;
     }
     EXPECT_EQ(c, csv);
     EXPECT_EQ(j, json);
     EXPECT_EQ(text, printed);
+    EXPECT_EQ(responses, response_csv);
   }
   r.threads = -1;
   r.out = (tmp.path() / "bad").string();
@@ -232,6 +268,103 @@ TEST(CrosscheckCommand, ResultsDoNotDependOnTheThreads) {
     EXPECT_EQ(e.key(), "--threads");
   }
   EXPECT_FALSE(std::filesystem::exists(tmp.path() / "bad"));
+}
+
+// The response a user judges the fit by: response-<mode>-V<speed>.csv with its header (the
+// units in the names: t in s, lengths in m, angles _deg), one row per output time of the
+// simulation, the window flags on the fit's window, the fitted sum equal to the sum of the
+// fitted terms of crosscheck.json, no NaN; and its plot.
+TEST(CrosscheckCommand, WritesTheResponseAndItsFit) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.axis = "longitudinal";
+  r.speeds = {30.0};
+  r.mode = "long-1";  // growing: the window ends before the record (at the 2 deg bound)
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  EXPECT_NE(out.str().find("response-<mode>-V<speed>.csv"), std::string::npos) << out.str();
+  const auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 1u);
+  const auto& m = j["modes"][0];
+  const auto& response = m["response"];
+  EXPECT_EQ(response["csv"], "response-long-1-V30.csv");
+  EXPECT_EQ(response["plot"], "response-long-1-V30.png");
+  const std::filesystem::path file = tmp.path() / "cc" / "response-long-1-V30.csv";
+  const Csv csv = read_csv(file);
+  EXPECT_EQ(csv.header, (std::vector<std::string>{"t", "in_window", "x", "x_fitted", "x_envelope",
+                                                  "z", "z_fitted", "z_envelope", "theta_deg",
+                                                  "theta_fitted_deg", "theta_envelope_deg"}));
+  const auto samples = response["samples"].get<std::size_t>();
+  const auto window = response["window_samples"].get<std::size_t>();
+  ASSERT_EQ(csv.rows.size(), samples);
+  EXPECT_EQ(window, m["fitted"]["samples"].get<std::size_t>());
+  ASSERT_LT(window, samples);
+  const double dt = response["dt"].get<double>();
+  for (std::size_t k = 0; k < samples; ++k) {
+    const auto& row = csv.rows[k];
+    ASSERT_EQ(row.size(), csv.header.size()) << k;
+    // The output times are k dt, the same product, written in the shortest form that reads
+    // back to the same double: equal.
+    EXPECT_DOUBLE_EQ(std::stod(row[0]), static_cast<double>(k) * dt) << k;
+    const bool in = k < window;
+    EXPECT_EQ(row[1], in ? "1" : "0") << k;
+    for (std::size_t c = 2; c < row.size(); ++c) {
+      const bool fit_column = (c - 2) % 3 != 0;
+      EXPECT_EQ(row[c].empty(), fit_column && !in) << k << " " << csv.header[c];
+      if (!row[c].empty()) {
+        EXPECT_TRUE(std::isfinite(std::stod(row[c]))) << k << " " << c;
+      }
+    }
+  }
+  // The window of the json is the first and last in-window time.
+  EXPECT_DOUBLE_EQ(std::stod(csv.rows[window - 1][0]), m["fitted"]["window"][1].get<double>());
+  EXPECT_EQ(response["window"], m["fitted"]["window"]);
+  // theta passes the 2 deg bound on the first row after the window, not before.
+  EXPECT_LE(std::abs(std::stod(csv.rows[window - 1][8])), 2.0);
+  EXPECT_GT(std::abs(std::stod(csv.rows[window][8])), 2.0);
+  // The fitted columns are the sum of the json's terms exp(re (t - t_ref)) (cos cos(im t) +
+  // sin sin(im t)). Both files read back exactly; the fit evaluates its basis in another
+  // order (normalised columns, powers of the sample index) and the terms (up to 16, which
+  // partly cancel) each carry a few ulp of rounding: 1e-9 of the column's largest value.
+  for (const std::string coordinate : {"x", "z", "theta_deg"}) {
+    const auto col = static_cast<std::size_t>(
+        std::find(csv.header.begin(), csv.header.end(), coordinate) - csv.header.begin());
+    double scale = 0.0;
+    for (std::size_t k = 0; k < window; ++k)
+      scale = std::max(scale, std::abs(std::stod(csv.rows[k][col])));
+    for (std::size_t k : {std::size_t{0}, window / 3, window / 2, window - 1}) {
+      const double t = std::stod(csv.rows[k][0]);
+      double sum = 0.0;
+      for (const auto& pole : m["fitted"]["poles"]) {
+        const auto& term = pole["terms"][coordinate];
+        const double im = pole["im"].get<double>();
+        sum += std::exp(pole["re"].get<double>() * (t - pole["t_ref"].get<double>())) *
+               (term["cos"].get<double>() * std::cos(im * t) +
+                term["sin"].get<double>() * std::sin(im * t));
+      }
+      EXPECT_NEAR(std::stod(csv.rows[k][col + 1]), sum, 1e-9 * scale) << coordinate << " " << k;
+    }
+  }
+  int selected = 0;
+  for (const auto& pole : m["fitted"]["poles"]) selected += pole["selected"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(selected, 1);
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  // The plot, in both formats.
+  const auto png = render::read_png_info(tmp.path() / "cc" / "response-long-1-V30.png");
+  EXPECT_EQ(png.width, 1400);
+  EXPECT_EQ(png.height, 1000);
+  EXPECT_GT(png.non_white, 10000u);  // three panels of curves and text, not a blank page
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "cc" / "response-long-1-V30.svg"));
+  // Without the simulation there is no response.
+  r.settings.fit = false;
+  run_crosscheck_command(r, out, false);
+  EXPECT_FALSE(std::filesystem::exists(file));
+  EXPECT_FALSE(read_json(tmp.path() / "cc" / "crosscheck.json")["modes"][0].contains("response"));
 }
 
 TEST(LinearizeCommand, MatchesEveryModeOfBothAxes) {

@@ -1,4 +1,4 @@
-// Tests the linear-versus-nonlinear cross-check chart (render/crosscheck_plot): two panels on one V axis, one series per mode and source in the mode's colour, error bars of the fit's spread, the single-speed case (symbols, no lines), the legend, bad input, and the PNG/SVG files.
+// Tests the linear-versus-nonlinear cross-check chart (render/crosscheck_plot): two panels on one V axis in the speed plot's order, one series per mode and source in the mode's colour, error bars of the fit's spread, the single-speed figure (the complex plane, labelled, nothing clipped), the legend, bad input, and the PNG/SVG files.
 #include "support/temp_dir.h"
 #include <gtest/gtest.h>
 
@@ -87,8 +87,9 @@ TEST(CrosscheckPlot, TwoPanelsShareAVAxisThatCoversTheSpeeds) {
   const Figure fig = crosscheck_figure(sample_rows(), {"case", "sub", 1400, 1000});
   ASSERT_EQ(fig.panels.size(), 2u);
   EXPECT_TRUE(fig.share_x);
-  EXPECT_NE(fig.panels[0].y.label.find("Re("), std::string::npos);
-  EXPECT_NE(fig.panels[1].y.label.find("Im("), std::string::npos);
+  // The speed plot's order (render/root_plots.h): frequency above, decay rate below.
+  EXPECT_NE(fig.panels[0].y.label.find("Im("), std::string::npos);
+  EXPECT_NE(fig.panels[1].y.label.find("Re("), std::string::npos);
   for (const auto& p : fig.panels) {
     ASSERT_TRUE(p.x.range);
     EXPECT_LE(p.x.range->lo, 10);
@@ -96,13 +97,13 @@ TEST(CrosscheckPlot, TwoPanelsShareAVAxisThatCoversTheSpeeds) {
     EXPECT_LT(p.x.range->hi - p.x.range->lo, 2 * 30);  // a nice range, not a wide margin
   }
   // Re: 0 inside with a tinted strip above it; every value (and bar end) inside.
-  const Range re = *fig.panels[0].y.range;
+  const Range re = *fig.panels[1].y.range;
   EXPECT_LT(re.lo, -1.58 * (0.7 + 0.3 * 40 / 30) * 1.02 - 0.05);
   EXPECT_GT(re.hi, 0.1057 * std::pow(40.0 / 30, 1.5));
-  ASSERT_EQ(fig.panels[0].shades.size(), 1u);
-  EXPECT_EQ(fig.panels[0].shades[0].y.lo, 0);
+  ASSERT_EQ(fig.panels[1].shades.size(), 1u);
+  EXPECT_EQ(fig.panels[1].shades[0].y.lo, 0);
   // Im: from (just below) 0 to above the highest frequency with its bar.
-  const Range im = *fig.panels[1].y.range;
+  const Range im = *fig.panels[0].y.range;
   EXPECT_LT(im.lo, 0);
   EXPECT_GT(im.hi, 3.91 * (0.8 + 0.2 * 40 / 30) + 0.04);
 }
@@ -134,8 +135,8 @@ TEST(CrosscheckPlot, OneSeriesPerModeAndSourceInTheModesColour) {
     }
   }
   // The values are the rows' parts: long-1 at 30 m/s (index 2).
-  const Series& re_rep = *find_series(fig.panels[0], "long-1 report");
-  const Series& im_lin = *find_series(fig.panels[1], "long-1 linearized");
+  const Series& re_rep = *find_series(fig.panels[1], "long-1 report");
+  const Series& im_lin = *find_series(fig.panels[0], "long-1 linearized");
   EXPECT_DOUBLE_EQ(re_rep.x[2], 30);
   EXPECT_DOUBLE_EQ(re_rep.y[2], 0.1057);  // (30/30)^1.5 = 1 exactly
   EXPECT_DOUBLE_EQ(im_lin.y[2], 1.392);
@@ -144,8 +145,8 @@ TEST(CrosscheckPlot, OneSeriesPerModeAndSourceInTheModesColour) {
 TEST(CrosscheckPlot, SpreadsGiveErrorBarsAroundTheFit) {
   const auto rows = sample_rows();
   const Figure fig = crosscheck_figure(rows, {});
-  const Series* bars_re = find_series(fig.panels[0], "long-1 fitted spread");
-  const Series* bars_im = find_series(fig.panels[1], "long-1 fitted spread");
+  const Series* bars_re = find_series(fig.panels[1], "long-1 fitted spread");
+  const Series* bars_im = find_series(fig.panels[0], "long-1 fitted spread");
   ASSERT_NE(bars_re, nullptr);
   ASSERT_NE(bars_im, nullptr);
   EXPECT_FALSE(bars_re->count_off_scale);  // bars are not points
@@ -174,31 +175,122 @@ TEST(CrosscheckPlot, SpreadsGiveErrorBarsAroundTheFit) {
   for (const auto& e : plain.legend) EXPECT_EQ(e.text.find("spread"), std::string::npos);
 }
 
-TEST(CrosscheckPlot, SingleSpeedDrawsSymbolsWithoutLines) {
+// Every symbol of every series of `fig`, drawn as `report` says, lies wholly inside its
+// panel's plot area: the symbol's box (marker_size px, at the 1400 x 1000 scale of these
+// figures) around the point's pixel position, by the panel's ranges and area.
+void expect_symbols_inside(const Figure& fig, const FigureReport& report) {
+  ASSERT_EQ(report.panels.size(), fig.panels.size());
+  for (std::size_t k = 0; k < fig.panels.size(); ++k) {
+    const PanelReport& pr = report.panels[k];
+    const Box& a = pr.area;
+    for (const auto& s : fig.panels[k].series) {
+      if (s.marker == Marker::none) continue;
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const double px = a.x0 + (s.x[i] - pr.x.lo) / (pr.x.hi - pr.x.lo) * (a.x1 - a.x0);
+        const double py = a.y1 - (s.y[i] - pr.y.lo) / (pr.y.hi - pr.y.lo) * (a.y1 - a.y0);
+        const double h = 0.5 * s.marker_size + 1;  // half the symbol and its line's width
+        EXPECT_GE(px - h, a.x0) << s.name;
+        EXPECT_LE(px + h, a.x1) << s.name;
+        EXPECT_GE(py - h, a.y0) << s.name;
+        EXPECT_LE(py + h, a.y1) << s.name;
+      }
+    }
+  }
+}
+
+std::vector<CrosscheckPlotRow> one_speed_rows() {
   std::vector<CrosscheckPlotRow> rows;
   for (const auto& r : sample_rows())
     if (r.V == 30) rows.push_back(r);
+  return rows;
+}
+
+// One speed: the roots in the complex plane (Re across, Im up), every mode's three sources as
+// single symbols, a label with the mode and its roots, nothing clipped.
+TEST(CrosscheckPlot, OneSpeedIsTheComplexPlaneWithLabelledRoots) {
+  auto rows = one_speed_rows();
   ASSERT_EQ(rows.size(), 2u);
+  rows[0].name = "swing";
   const Figure fig = crosscheck_figure(rows, {});
-  ASSERT_EQ(fig.panels.size(), 2u);
-  for (const auto& p : fig.panels) {
-    ASSERT_TRUE(p.x.range);
-    EXPECT_LT(p.x.range->lo, 30);
-    EXPECT_GT(p.x.range->hi, 30);
-    int symbols = 0;
-    for (const auto& s : p.series) {
-      if (s.name.find("spread") != std::string::npos) continue;  // a bar is a line by nature
-      EXPECT_TRUE(s.line_width == 0 || finite_points(s) <= 1) << s.name;
-      EXPECT_EQ(finite_points(s), 1u) << s.name;
-      EXPECT_NE(s.marker, Marker::none) << s.name;
-      ++symbols;
-    }
-    EXPECT_EQ(symbols, 2 * 3);  // two modes, three sources
+  ASSERT_EQ(fig.panels.size(), 1u);
+  const Panel& p = fig.panels[0];
+  EXPECT_NE(p.x.label.find("Re("), std::string::npos);
+  EXPECT_NE(p.y.label.find("Im("), std::string::npos);
+  int symbols = 0;
+  for (const auto& s : p.series) {
+    if (s.name.find("spread") != std::string::npos) continue;  // a bar is a line by nature
+    EXPECT_EQ(s.line_width, 0) << s.name;
+    EXPECT_EQ(finite_points(s), 1u) << s.name;
+    EXPECT_NE(s.marker, Marker::none) << s.name;
+    ++symbols;
   }
+  EXPECT_EQ(symbols, 2 * 3);  // two modes, three sources
+  // The report's root of long-1 is where the row has it: Re across, Im up.
+  const Series& rep = *find_series(p, "long-1 report");
+  EXPECT_DOUBLE_EQ(rep.x[0], 0.1057);
+  EXPECT_DOUBLE_EQ(rep.y[0], 1.392 * (0.4 + 0.6));
+  // The unstable side tinted; both ranges hold every value and bar end with room.
+  ASSERT_EQ(p.shades.size(), 1u);
+  EXPECT_EQ(p.shades[0].x.lo, 0);
+  EXPECT_GT(p.x.range->hi, 0.1057 + kSpreadRe);
+  EXPECT_LT(p.y.range->lo, 0);
+  ASSERT_EQ(p.labels.size(), 1u + 2u);  // the unstable side, then one per mode
+  EXPECT_EQ(p.labels[1].text, "long-1 (swing): fitted " + root_label(*rows[0].fitted) +
+                                  ", linearized " + root_label(rows[0].linearized) + ", report " +
+                                  root_label(rows[0].report));
+  EXPECT_FALSE(p.labels[1].optional);
+  EXPECT_EQ(root_label({-1.5, 3.25}), "\u22121.5000 + 3.2500i");
+  // The legend is the key of the sources (the labels name the modes).
+  ASSERT_EQ(fig.legend.size(), 3u);
+  EXPECT_EQ(fig.legend[0].marker, Marker::plus);
+
   const TempDir dir("single");
   const FigureReport r = write_crosscheck_plot(rows, {}, dir.path() / "one.png");
   EXPECT_TRUE(fs::exists(dir.path() / "one.png"));
-  for (const auto& p : r.panels) EXPECT_EQ(p.off_any(), 0);
+  EXPECT_EQ(r.panels[0].off_any(), 0);
+  expect_symbols_inside(fig, r);
+  EXPECT_EQ(r.labels_skipped, 0);
+  for (const Box& b : r.label_boxes) {  // every label inside the plot area
+    EXPECT_GE(b.x0, r.panels[0].area.x0);
+    EXPECT_LE(b.x1, r.panels[0].area.x1);
+    EXPECT_GE(b.y0, r.panels[0].area.y0);
+    EXPECT_LE(b.y1, r.panels[0].area.y1);
+  }
+  EXPECT_TRUE(has_text(r, p.labels[2].text));
+}
+
+// One speed, both axes: a complex plane per axis, stacked, each with its own modes; real roots
+// (on Im = 0) and a root at the largest Re are not cut by the frame.
+TEST(CrosscheckPlot, OneSpeedOfBothAxesHasAPlanePerAxis) {
+  auto rows = one_speed_rows();
+  for (auto& r : rows) r.axis = "longitudinal";
+  CrosscheckPlotRow real;
+  real.V = 30;
+  real.mode = "lat-1";
+  real.axis = "lateral";
+  real.report = {-1.7953, 0};
+  real.linearized = {-1.7953, 0};
+  real.fitted = cd(-1.7950, 0);
+  real.fitted_spread_re = 0.003;
+  real.fitted_spread_im = 0;
+  rows.push_back(real);
+  CrosscheckPlotRow lat3 = real;
+  lat3.mode = "lat-3";
+  lat3.report = lat3.linearized = {-2.817, 9.239};
+  lat3.fitted = cd(-2.8, 9.24);
+  rows.push_back(lat3);
+  const Figure fig = crosscheck_figure(rows, {});
+  ASSERT_EQ(fig.panels.size(), 2u);
+  EXPECT_FALSE(fig.share_x);
+  EXPECT_EQ(fig.panels[0].y.label.rfind("longitudinal", 0), 0u);
+  EXPECT_EQ(fig.panels[1].y.label.rfind("lateral", 0), 0u);
+  EXPECT_NE(find_series(fig.panels[1], "lat-1 fitted"), nullptr);
+  EXPECT_EQ(find_series(fig.panels[0], "lat-1 fitted"), nullptr);
+  const TempDir dir("axes");
+  const FigureReport r = write_crosscheck_plot(rows, {}, dir.path() / "both");
+  expect_symbols_inside(fig, r);
+  for (const auto& p : fig.panels)  // every mode's label drawn (the unstable side's may give way)
+    for (std::size_t i = 1; i < p.labels.size(); ++i) EXPECT_TRUE(has_text(r, p.labels[i].text));
 }
 
 TEST(CrosscheckPlot, LegendListsModesInTheirColoursThenTheSources) {

@@ -86,5 +86,44 @@ TEST(Crosscheck, UnknownModeIsAnInputError) {
   }
 }
 
+// The response a table and a plot show: the whole simulation, of which the fit window is
+// the first fit.samples samples. For the growing long-1 at 30 m/s the window ends where theta
+// first passes the 2 deg bound, before the end of the record; the fitted sum follows the
+// response inside it and the selected term's envelope grows at Re(lambda).
+TEST(Crosscheck, ResponseHistoryHoldsTheRecordAndTheFitsWindow) {
+  CrosscheckSettings s;
+  const auto p = crosscheck_point(kParams, kAero, linear::Axis::longitudinal, 30.0, {},
+                                  kLongitudinal30, {"long-1"}, s);
+  const CrosscheckMode& m = mode(p, "long-1");
+  ASSERT_TRUE(m.fitted_ok) << m.fit_failure;
+  const ResponseHistory h = response_history(m, linear::Axis::longitudinal);
+  EXPECT_EQ(h.coordinates, (std::array<std::string, 3>{"x", "z", "theta"}));
+  EXPECT_EQ(h.rotation, (std::array<bool, 3>{false, false, true}));
+  ASSERT_EQ(h.window, static_cast<std::size_t>(m.fit.samples));
+  ASSERT_GT(h.t.size(), h.window);  // the record goes on past the bound
+  EXPECT_DOUBLE_EQ(h.t[h.window - 1], m.window_end);
+  const double bound = s.max_amplitude_deg * M_PI / 180.0;
+  for (std::size_t k = 0; k < h.window; ++k) EXPECT_LE(std::abs(h.response[2][k]), bound) << k;
+  EXPECT_GT(std::abs(h.response[2][h.window]), bound);  // the first sample beyond it
+  for (std::size_t i = 0; i < 3; ++i) {
+    ASSERT_EQ(h.response[i].size(), h.t.size());
+    ASSERT_EQ(h.fitted[i].size(), h.window);
+    ASSERT_EQ(h.envelope[i].size(), h.window);
+    double rms = 0.0, err = 0.0;
+    for (std::size_t k = 0; k < h.window; ++k) {
+      rms += h.response[i][k] * h.response[i][k];
+      err += std::pow(h.fitted[i][k] - h.response[i][k], 2);
+      EXPECT_GE(h.envelope[i][k], 0.0);
+    }
+    // The fit's residual over all channels is ~1e-5 of the data here; 1e-3 per coordinate
+    // leaves room for a coordinate that carries less of the energy.
+    EXPECT_LT(std::sqrt(err / rms), 1e-3) << h.coordinates[i];
+    // The envelope grows as exp(Re(lambda) t) of the fitted root (to rounding).
+    const double ratio = h.envelope[i].back() / h.envelope[i].front();
+    EXPECT_NEAR(std::log(ratio), m.fit.root.real() * (h.t[h.window - 1] - h.t[0]), 1e-9)
+        << h.coordinates[i];
+  }
+}
+
 }  // namespace
 }  // namespace kytoon::sim

@@ -257,5 +257,54 @@ TEST(ResponseFit, RefusesBadInput) {
             std::string::npos);
 }
 
+// The fit's own history: `fitted` is the sum of every pole's term (pole_term, with the
+// amplitudes the least-squares fit found) at each sample, the residual is measured against
+// it, `selected` points at the chosen root, and each term lies within its envelope. A growing
+// pair, a decaying real pole and a slow pair on two channels.
+TEST(ResponseFit, FittedHistoryIsTheSumOfTheFittedTerms) {
+  const cd growing(0.1, 1.4), slow(-0.3, 0.4), real(-0.8, 0.0);
+  const double t0 = 1.5, dt = 0.02;
+  const int n = 800;
+  const Channels y = sample({{{growing, 1.0, 0.3}, {real, 0.5, 0.0}},
+                             {{growing, 0.2, -1.0}, {slow, 0.3, 0.7}, {real, -0.2, 0.0}}},
+                            t0, dt, n);
+  const ResponseFit f = fit_response(y, t0, dt, growing);
+  ASSERT_EQ(f.fitted.size(), 2u);
+  ASSERT_LT(f.selected, f.poles.size());
+  EXPECT_EQ(f.poles[f.selected].root, f.root);
+  double scale = 0.0;  // the largest |sample|, for relative tolerances
+  for (const auto& c : y)
+    for (double v : c) scale = std::max(scale, std::abs(v));
+  for (std::size_t c = 0; c < 2; ++c) {
+    ASSERT_EQ(f.fitted[c].size(), static_cast<std::size_t>(n));
+    for (const auto& pole : f.poles) {
+      ASSERT_EQ(pole.cos_amplitude.size(), 2u);
+      ASSERT_EQ(pole.sin_amplitude.size(), 2u);
+    }
+    for (int k : {0, 1, 137, 400, n - 2, n - 1}) {
+      const double t = t0 + k * dt;
+      double sum = 0.0;
+      for (const auto& pole : f.poles) {
+        const double term = pole_term(pole, c, t, t0);
+        sum += term;
+        // Within +-envelope, to rounding of the two formulas (1e-12 of the data's scale).
+        EXPECT_LE(std::abs(term), pole_envelope(pole, c, t) + 1e-12 * scale) << c << " " << k;
+      }
+      // The basis of the fit is evaluated as exp((k - k_ref) sigma dt) cos(k omega dt), the
+      // terms here as exp(sigma (t - t_ref)) cos(omega (t - t0)): the same numbers but for
+      // rounding of the products (a few ulp, times the up to three terms that partly cancel,
+      // times their growth of e^1.6 over the record): 1e-10 of the data's scale.
+      EXPECT_NEAR(f.fitted[c][static_cast<std::size_t>(k)], sum, 1e-10 * scale) << c << " " << k;
+      // Exact data: the fitted sum is the data itself to the fit's roundoff (as the root's
+      // tolerance in ExactDampedSinusoidOnThreeChannels).
+      EXPECT_NEAR(f.fitted[c][static_cast<std::size_t>(k)], y[c][static_cast<std::size_t>(k)],
+                  1e-8 * scale) << c << " " << k;
+    }
+  }
+  // The growing pair's amplitudes are referred to the last sample, the decaying ones to t0.
+  for (const auto& pole : f.poles)
+    EXPECT_DOUBLE_EQ(pole.t_ref, pole.root.real() > 0 ? t0 + (n - 1) * dt : t0) << pole.root;
+}
+
 }  // namespace
 }  // namespace kytoon::sim
