@@ -47,8 +47,10 @@ struct CrosscheckRequest {
 inline constexpr std::size_t kMaxCrosscheckSpeeds = 1000;
 inline constexpr int kMaxCrosscheckThreads = 4096;  // --threads
 
-// Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V)
-// of every checked axis into the out folder, with `render` a movie per mode in
+// Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg (roots against V;
+// at one speed the complex plane of each axis) of every checked axis into the out folder, per
+// mode and speed whose simulation ran the response and its fit (response-<mode>-V<speed>.csv
+// and .png/.svg), with `render` a movie per mode in
 // movie-<mode>-V<speed>/, (staged: nothing is left half-written) and prints a table with the
 // report, consistent and linearized roots and the MAC (a match below sim::kWeakMac flagged).
 // A --set of a variable the checked axes do not use is refused (app/parameter_use.h).

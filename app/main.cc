@@ -312,8 +312,10 @@ int main(int argc, char** argv) {
       "The linear analysis against the nonlinear model, per mode: the linear module's root\n"
       "(report), the nonlinear model's eigenvalue at its equilibrium (linearized), and the growth\n"
       "rate and frequency fitted to its response to a perturbation along the eigenvector\n"
-      "(fitted). Writes crosscheck.json, crosscheck.csv and the chart crosscheck.png/.svg\n"
-      "(docs/validation.md, docs/outputs.md). The table shows report, consistent (what Level 1\n"
+      "(fitted). Writes crosscheck.json, crosscheck.csv, the chart crosscheck.png/.svg (roots\n"
+      "against V; at one speed, the complex plane) and per mode and speed the response and its\n"
+      "fit, response-<mode>-V<speed>.csv and .png/.svg (docs/validation.md, docs/outputs.md).\n"
+      "The table shows report, consistent (what Level 1\n"
       "compares with), linearized and the MAC; a MAC below 0.9 is flagged as a weak match.");
   model_options(check_cmd);
   check_cmd->add_option("--axis", check.axis,
