@@ -315,8 +315,8 @@ int main(int argc, char** argv) {
       "(fitted). Writes crosscheck.json, crosscheck.csv, the chart crosscheck.png/.svg (roots\n"
       "against V; at one speed, the complex plane) and per mode and speed the response and its\n"
       "fit, response-<mode>-V<speed>.csv and .png/.svg (docs/validation.md, docs/outputs.md).\n"
-      "The table shows report, consistent (what Level 1\n"
-      "compares with), linearized and the MAC; a MAC below 0.9 is flagged as a weak match.");
+      "The table shows report, consistent (what Level 1 compares with), linearized and the MAC;\n"
+      "a MAC below 0.9 is flagged as a weak match.");
   model_options(check_cmd);
   check_cmd->add_option("--axis", check.axis,
                         "longitudinal, lateral or both, of the axes the input has data for\n"
