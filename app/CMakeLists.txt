@@ -21,6 +21,8 @@ add_library(kytoon_app
   simulate_command.cc
   crosscheck_command.cc
   render_motion.cc
+  mode_at_speed.cc
+  hull_input.cc
   render_command.cc
   dynalist_files.cc
   dynalist_command.cc

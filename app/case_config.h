@@ -2,6 +2,7 @@
 // the command line's --set overrides. Filled by the readers, checked by validate_case().
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -31,6 +32,15 @@ struct SimulationSettings {
   std::map<std::string, int> set_at;                         // key -> line, for messages
 };
 
+// The [hull] table of a scenario (docs/scenario.md): the hull's half-profile that movies
+// and mode plots draw. Empty: the LRC drawing scaled to CBAR and S (render/balloon_outline.h).
+struct HullTable {
+  std::vector<std::array<double, 2>> profile;  // [s, r]: station aft of the nose, radius, m
+  std::optional<double> reference_station;     // station of the reference point R, m
+  int line = 0;                                // line of `profile`, for messages
+  bool empty() const { return profile.empty(); }
+};
+
 struct CaseConfig {
   std::string title;   // the identification card, or the scenario's title
   std::string source;  // the file the case came from
@@ -49,6 +59,7 @@ struct CaseConfig {
   // Source of each coefficient that is not the report's curve fit: name -> description.
   std::map<std::string, std::string> aero_overrides;
   SimulationSettings simulation;  // the [simulation] table, if any
+  HullTable hull;                 // the [hull] table, if any (decks have none)
 };
 
 // The wind speeds of a case: the explicit list if given, else VMIN + i DELV, i < NVEL.

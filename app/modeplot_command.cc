@@ -14,6 +14,7 @@
 
 #include "app/case_selection.h"
 #include "app/csv_file.h"
+#include "app/hull_input.h"
 #include "app/input_text.h"
 #include "app/namelist_deck.h"
 #include "app/output_files.h"
@@ -31,7 +32,6 @@ namespace {
 
 constexpr int kMaxFrames = 2000;        // a plot of more samples is unreadable
 constexpr double kSpeedTolerance = 1e-6;  // m/s, matching a requested speed to a row
-constexpr double kHullLength = 25.0 * render::kMetresPerFoot;  // of the drawn outline, m
 
 constexpr const char* kSweepCaseFolder = "the folder of one case of a `kytoon sweep` result";
 
@@ -281,6 +281,22 @@ std::string case_title(const fs::path& dir) {
   return fs::absolute(dir).lexically_normal().filename().string();
 }
 
+// The case's balloon: summary.json's parameters and hull table (the axis folder's, else the
+// case's); the listings' drawing where neither summary.json has parameters.
+render::BalloonDrawing sweep_drawing(const fs::path& case_dir, const fs::path& axis_folder) {
+  std::error_code ec;
+  for (const fs::path& f : {axis_folder / "summary.json", case_dir / "summary.json"}) {
+    if (!fs::exists(f, ec)) continue;
+    const auto j = read_result_json(f, "--case", "the summary.json of a `kytoon sweep` result");
+    models::BalloonParameters p;
+    if (!j.is_object() || !j.contains("inputs") ||
+        !read_parameters_json(j["inputs"].value("parameters", nlohmann::json()), p))
+      continue;
+    return result_drawing(j["inputs"], p, f.string());
+  }
+  return render::reference_drawing();
+}
+
 // ---------------------------------------------------------------------------------------
 // Output.
 
@@ -340,6 +356,19 @@ std::string summary_json(const ModeplotCase& c, const render::ModeScene& s,
                   {"frames", o.frames},               {"shift_frames", o.shift},
                   {"shift_m", o.shift_m},             {"outline_every", o.outline_every},
                   {"first_outline", o.first_outline}};
+  const auto& d = c.drawing;
+  j["hull"] = {{"drawing", d.source == render::HullSource::reference ? "the LRC drawing"
+                           : d.source == render::HullSource::scaled  ? "the LRC drawing scaled"
+                                                                     : "the scenario's hull table"},
+               {"length_m", d.length_m},
+               {"max_diameter_m", 2.0 * d.max_radius_m},
+               {"volume_m3", d.volume_m3},
+               {"axial_scale", d.axial},
+               {"radial_scale", d.radial}};
+  if (c.solved)
+    j["solved_at_speed"] = {{"V", c.solved->V},
+                            {"between", {c.solved->below.V, c.solved->above.V}},
+                            {"tracked_from", c.solved->branch}};
   j["notes"] = c.notes;
   j["files"] = files;
   return j.dump(2) + "\n";
@@ -408,7 +437,7 @@ std::vector<ModeplotCase> read_mode_cards(std::string_view text, const std::stri
 }
 
 render::ModeFrameOptions default_frame_options(const render::ModeVector& mode, double trim_deg,
-                                               std::optional<int> frames) {
+                                               std::optional<int> frames, double hull_length_m) {
   render::ModeFrameOptions o;
   o.trim_deg = trim_deg;
   const bool lon = mode.axis == ModeAxis::longitudinal;
@@ -420,7 +449,7 @@ render::ModeFrameOptions default_frame_options(const render::ModeVector& mode, d
     o.frames = frames.value_or(9);
     span = 2.0 * std::numbers::pi / im;
     o.shift = true;
-    o.shift_m = 1.1 * kHullLength;  // the lateral sample: XSHIFT 2.5 in = 1.1 hull lengths
+    o.shift_m = 1.1 * hull_length_m;  // the lateral sample: XSHIFT 2.5 in = 1.1 hull lengths
   } else {
     o.frames = frames.value_or(10);
     span = std::abs(re) > 1e-9 ? (re < 0.0 ? 3.0 : 2.0) / std::abs(re) : 10.0;
@@ -519,19 +548,51 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
     throw InputError(modes.path.string(), 0, "--mode",
                      fmt::format("no mode '{}'; the modes are: {}", mode, list));
   }
+  ModeplotCase c;
+  c.drawing = sweep_drawing(case_dir, folder);
   if (!row) {
     std::sort(speeds.begin(), speeds.end());
-    const auto above = std::lower_bound(speeds.begin(), speeds.end(), speed);
-    std::string nearest;
-    if (above != speeds.begin()) nearest += fmt::format("{}", *(above - 1));
-    if (above != speeds.end()) nearest += fmt::format("{}{}", nearest.empty() ? "" : " and ", *above);
-    throw InputError(modes.path.string(), 0, "--speed",
-                     fmt::format("mode {} has no row at V = {} m/s; it is tabulated at {} "
-                                 "(nearest: {} m/s)",
-                                 mode, speed, speed_list(speeds), nearest));
+    if (speed < speeds.front() || speed > speeds.back())
+      throw InputError(modes.path.string(), 0, "--speed",
+                       fmt::format("V = {} m/s is outside the sweep's range: mode {} is "
+                                   "tabulated at {}; a speed between two of its rows is "
+                                   "solved there",
+                                   speed, mode, speed_list(speeds)));
+    // The mode's rows just below and just above V.
+    std::optional<std::size_t> lo, hi;
+    for (std::size_t i = 0; i < modes.rows.size(); ++i) {
+      const std::string& n = modes.rows[i][mode_col];
+      if (lower(n) != name && !(has_names && lower(modes.rows[i][name_col]) == name)) continue;
+      const double v = csv_number(modes, i, cols[0]);
+      if (v < speed && (!lo || v > csv_number(modes, *lo, cols[0]))) lo = i;
+      if (v > speed && (!hi || v < csv_number(modes, *hi, cols[0]))) hi = i;
+    }
+    const auto mode_row = [&](std::size_t i) {
+      return ModeRow{csv_number(modes, i, cols[0]),
+                     {csv_number(modes, i, cols[1]), csv_number(modes, i, cols[2])},
+                     modes.rows[i][mode_col]};
+    };
+    const ModeAtSpeed m =
+        solve_mode_between_rows(case_dir,
+                                *axis == ModeAxis::longitudinal ? linear::Axis::longitudinal
+                                                                : linear::Axis::lateral,
+                                mode_row(*lo), mode_row(*hi), speed);
+    c.source = modes.path.string();
+    c.line = static_cast<int>(*lo + 2);
+    c.mode.axis = *axis;
+    c.mode.root = m.root;
+    c.mode.ratios = m.ratios;
+    c.title = fmt::format("{} - {} mode {} at V = {} m/s", case_title(case_dir), axis_word(*axis),
+                          linear::describe_mode(m.name, m.branch), speed);
+    c.options = default_frame_options(c.mode, m.alpha_deg, std::nullopt, c.drawing.length_m);
+    c.notes.push_back(m.note);
+    c.notes.push_back(fmt::format("trim {} deg from the equilibrium solved at {} m/s",
+                                  fmt::format("{:.4g}", m.alpha_deg), speed));
+    if (!c.drawing.description.empty()) c.notes.push_back(c.drawing.description);
+    c.solved = m;
+    return c;
   }
 
-  ModeplotCase c;
   c.source = modes.path.string();
   c.line = static_cast<int>(*row + 2);
   c.mode.axis = *axis;
@@ -554,9 +615,10 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
 
   c.title = fmt::format("{} - {} mode {} at V = {} m/s", case_title(case_dir),
                         axis_word(*axis), mode_name, V);
-  c.options = default_frame_options(c.mode, *alpha);
+  c.options = default_frame_options(c.mode, *alpha, std::nullopt, c.drawing.length_m);
   c.notes.push_back(fmt::format("from {} line {}; trim {} deg from aero.csv", c.source, c.line,
                                 fmt::format("{:.4g}", *alpha)));
+  if (!c.drawing.description.empty()) c.notes.push_back(c.drawing.description);
   return c;
 }
 
@@ -611,7 +673,7 @@ void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
     // The defaults that depend on the frame count (span, outline frames) follow --frames.
     if (r.frames) {
       auto& c = cases.back();
-      c.options = default_frame_options(c.mode, c.options.trim_deg, r.frames);
+      c.options = default_frame_options(c.mode, c.options.trim_deg, r.frames, c.drawing.length_m);
     }
     const std::string speed_text = fmt::format("{}", *r.speed);
     // Beside the sweep, not inside it: <sweep>-modeplots/, the case folder in the name.
@@ -638,7 +700,7 @@ void run_modeplot_command(const ModeplotRequest& r, std::ostream& out) {
   std::vector<render::ModeScene> scenes;
   for (const auto& c : cases) {
     try {
-      scenes.push_back(render::build_mode_scene(c.mode, c.options));
+      scenes.push_back(render::build_mode_scene(c.mode, c.options, c.drawing));
     } catch (const std::invalid_argument& e) {
       throw InputError(c.source, c.line, "mode", e.what());
     }

@@ -30,6 +30,8 @@
 #include <string_view>
 #include <vector>
 
+#include "app/mode_at_speed.h"
+#include "render/balloon_outline.h"
 #include "render/mode_shape.h"
 
 namespace kytoon::app {
@@ -60,6 +62,11 @@ struct ModeplotCase {
   render::ModeVector mode;
   render::ModeFrameOptions options;
   std::vector<std::string> notes;  // remarks printed under the plot's header
+  // The balloon drawn: the listings' for a card deck; for a sweep's mode the case's
+  // (its hull table, or the LRC drawing scaled to its CBAR and S).
+  render::BalloonDrawing drawing = render::reference_drawing();
+  // A sweep's mode at a speed between its rows: the solution there (app/mode_at_speed.h).
+  std::optional<ModeAtSpeed> solved;
 };
 
 enum class CardPhiUnit { deg_per_deg, rad_per_deg };
@@ -72,7 +79,10 @@ std::vector<ModeplotCase> read_mode_cards(std::string_view text, const std::stri
 
 // One mode of a sweep result: DIR/<axis>/modes.csv (the row of `mode` at `speed`) and the
 // trim angle of DIR/<axis>/aero.csv, with frame options chosen by default_frame_options.
-// Throws InputError naming the file and the modes or speeds available.
+// A speed between two rows of the mode is solved there (solve_mode_between_rows, noted in
+// `notes` and `solved`); a speed outside the mode's rows is refused. The drawing is the
+// case's (summary.json: its parameters and hull table). Throws InputError naming the file
+// and the modes or speeds available.
 ModeplotCase read_sweep_mode(const std::filesystem::path& case_dir, const std::string& mode,
                              double speed, std::optional<render::ModeAxis> axis);
 
@@ -82,7 +92,8 @@ ModeplotCase read_sweep_mode(const std::filesystem::path& case_dir, const std::s
 // the lateral sample); real roots: 10 frames spanning 3 time constants when decaying (2
 // when growing), superposed, outline at the first and the last.
 render::ModeFrameOptions default_frame_options(const render::ModeVector& mode, double trim_deg,
-                                               std::optional<int> frames = std::nullopt);
+                                               std::optional<int> frames = std::nullopt,
+                                               double hull_length_m = 25.0 * render::kMetresPerFoot);
 
 // Runs the request: one PNG, SVG, frame table (-frames.csv) and summary (.json) per case,
 // staged and moved into the output folder only when every plot was drawn; prints what it

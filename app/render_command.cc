@@ -98,7 +98,8 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
   if (ghost && ghost->frames.size() != solid.frames.size())
     throw std::invalid_argument("write_movie: the ghost has another number of frames");
   const render::CameraKind camera = *render::parse_camera(s.camera);
-  const auto geometry = render::BalloonGeometry::from(p);
+  const auto geometry = solid.drawing ? render::BalloonGeometry::from(p, *solid.drawing)
+                                      : render::BalloonGeometry::from(p);
   // The ghost 2 % larger about the c.m., so that where it coincides with the balloon it shows
   // as a thin shell instead of interleaving with the surface in the depth test.
   render::BalloonGeometry ghost_geometry = geometry;

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "app/csv_file.h"
+#include "app/hull_input.h"
 #include "app/modeplot_command.h"
 #include "app/output_files.h"
 #include "app/sweep_report.h"
@@ -77,13 +78,22 @@ LinearModeInput read_case_mode(const fs::path& case_dir, const std::string& name
   m.ratios = mc.mode.ratios;
   m.V = speed;
   m.alpha = mc.options.trim_deg * kRad;
+  m.drawing = mc.drawing;
   const fs::path folder = case_dir / (m.longitudinal ? "longitudinal" : "lateral");
-  const CsvFile tether = read_csv(folder / "tether.csv", "--case", kCaseFolder);
-  const std::size_t tr = row_at_speed(tether, speed);
-  m.x1 = csv_number(tether, tr, require_column(tether, "x1"));
-  m.z1 = csv_number(tether, tr, require_column(tether, "z1"));
-  m.T1 = csv_number(tether, tr, require_column(tether, "T1"));
-  m.gamma1 = csv_number(tether, tr, require_column(tether, "gamma1_deg")) * kRad;
+  if (mc.solved) {
+    m.x1 = mc.solved->x1;
+    m.z1 = mc.solved->z1;
+    m.T1 = mc.solved->T1;
+    m.gamma1 = mc.solved->gamma1_deg * kRad;
+    m.solved_note = mc.solved->note;
+  } else {
+    const CsvFile tether = read_csv(folder / "tether.csv", "--case", kCaseFolder);
+    const std::size_t tr = row_at_speed(tether, speed);
+    m.x1 = csv_number(tether, tr, require_column(tether, "x1"));
+    m.z1 = csv_number(tether, tr, require_column(tether, "z1"));
+    m.T1 = csv_number(tether, tr, require_column(tether, "T1"));
+    m.gamma1 = csv_number(tether, tr, require_column(tether, "gamma1_deg")) * kRad;
+  }
 
   // The parameters: the axis folder's summary.json, or the case's.
   const fs::path summary = fs::exists(folder / "summary.json") ? folder / "summary.json"
@@ -103,6 +113,9 @@ Motion linear_mode_motion(const models::BalloonParameters& p, const LinearModeIn
   out.mode = name;
   out.V = m.V;
   out.lambda = m.root;
+  out.drawing = m.drawing;
+  if (!m.solved_note.empty()) out.notes.push_back(m.solved_note);
+  if (!m.drawing.description.empty()) out.notes.push_back(m.drawing.description);
   const sim::BalloonBody body = sim::BalloonBody::from(p);
   const Eigen::Quaterniond q0 = sim::balloon_attitude_for(m.alpha);
   const Vector3d rc0(m.x1, 0.0, -m.z1);
@@ -219,6 +232,9 @@ Motion trajectory_motion(const fs::path& dir, const std::vector<double>& times,
     parameters = models::BalloonParameters{};
     out.notes.push_back("summary.json carries no parameters: drawn as the LRC reference balloon");
   }
+  out.drawing = result_drawing(j.value("inputs", nlohmann::json()), parameters,
+                               (dir / "summary.json").string());
+  if (!out.drawing->description.empty()) out.notes.push_back(out.drawing->description);
   if (j.contains("simulation") && j["simulation"].contains("wind_speed"))
     out.V = j["simulation"]["wind_speed"].get<double>() +
             j["simulation"].value("disturbance", nlohmann::json::object()).value("gust", 0.0);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "models/balloon_parameters.h"
+#include "render/balloon_outline.h"
 #include "sim/crosscheck.h"
 
 namespace kytoon::app {
@@ -37,6 +38,9 @@ struct Motion {
   std::string lambda_label = "lambda";          // how the heads-up display names it
   std::vector<PoseFrame> frames;
   std::vector<std::string> notes;
+  // The balloon drawn (render/balloon_outline.h); unset: balloon_drawing() of the movie's
+  // parameters, the LRC drawing scaled to their CBAR and S.
+  std::optional<render::BalloonDrawing> drawing;
 };
 
 // The mode's ratios as tape 8 / modes.csv give them: per degree of the third coordinate
@@ -50,6 +54,10 @@ struct LinearModeInput {
   double alpha = 0.0;         // trim angle of attack = pitch at equilibrium, rad
   double x1 = 0.0, z1 = 0.0;  // confluence point: downwind of and above the winch, m
   double T1 = 0.0, gamma1 = 0.0;  // tether tension (N) and angle (rad) at the balloon
+  // The case's balloon (its hull table, or the LRC drawing scaled to its CBAR and S).
+  render::BalloonDrawing drawing = render::reference_drawing();
+  // Set when V lies between the sweep's rows and the mode was solved there: says so.
+  std::string solved_note;
 };
 
 // (a). `amplitude_deg`: of the third coordinate at t = 0; `steady`: drop Re(lambda) so the
@@ -59,8 +67,10 @@ Motion linear_mode_motion(const models::BalloonParameters& p, const LinearModeIn
                           const std::vector<double>& times);
 
 // Reads the mode `name` at `speed` of a sweep result's case folder: modes.csv, aero.csv
-// (trim), tether.csv (x1, z1, T1, gamma1) and summary.json (the parameters). Throws
-// InputError naming the file and what is there.
+// (trim), tether.csv (x1, z1, T1, gamma1) and summary.json (the parameters, the hull table).
+// A speed between two rows of the mode is solved there (app/mode_at_speed.h: the mode,
+// trim and tether of the linear model at that speed); one outside its rows is refused.
+// Throws InputError naming the file and what is there.
 LinearModeInput read_case_mode(const std::filesystem::path& case_dir, const std::string& name,
                                double speed, models::BalloonParameters& parameters);
 

@@ -12,6 +12,7 @@
 #include "app/namelist_deck.h"
 #include "models/errors.h"
 #include "app/simulate_command.h"
+#include "render/balloon_outline.h"
 #include "sim/simulation.h"
 
 namespace kytoon::app {
@@ -19,6 +20,7 @@ namespace {
 
 constexpr double kRad = std::numbers::pi / 180.0;
 constexpr std::size_t kMaxCases = 1000;  // [[case]] tables of one scenario
+constexpr std::size_t kMaxHullStations = 1000;  // [s, r] pairs of a [hull] profile
 
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
@@ -385,6 +387,41 @@ struct Reader {
     }
   }
 
+  // [hull]: profile = [[s, r], ...] from the nose to the tail, optional reference_station.
+  void read_hull(const toml::table& t, const std::string& where, CaseConfig& c) const {
+    check_keys(t, where, {"profile", "reference_station"});
+    const auto* n = t.get("profile");
+    if (!n)
+      fail(t, where + ".profile",
+           "missing: expected the hull's half-profile, an array of [s, r] pairs in m (station "
+           "aft of the nose, radius), from [0, 0] at the nose to the tail");
+    const std::string key = where + ".profile";
+    const auto* a = n->as_array();
+    if (!a) fail(*n, key, fmt::format("expected an array of [s, r] pairs, got {}", type_name(*n)));
+    if (a->size() > kMaxHullStations)
+      fail(*n, key, fmt::format("{} stations; at most {} are allowed", a->size(), kMaxHullStations));
+    HullTable h;
+    h.line = line_of(*n);
+    std::vector<render::HullStation> stations;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const std::string k = fmt::format("{}[{}]", key, i);
+      const auto* pair = a->get(i)->as_array();
+      if (!pair || pair->size() != 2)
+        fail(*a->get(i), k, "expected a pair [s, r]: the station aft of the nose and the radius, m");
+      const double s = number(*pair->get(0), k + "[0]"), r = number(*pair->get(1), k + "[1]");
+      h.profile.push_back({s, r});
+      stations.push_back({s, r});
+    }
+    std::optional<std::size_t> bad;
+    if (const auto problem = render::hull_table_problem(stations, &bad))
+      fail(bad ? *a->get(*bad) : *n, bad ? fmt::format("{}[{}]", key, *bad) : key, *problem);
+    if (const auto* rs = t.get("reference_station"))
+      h.reference_station = number_in(*rs, where + ".reference_station", 0.0,
+                                      stations.back().s, false,
+                                      "a station in m between the nose and the tail");
+    c.hull = std::move(h);
+  }
+
   // The settings common to the top level and to each [[case]].
   void read_settings(const toml::table& t, const std::string& where, CaseConfig& c) const {
     const auto sub = [&](const char* k) { return where.empty() ? std::string(k) : where + "." + k; };
@@ -396,6 +433,7 @@ struct Reader {
     if (const auto* n = t.get("aero")) read_aero(table(*n, sub("aero")), sub("aero"), c);
     if (const auto* n = t.get("simulation"))
       read_simulation(table(*n, sub("simulation")), sub("simulation"), c);
+    if (const auto* n = t.get("hull")) read_hull(table(*n, sub("hull")), sub("hull"), c);
   }
 };
 
@@ -411,7 +449,8 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   }
   const Reader r{file};
   r.check_keys(root, "",
-               {"title", "axes", "parameters", "speeds", "options", "aero", "simulation", "case"});
+               {"title", "axes", "parameters", "speeds", "options", "aero", "simulation", "hull",
+                "case"});
   CaseConfig base;
   base.source = file;
   base.line = 1;
@@ -431,7 +470,8 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   for (std::size_t i = 0; i < arr->size(); ++i) {
     const auto& t = *arr->get(i)->as_table();
     const std::string where = fmt::format("case[{}]", i + 1);
-    r.check_keys(t, where, {"title", "axes", "parameters", "speeds", "options", "aero", "simulation"});
+    r.check_keys(t, where, {"title", "axes", "parameters", "speeds", "options", "aero", "simulation",
+                           "hull"});
     CaseConfig c = base;
     c.line = line_of(t);
     c.title = fmt::format("{} - case {}", base.title, i + 1);

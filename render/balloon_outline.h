@@ -28,7 +28,12 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
 #include <vector>
+
+#include "models/balloon_parameters.h"
 
 namespace kytoon::render {
 
@@ -98,5 +103,72 @@ struct PlanOutline {
 // The outlines, built once from the listings' feet.
 const SideOutline& calbalm_outline();
 const PlanOutline& calblm2_outline();
+
+// ---------------------------------------------------------------------------------------
+// The balloon that a movie and a mode plot draw: the LRC drawing as the listings give it,
+// the LRC drawing scaled to a parameter set, or a hull of the user's around the LRC's fins,
+// load band and bridle.
+
+// One station of a hull's half-profile, m.
+struct HullStation {
+  double s = 0.0;  // distance aft of the nose along the axis, m
+  double r = 0.0;  // radius, m
+};
+
+inline constexpr std::size_t kMinHullStations = 4;  // fewest stations of a hull table
+
+// What is wrong with a hull table (stations from the nose, radii), or nullopt if nothing:
+// at least kMinHullStations stations, finite, the first at s = 0 with r = 0 (the nose
+// closed on the axis), stations strictly increasing, radii >= 0 with one > 0. `index` is
+// set to the 0-based station at fault (nullopt for the table as a whole).
+std::optional<std::string> hull_table_problem(std::span<const HullStation> table,
+                                              std::optional<std::size_t>* index = nullptr);
+
+enum class HullSource {
+  reference,  // the listings' DATA as they are (the report's CBAR and S)
+  scaled,     // the DATA scaled: length CBAR, volume S^(3/2)
+  table,      // the scenario's hull table; fins, load band and bridle scaled to it
+};
+
+struct BalloonDrawing {
+  HullSource source = HullSource::reference;
+  std::vector<HullStation> profile;  // the hull's half-profile, nose (0, 0) to tail, m
+  SideOutline side;                  // CALBALM's view of this balloon
+  PlanOutline plan;                  // CALBLM2's view of this balloon
+  std::size_t tail = kHullTail;      // index of the tail point in side.hull and plan.hull
+  double axial = 1.0;                // stations: this balloon / the LRC drawing
+  double radial = 1.0;               // radii and depths: this balloon / the LRC drawing
+  double length_m = 0.0;             // nose to tail, m
+  double max_radius_m = 0.0;         // largest radius of the profile, m
+  double volume_m3 = 0.0;            // of the profile's surface of revolution, m^3
+  double centroid_s = 0.0;           // station of that volume's centroid, m
+  // One line saying which hull is drawn and how (empty for the reference drawing), e.g.
+  // "hull: the LRC drawing scaled to length 15 m and volume 140.3 m^3 (x1.97 axially,
+  // x1.40 radially)".
+  std::string description;
+};
+
+// The listings' drawing, unscaled.
+const BalloonDrawing& reference_drawing();
+
+// The drawing of the balloon of `p`:
+//  - without a table: the reference drawing if p has the report's CBAR and S; else the DATA
+//    scaled axially to the hull length CBAR and radially so that the hull's volume is
+//    S^(3/2) (S is volume^(2/3)). Fins, load band and bridle scale with the hull; the
+//    reference point XMC, at its scaled station, stays on the axis; the c.m. and the
+//    bridle's confluence point are the parameters' (CGL, CGH and TLR, TTR from R);
+//  - with a table (checked as hull_table_problem says): that hull; the LRC's fins, load band
+//    and bridle scaled axially by the table's length over 7.62 m and radially by its largest
+//    radius over 1.27 m, the fins' roots and the load band put on the table's hull; R at
+//    the station BLR aft of the hull's centroid (the parameters' centre of buoyancy), or at
+//    `reference_station` when given; c.m. and confluence point the parameters'.
+// Throws std::invalid_argument for a bad table or non-finite CBAR, S, BLR, CGL, CGH, TLR, TTR.
+BalloonDrawing balloon_drawing(const models::BalloonParameters& p,
+                               std::span<const HullStation> table = {},
+                               std::optional<double> reference_station = std::nullopt);
+
+// Volume (m^3) and centroid station (m) of the surface of revolution of a straight-segment
+// half-profile (a sum of frustums).
+std::pair<double, double> profile_volume_and_centroid(std::span<const HullStation> profile);
 
 }  // namespace kytoon::render

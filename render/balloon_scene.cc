@@ -155,11 +155,11 @@ struct ProfilePoint {
   double r = 0.0;  // radius, m
 };
 
-// The 23 points of XBAL/YBAL, nose to tail, m.
-std::vector<ProfilePoint> data_profile() {
-  const auto& hull = calbalm_outline().hull;
+// The drawing's half-profile, nose to tail, m (for the reference drawing the 23 points of
+// XBAL/YBAL).
+std::vector<ProfilePoint> data_profile(const BalloonDrawing& d) {
   std::vector<ProfilePoint> v;
-  for (std::size_t i = 0; i <= kHullTail; ++i) v.push_back({hull[i].s, hull[i].h});
+  for (const HullStation& q : d.profile) v.push_back({q.s, q.r});
   return v;
 }
 
@@ -173,7 +173,8 @@ std::pair<double, double> radius_at(const std::vector<ProfilePoint>& prof, doubl
   return {a.r + slope * (s - a.s), slope};
 }
 
-// Where the piecewise linear profile first and last reaches radius h.
+// Where the piecewise linear profile first and last reaches radius h (the tail's station
+// for a tail wider than h).
 std::pair<double, double> stations_at_radius(const std::vector<ProfilePoint>& prof, double h) {
   double first = 0.0, last = 0.0;
   bool found = false;
@@ -186,6 +187,8 @@ std::pair<double, double> stations_at_radius(const std::vector<ProfilePoint>& pr
     last = s;
     found = true;
   }
+  // A tail wider than h: the plane meets the tail's disc, the band ends at the tail.
+  if (found && prof.back().r > h) last = prof.back().s;
   if (!found || !(last > first)) bad("the load band's plane does not cut the hull");
   return {first, last};
 }
@@ -298,15 +301,15 @@ void plate(Mesh& m, const Vec3& a, const Vec3& b, const Vec3& c, double h) {
   }
 }
 
-Mesh build_fins(const Placement& at) {
+Mesh build_fins(const PlanOutline& plan, const Placement& at) {
   Mesh m;
   // The half thickness: CALBALM draws the side fins edge on 0.03 ft either side of the axis.
   const double h = 0.03 * kMetresPerFoot;
-  for (const auto& fin : calblm2_outline().fins) {
+  for (const auto& fin : plan.fins) {
     // Root points sunk toward the axis so no gap shows against the faceted hull.
     auto sunk = [&](const BodyPoint& q) {
       const double r = std::hypot(q.y, q.z);
-      const double f = (r - kFinRootSink) / r;
+      const double f = r > kFinRootSink ? (r - kFinRootSink) / r : 0.0;
       return at.body(q.s, f * q.y, f * q.z);
     };
     plate(m, sunk(fin[0]), at.body(fin[1].s, fin[1].y, fin[1].z), sunk(fin[2]), h);
@@ -404,17 +407,27 @@ Eigen::Vector3d body_confluence_point(const models::BalloonParameters& p) {
 BalloonGeometry BalloonGeometry::from(const models::BalloonParameters& p) {
   for (double v : {p.CGL, p.CGH, p.TLR, p.TTR, p.CBAR, p.BLR, p.S})
     if (!std::isfinite(v)) bad("the balloon's placement parameters must be finite");
+  return from(p, balloon_drawing(p));
+}
+
+BalloonGeometry BalloonGeometry::from(const models::BalloonParameters& p,
+                                      const BalloonDrawing& drawing) {
+  for (double v : {p.CGL, p.CGH, p.TLR, p.TTR, p.CBAR, p.BLR, p.S})
+    if (!std::isfinite(v)) bad("the balloon's placement parameters must be finite");
+  if (drawing.profile.size() < 2) bad("the drawing has no hull profile");
   BalloonGeometry g;
   g.reference_point_B = body_reference_point(p);
   g.confluence_B = body_confluence_point(p);
 
-  const SideOutline& side = calbalm_outline();
-  const PlanOutline& plan = calblm2_outline();
-  const Placement at{side.reference_point.s, g.reference_point_B};
-  const std::vector<ProfilePoint> prof = data_profile();
+  const SideOutline& side = drawing.side;
+  const PlanOutline& plan = drawing.plan;
+  const Placement at{plan.reference_point.s, g.reference_point_B};
+  const std::vector<ProfilePoint> prof = data_profile(drawing);
+  g.source = drawing.source;
+  g.description = drawing.description;
 
   g.hull = build_hull(prof, at);
-  g.fins = build_fins(at);
+  g.fins = build_fins(plan, at);
   const double band_depth = plan.load_band.front().z;
   g.load_band = build_load_band(prof, at, load_band_curve(prof, band_depth, at));
 
@@ -462,9 +475,10 @@ BalloonGeometry BalloonGeometry::from(const models::BalloonParameters& p) {
       drawn_conf.s / ft, drawn_conf.z / ft, at.s_ref - drawn_conf.s, drawn_conf.z, p.TLR, p.TTR,
       conf_off.x(), conf_off.z(), conf_off.norm()));
   g.notes.push_back(fmt::format(
-      "hull: length {:.3f} m (25 ft) against CBAR = {:.3f} m ({:+.3f} m); largest diameter "
+      "hull: length {:.3f} m ({:.2f} ft) against CBAR = {:.3f} m ({:+.3f} m); largest diameter "
       "{:.3f} m ({:.2f} ft); fins reach {:.3f} m ({:.2f} ft) aft of the nose",
-      g.hull_length_m, p.CBAR, g.hull_length_m - p.CBAR, g.max_diameter_m, g.max_diameter_m / ft,
+      g.hull_length_m, g.hull_length_m / ft, p.CBAR, g.hull_length_m - p.CBAR, g.max_diameter_m,
+      g.max_diameter_m / ft,
       plan.fins[0][1].s, plan.fins[0][1].s / ft));
   g.notes.push_back(fmt::format(
       "volume: the profile's surface of revolution holds {:.2f} m^3 against S^(3/2) = {:.2f} m^3 "
@@ -480,6 +494,7 @@ BalloonGeometry BalloonGeometry::from(const models::BalloonParameters& p) {
       side.load_band.back().s / ft));
   g.notes.push_back(
       "fins: four (upper, starboard, lower, port), as both listings' DATA show");
+  if (!drawing.description.empty()) g.notes.push_back(drawing.description);
   return g;
 }
 

@@ -9,8 +9,11 @@
 // z down. A pose is the c.m. position cm_E and the unit quaternion q_EB that rotates body
 // components into earth components: p_E = cm_E + R(q_EB) p_B.
 //
-// The geometry is the LRC balloon of the report's mode-plot programs (render/balloon_outline.h:
-// the DATA statements of CALBALM and CALBLM2, metres, stations s aft of the nose):
+// The geometry is a BalloonDrawing (render/balloon_outline.h): the LRC balloon of the
+// report's mode-plot programs as described below for the report's CBAR and S, else that
+// drawing scaled to the length CBAR and the volume S^(3/2), or a scenario's hull table with
+// the LRC's fins, load band and bridle scaled to it. The LRC drawing (the DATA statements of
+// CALBALM and CALBLM2, metres, stations s aft of the nose):
 //  - hull: the surface of revolution of the 23-point half-profile XBAL/YBAL (nose (0, 0) to
 //    tail (25 ft, 0.33 ft)), closed at the tail by a flat disc of radius 0.33 ft;
 //  - fins: FOUR, not three: both listings show a cruciform tail. CALBALM's side silhouette
@@ -57,6 +60,7 @@
 #include <vector>
 
 #include "models/balloon_parameters.h"
+#include "render/balloon_outline.h"
 #include "render/scene.h"
 
 namespace kytoon::render {
@@ -95,7 +99,14 @@ struct BalloonGeometry {
   // Where the drawing and the parameter set disagree, one finding a line, with numbers.
   std::vector<std::string> notes;
 
+  HullSource source = HullSource::reference;  // which hull (render/balloon_outline.h)
+  std::string description;  // the drawing's one line (empty for the reference drawing)
+
+  // The drawing of balloon_drawing(p): the LRC drawing, scaled to CBAR and S unless they
+  // are the report's.
   static BalloonGeometry from(const models::BalloonParameters& p);
+  // The given drawing (a hull table's, balloon_drawing(p, table)) placed for p.
+  static BalloonGeometry from(const models::BalloonParameters& p, const BalloonDrawing& drawing);
 
   std::array<const Mesh*, 3> meshes() const { return {&hull, &fins, &load_band}; }
 };

@@ -64,8 +64,9 @@ PlotPoint plan_point(const Trimmed& p, double phi, double psi, double y_shift) {
   return {p.x * c - y * s, p.x * s + y * c + y_shift};
 }
 
-std::vector<OutlinePolyline> side_outline(double trim, const std::array<double, 3>& q) {
-  const SideOutline& o = calbalm_outline();
+std::vector<OutlinePolyline> side_outline(const BalloonDrawing& d, double trim,
+                                          const std::array<double, 3>& q) {
+  const SideOutline& o = d.side;
   const double pitch = trim + q[2];
   const PlotPoint shift{q[0], -q[1]};
   auto line = [&](OutlinePart part, bool closed, const std::vector<SidePoint>& pts) {
@@ -78,8 +79,9 @@ std::vector<OutlinePolyline> side_outline(double trim, const std::array<double, 
           line(OutlinePart::bridle, false, o.bridle)};
 }
 
-std::vector<OutlinePolyline> plan_outline(double trim, const std::array<double, 3>& q) {
-  const PlanOutline& o = calblm2_outline();
+std::vector<OutlinePolyline> plan_outline(const BalloonDrawing& d, double trim,
+                                          const std::array<double, 3>& q) {
+  const PlanOutline& o = d.plan;
   const BodyPoint& cg = o.centre_of_mass;
   auto trim_all = [&](const std::vector<BodyPoint>& pts) {
     std::vector<Trimmed> v;
@@ -98,7 +100,7 @@ std::vector<OutlinePolyline> plan_outline(double trim, const std::array<double, 
     if (f == 0) {
       // The upper fin shows only aft of the hull's tail: its root leading edge (first and
       // last point) moves along the leading edge to the tail's x, as CALBLM2 does.
-      const double x_tail = trimmed(o.hull[kHullTail], cg, trim).x;
+      const double x_tail = trimmed(o.hull[d.tail], cg, trim).x;
       const Trimmed a = fin[0], b = fin[1];
       const double u = b.x == a.x ? 0.0 : std::clamp((x_tail - a.x) / (b.x - a.x), 0.0, 1.0);
       const Trimmed cut{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), a.z + u * (b.z - a.z)};
@@ -142,12 +144,14 @@ std::array<double, 3> mode_coordinates(const ModeVector& mode, double amplitude_
 }
 
 std::vector<OutlinePolyline> balloon_outline_at(ModeAxis axis, double trim_rad,
-                                                const std::array<double, 3>& coordinates) {
-  return axis == ModeAxis::longitudinal ? side_outline(trim_rad, coordinates)
-                                        : plan_outline(trim_rad, coordinates);
+                                                const std::array<double, 3>& coordinates,
+                                                const BalloonDrawing& drawing) {
+  return axis == ModeAxis::longitudinal ? side_outline(drawing, trim_rad, coordinates)
+                                        : plan_outline(drawing, trim_rad, coordinates);
 }
 
-ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options) {
+ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options,
+                           const BalloonDrawing& drawing) {
   check_options(options);
   if (!std::isfinite(mode.root.real()) || !std::isfinite(mode.root.imag()))
     throw std::invalid_argument("mode plot: the root is not finite");
@@ -174,7 +178,7 @@ ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& optio
                         : PlotPoint{f.origin.x, f.coordinates[0]};
     f.outline_drawn = outline_drawn(options, n);
     if (f.outline_drawn) {
-      f.outline = balloon_outline_at(mode.axis, trim, f.coordinates);
+      f.outline = balloon_outline_at(mode.axis, trim, f.coordinates, drawing);
       for (auto& l : f.outline)
         for (auto& p : l.points) {
           p.x += f.origin.x;

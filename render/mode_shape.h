@@ -37,6 +37,8 @@
 #include <string>
 #include <vector>
 
+#include "render/balloon_outline.h"
+
 namespace kytoon::render {
 
 enum class ModeAxis { longitudinal, lateral };
@@ -98,11 +100,14 @@ struct OutlinePolyline {
   std::vector<PlotPoint> points;   // m
 };
 
-// The balloon outline of the axis's view at trim angle `trim_rad` displaced by the
-// perturbation `coordinates` (as mode_coordinates returns them), with the equilibrium c.m.
-// at the plot origin. The displaced c.m. is at (x, -z) (longitudinal) or (0, y) (lateral).
+// The outline of `drawing` (render/balloon_outline.h: the listings' LRC balloon by default,
+// or a scaled one or the user's hull) in the axis's view at trim angle `trim_rad`, displaced
+// by the perturbation `coordinates` (as mode_coordinates returns them), with the
+// equilibrium c.m. at the plot origin. The displaced c.m. is at (x, -z) (longitudinal) or
+// (0, y) (lateral).
 std::vector<OutlinePolyline> balloon_outline_at(ModeAxis axis, double trim_rad,
-                                                const std::array<double, 3>& coordinates);
+                                                const std::array<double, 3>& coordinates,
+                                                const BalloonDrawing& drawing = reference_drawing());
 
 struct ModeFrame {
   int index = 0;                     // n, 0-based
@@ -125,7 +130,8 @@ struct ModeScene {
 
 // Builds the scene. Throws std::invalid_argument if the options break their stated ranges
 // (the card readers check them first and name the card).
-ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options);
+ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options,
+                           const BalloonDrawing& drawing = reference_drawing());
 
 // Text around the plot.
 struct ModePlotText {

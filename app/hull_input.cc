@@ -1,0 +1,59 @@
+#include "app/hull_input.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "models/errors.h"
+
+namespace kytoon::app {
+
+nlohmann::json hull_json(const HullTable& hull) {
+  if (hull.empty()) return nullptr;
+  nlohmann::json profile = nlohmann::json::array();
+  for (const auto& [s, r] : hull.profile) profile.push_back({s, r});
+  nlohmann::json j = {{"profile", profile}};
+  if (hull.reference_station) j["reference_station"] = *hull.reference_station;
+  return j;
+}
+
+render::BalloonDrawing case_drawing(const CaseConfig& c) {
+  std::vector<render::HullStation> table;
+  for (const auto& [s, r] : c.hull.profile) table.push_back({s, r});
+  try {
+    return render::balloon_drawing(c.params, table, c.hull.reference_station);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(c.source, c.hull.line, c.hull.empty() ? "parameters" : "hull.profile",
+                     e.what());
+  }
+}
+
+render::BalloonDrawing result_drawing(const nlohmann::json& inputs,
+                                      const models::BalloonParameters& p, const std::string& file) {
+  std::vector<render::HullStation> table;
+  std::optional<double> reference_station;
+  if (inputs.is_object() && inputs.contains("hull") && !inputs["hull"].is_null()) {
+    const nlohmann::json& h = inputs["hull"];
+    const auto bad = [&](const std::string& what) -> void {
+      throw InputError(file, 0, "inputs.hull", what);
+    };
+    if (!h.is_object() || !h.contains("profile") || !h["profile"].is_array())
+      bad("expected {\"profile\": [[s, r], ...]} (m)");
+    for (const auto& pair : h["profile"]) {
+      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number())
+        bad("expected each station of the profile as a pair of numbers [s, r] (m)");
+      table.push_back({pair[0].get<double>(), pair[1].get<double>()});
+    }
+    if (h.contains("reference_station")) {
+      if (!h["reference_station"].is_number()) bad("expected reference_station as a number (m)");
+      reference_station = h["reference_station"].get<double>();
+    }
+  }
+  try {
+    return render::balloon_drawing(p, table, reference_station);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, 0, table.empty() ? "inputs.parameters" : "inputs.hull", e.what());
+  }
+}
+
+}  // namespace kytoon::app
