@@ -572,11 +572,19 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
                      {csv_number(modes, i, cols[1]), csv_number(modes, i, cols[2])},
                      modes.rows[i][mode_col]};
     };
-    const ModeAtSpeed m =
-        solve_mode_between_rows(case_dir,
-                                *axis == ModeAxis::longitudinal ? linear::Axis::longitudinal
-                                                                : linear::Axis::lateral,
-                                mode_row(*lo), mode_row(*hi), speed);
+    std::optional<ModeAtSpeed> solved;
+    try {
+      solved = solve_mode_between_rows(case_dir,
+                                       *axis == ModeAxis::longitudinal ? linear::Axis::longitudinal
+                                                                       : linear::Axis::lateral,
+                                       mode_row(*lo), mode_row(*hi), speed);
+    } catch (const InputError& e) {
+      throw InputError(modes.path.string(), 0, "--speed",
+                       fmt::format("mode {} has no row at V = {} m/s (it is tabulated at {}) "
+                                   "and cannot be solved there: {}",
+                                   mode, speed, speed_list(speeds), e.what()));
+    }
+    const ModeAtSpeed& m = *solved;
     c.source = modes.path.string();
     c.line = static_cast<int>(*lo + 2);
     c.mode.axis = *axis;

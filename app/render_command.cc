@@ -144,7 +144,10 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
       render::add_balloon(frame, ghost_geometry, g.cm_E, g.attitude, 0.35f,
                           render::Rgb{0.2f, 0.45f, 0.95f});
     }
-    if (camera != render::CameraKind::front) render::add_wind_arrow(frame, f.cm_E);
+    // The arrow's tip at least 2 m ahead of the nose (the default 6 m clears the LRC
+    // drawing's nose, 3.6 m ahead of the c.m.; a larger hull reaches further).
+    if (camera != render::CameraKind::front)
+      render::add_wind_arrow(frame, f.cm_E, 5.0, std::max(6.0, geometry.nose_B.x() + 2.0));
     if (s.axes) render::add_body_axes(frame, f.cm_E, f.attitude);
     track.push_back(f.cm_E);
     if (s.trace) render::add_trace(frame, track);

@@ -572,11 +572,21 @@ TEST(ModeplotCommand, SweepErrorsNameWhatIsAvailable) {
     EXPECT_NE(e.detail().find("lat-3, lat-1"), std::string::npos) << e.what();
   }
   try {
+    app::read_sweep_mode(dir.path(), "lat-3", 25.0, std::nullopt);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--speed");
+    EXPECT_NE(e.detail().find("outside the sweep's range"), std::string::npos) << e.what();
+    EXPECT_NE(e.detail().find("19.5, 20 m/s"), std::string::npos) << e.what();
+  }
+  // Between the rows the mode is solved from summary.json's inputs, which this folder lacks.
+  try {
     app::read_sweep_mode(dir.path(), "lat-3", 19.7, std::nullopt);
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "--speed");
-    EXPECT_NE(e.detail().find("19.5, 20 m/s"), std::string::npos) << e.what();
+    EXPECT_NE(e.detail().find("cannot be solved there"), std::string::npos) << e.what();
+    EXPECT_NE(e.detail().find("inputs"), std::string::npos) << e.what();
   }
   EXPECT_THROW(app::read_sweep_mode(dir.path(), "mode-3", 20.0, std::nullopt), InputError);
   EXPECT_THROW(app::read_sweep_mode(dir.path(), "long-1", 20.0, std::nullopt), InputError);
