@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "app/scenario_file.h"
 #include "models/errors.h"
 
 namespace kytoon::app {
@@ -28,11 +29,36 @@ render::BalloonDrawing case_drawing(const CaseConfig& c) {
   }
 }
 
-render::BalloonDrawing result_drawing(const nlohmann::json& inputs,
+render::BalloonDrawing result_drawing(const nlohmann::json& summary,
                                       const models::BalloonParameters& p, const std::string& file) {
   std::vector<render::HullStation> table;
   std::optional<double> reference_station;
-  if (inputs.is_object() && inputs.contains("hull") && !inputs["hull"].is_null()) {
+  const nlohmann::json inputs =
+      summary.is_object() ? summary.value("inputs", nlohmann::json()) : nlohmann::json();
+  if (!(inputs.is_object() && inputs.contains("hull"))) {
+    // Not recorded: the case's scenario, if it still gives the case a table.
+    const nlohmann::json c = summary.is_object() ? summary.value("case", nlohmann::json()) : nlohmann::json();
+    const std::string source = c.is_object() ? c.value("source", std::string()) : std::string();
+    const int line = c.is_object() ? c.value("line", 0) : 0;
+    if (source.size() > 5 && source.compare(source.size() - 5, 5, ".toml") == 0) {
+      try {
+        for (const CaseConfig& cc : load_input(source))
+          if (cc.line == line && !cc.hull.empty()) {
+            for (const auto& [s, r] : cc.hull.profile) table.push_back({s, r});
+            reference_station = cc.hull.reference_station;
+            render::BalloonDrawing d = render::balloon_drawing(p, table, reference_station);
+            d.description += fmt::format(" (the [hull] of {})", source);
+            return d;
+          }
+      } catch (const InputError&) {
+        // The scenario no longer reads: no table.
+      } catch (const std::invalid_argument&) {
+        // A table that does not fit these parameters: none.
+      }
+      table.clear();
+      reference_station.reset();
+    }
+  } else if (!inputs["hull"].is_null()) {
     const nlohmann::json& h = inputs["hull"];
     const auto bad = [&](const std::string& what) -> void {
       throw InputError(file, 0, "inputs.hull", what);

@@ -18,9 +18,13 @@ nlohmann::json hull_json(const HullTable& hull);
 // The drawing of the case `c`: its hull table, else the LRC drawing scaled to its CBAR and S.
 render::BalloonDrawing case_drawing(const CaseConfig& c);
 
-// The drawing of the balloon of `p` with the hull table of `inputs` (a summary.json's
-// "inputs") when it holds one. InputError naming `file` and inputs.hull for a bad table.
-render::BalloonDrawing result_drawing(const nlohmann::json& inputs,
+// The drawing of the balloon of `p` for a result whose summary.json (`file`) is `summary`:
+// the hull table of its "inputs"."hull" when that key is there (null: none); a result that
+// does not record the key takes the [hull] table of its case's scenario ("case": "source"
+// and "line") if that file still reads and gives the case one, and says so in the drawing's
+// description; else the LRC drawing scaled to p. InputError naming `file` and inputs.hull
+// for a bad table.
+render::BalloonDrawing result_drawing(const nlohmann::json& summary,
                                       const models::BalloonParameters& p, const std::string& file);
 
 }  // namespace kytoon::app

@@ -292,7 +292,7 @@ render::BalloonDrawing sweep_drawing(const fs::path& case_dir, const fs::path& a
     if (!j.is_object() || !j.contains("inputs") ||
         !read_parameters_json(j["inputs"].value("parameters", nlohmann::json()), p))
       continue;
-    return result_drawing(j["inputs"], p, f.string());
+    return result_drawing(j, p, f.string());
   }
   return render::reference_drawing();
 }

@@ -232,8 +232,7 @@ Motion trajectory_motion(const fs::path& dir, const std::vector<double>& times,
     parameters = models::BalloonParameters{};
     out.notes.push_back("summary.json carries no parameters: drawn as the LRC reference balloon");
   }
-  out.drawing = result_drawing(j.value("inputs", nlohmann::json()), parameters,
-                               (dir / "summary.json").string());
+  out.drawing = result_drawing(j, parameters, (dir / "summary.json").string());
   if (!out.drawing->description.empty()) out.notes.push_back(out.drawing->description);
   if (j.contains("simulation") && j["simulation"].contains("wind_speed"))
     out.V = j["simulation"]["wind_speed"].get<double>() +

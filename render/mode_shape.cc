@@ -282,6 +282,7 @@ struct Layout {
   double plot_w = 0, plot_h = 0;        // plot area, px
   double scale = 1;                     // px per m
   PlotPoint lo, hi;                     // world rectangle shown, m
+  std::vector<std::string> note_lines;  // the notes wrapped to the canvas width
   double px(double x) const { return left + (x - lo.x) * scale; }
   double py(double y) const { return top + (hi.y - y) * scale; }
 };
@@ -292,7 +293,36 @@ constexpr double kMaxPlotW = 1240, kMaxPlotH = 640, kMinCanvasW = 980;
 // the time labels of shifted frames at the bottom.
 constexpr double kInnerTop = 40, kInnerBottom = 30, kInnerSide = 24;
 
-Layout layout(const ModeScene& s, std::size_t notes) {
+// Width of a character of the notes' 11.5 px DejaVu Sans, px: above the average of text
+// and numbers (about 6.3 px), so that a wrapped line stays inside the canvas.
+constexpr double kNoteCharWidth = 6.8;
+
+// The notes broken at spaces into lines of at most width_px (continuations indented).
+std::vector<std::string> wrap_notes(const std::vector<std::string>& notes, double width_px) {
+  const auto max_chars = static_cast<std::size_t>(std::max(20.0, width_px / kNoteCharWidth));
+  std::vector<std::string> lines;
+  for (const std::string& note : notes) {
+    std::string rest = note;
+    bool first = true;
+    while (!rest.empty()) {
+      const std::string indent = first ? "" : "    ";
+      const std::size_t room = max_chars - indent.size();
+      if (rest.size() <= room) {
+        lines.push_back(indent + rest);
+        break;
+      }
+      std::size_t cut = rest.rfind(' ', room);
+      if (cut == std::string::npos || cut == 0) cut = room;
+      lines.push_back(indent + rest.substr(0, cut));
+      rest = rest.substr(cut);
+      rest.erase(0, rest.find_first_not_of(' '));
+      first = false;
+    }
+  }
+  return lines;
+}
+
+Layout layout(const ModeScene& s, const std::vector<std::string>& notes) {
   Layout l;
   const double w = std::max(s.max.x - s.min.x, 1.0), h = std::max(s.max.y - s.min.y, 1.0);
   l.scale = std::min((kMaxPlotW - 2 * kInnerSide) / w, (kMaxPlotH - kInnerTop - kInnerBottom) / h);
@@ -303,7 +333,8 @@ Layout layout(const ModeScene& s, std::size_t notes) {
   l.plot_h = (l.hi.y - l.lo.y) * l.scale;
   l.width = std::ceil(std::max(l.plot_w + kMarginLeft + kMarginRight, kMinCanvasW));
   l.left = kMarginLeft + 0.5 * (l.width - kMarginLeft - kMarginRight - l.plot_w);
-  l.top = kHeader + 16.0 * static_cast<double>(notes);
+  l.note_lines = wrap_notes(notes, l.width - 32.0);
+  l.top = kHeader + 16.0 * static_cast<double>(l.note_lines.size());
   l.height = std::ceil(l.top + l.plot_h + kFooter);
   return l;
 }
@@ -420,7 +451,7 @@ void draw_wind(Painter& p, const Layout& l) {
 
 void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
   Painter p(cr);
-  const Layout l = layout(s, text.notes.size());
+  const Layout l = layout(s, text.notes);
   const Description d = describe(s);
   const ModeFrameOptions& o = s.options;
   const int n_frames = static_cast<int>(s.frames.size());
@@ -448,8 +479,8 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
   p.text(frames_text, 16, 84);
   p.font(11.5);
   p.colour({0.3, 0.3, 0.3});
-  for (std::size_t i = 0; i < text.notes.size(); ++i)
-    p.text(text.notes[i], 16, 84 + 16.0 * static_cast<double>(i + 1));
+  for (std::size_t i = 0; i < l.note_lines.size(); ++i)
+    p.text(l.note_lines[i], 16, 84 + 16.0 * static_cast<double>(i + 1));
 
   draw_axes(p, l, d);
   cairo_save(cr);
@@ -618,7 +649,7 @@ void write_mode_plot(const ModeScene& scene, const ModePlotText& text,
   if (ext != ".png" && ext != ".svg")
     throw std::invalid_argument(
         fmt::format("{}: a mode plot is written as .png or .svg", file.string()));
-  const Layout l = layout(scene, text.notes.size());
+  const Layout l = layout(scene, text.notes);
   const std::filesystem::path tmp = partial_name(file);
   try {
     if (ext == ".png") {

@@ -39,6 +39,53 @@ TEST(ScenarioFile, AerodynamicAxes) {
 }
 
 // Text that is not UTF-8 is refused at its line and column; every valid sequence passes.
+TEST(ScenarioFile, HullTable) {
+  // Without [hull]: no table (the pictures draw the LRC drawing scaled to CBAR and S).
+  EXPECT_TRUE(read_scenario("title = \"t\"\n", "s.toml").front().hull.empty());
+  const auto c = read_scenario("title = \"t\"\n\n[hull]\n"
+                               "profile = [[0, 0], [0.5, 0.8], [3, 1.5], [9, 0.5], [10, 0]]\n"
+                               "reference_station = 6.5\n",
+                               "s.toml")
+                     .front();
+  ASSERT_EQ(c.hull.profile.size(), 5u);
+  EXPECT_EQ(c.hull.profile[2][0], 3.0);
+  EXPECT_EQ(c.hull.profile[2][1], 1.5);
+  EXPECT_EQ(c.hull.reference_station, 6.5);
+  EXPECT_EQ(c.hull.line, 4);
+  // A [[case]] may give its own.
+  const auto cases = read_scenario("[hull]\nprofile = [[0, 0], [1, 1], [2, 1], [3, 0]]\n"
+                                   "[[case]]\n[[case]]\n[case.hull]\n"
+                                   "profile = [[0, 0], [2, 1], [4, 1], [6, 0]]\n",
+                                   "s.toml");
+  ASSERT_EQ(cases.size(), 2u);
+  EXPECT_EQ(cases[0].hull.profile.back()[0], 3.0);
+  EXPECT_EQ(cases[1].hull.profile.back()[0], 6.0);
+
+  // Bad tables: the file, the line and the key of the station at fault, and what is expected.
+  const auto refused = [](const std::string& profile, const std::string& key,
+                          const std::string& expected) {
+    const std::string e = scenario_error("title = \"t\"\n[hull]\nprofile = " + profile + "\n");
+    EXPECT_NE(e.find("s.toml:3"), std::string::npos) << e;
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+    EXPECT_NE(e.find(expected), std::string::npos) << e;
+  };
+  refused("[[0, 0], [1, 1], [2, 0]]", "hull.profile", "at least 4");
+  refused("[[0, 0.3], [1, 1], [2, 1], [3, 0]]", "hull.profile[0]", "expected [0, 0]");
+  refused("[[0, 0], [2, 1], [1, 1], [3, 0]]", "hull.profile[2]", "not aft of station 2");
+  refused("[[0, 0], [1, 1], [2, -1], [3, 0]]", "hull.profile[2]", "radius >= 0");
+  refused("[[0, 0], [1, 1], [2], [3, 0]]", "hull.profile[2]", "a pair [s, r]");
+  refused("[[0, 0], [1, \"a\"], [2, 1], [3, 0]]", "hull.profile[1][1]", "expected a number");
+  refused("3", "hull.profile", "array of [s, r] pairs");
+  EXPECT_NE(scenario_error("[hull]\nreference_station = 2\n").find("hull.profile"),
+            std::string::npos);
+  EXPECT_NE(scenario_error("[hull]\nprofile = [[0, 0], [1, 1], [2, 1], [3, 0]]\n"
+                           "reference_station = 4\n")
+                .find("hull.reference_station"),
+            std::string::npos);
+  EXPECT_NE(scenario_error("[hull]\nprofil = 1\n").find("did you mean 'profile'"),
+            std::string::npos);
+}
+
 TEST(InputText, Utf8) {
   EXPECT_NO_THROW(require_utf8("LRC balloon \xC3\xA9t\xC3\xA9 \xE2\x80\x94 \xF0\x9F\x8E\x88\n", "f"));
   const auto where = [](std::string_view text) {
