@@ -150,7 +150,9 @@ int main(int argc, char** argv) {
   modeplot_cmd->add_option("--mode", modeplot.mode,
                            "with --case: the mode, a physical name (swing, pitch, sway, ...) or a\n"
                            "tracked one (long-1, lat-2)");
-  modeplot_cmd->add_option("--speed", modeplot.speed, "with --case: the wind speed, m/s");
+  modeplot_cmd->add_option("--speed", modeplot.speed,
+                           "with --case: the wind speed, m/s: a row of the sweep, or between two "
+                           "rows of the mode (solved at that speed)");
   modeplot_cmd->add_option("--axis", modeplot.axis,
                            "longitudinal or lateral (default: from the mode name, or from a\n"
                            "deck's file name calbalm / calblm2)")
@@ -385,7 +387,9 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--mode", render.mode,
                          "mode of its modes.csv: a physical name (swing, sway, ...), a tracked\n"
                          "name (long-1, lat-2, ...) or least-stable");
-  render_cmd->add_option("--speed", render.speed, "wind speed of the mode, m/s");
+  render_cmd->add_option("--speed", render.speed,
+                         "wind speed of the mode, m/s: a row of the sweep, or between two rows "
+                         "of the mode (solved at that speed)");
   render_cmd->add_option("--trajectory", render.trajectory, "a `kytoon simulate` result folder");
   render_cmd->add_option("--width", render.movie.width, "frame width, px (default 1280)");
   render_cmd->add_option("--height", render.movie.height, "frame height, px (default 720)");

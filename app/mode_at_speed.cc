@@ -28,6 +28,7 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 constexpr const char* kCaseFolder = "the folder of one case of a `kytoon sweep` result";
 
 std::string complex_text(Complex z) {
+  if (z.imag() == 0.0) return fmt::format("{:.6g}", z.real());
   return fmt::format("{:.6g} {} {:.6g}i", z.real(), z.imag() < 0 ? '-' : '+', std::abs(z.imag()));
 }
 
@@ -202,8 +203,8 @@ ModeAtSpeed solve_mode_between_rows(const fs::path& case_dir, linear::Axis axis,
                                        below.branch, V));
 
   m.note = fmt::format(
-      "{} solved at V = {} m/s (not read from a row): the linear model at that speed, the mode "
-      "followed from its row at {} m/s{}; lambda = {} 1/s",
+      "{} solved at V = {} m/s, not read from a row: the linear model at that speed, the mode "
+      "tracked from its row at {} m/s{}; lambda = {} 1/s",
       below.branch, V, below.V,
       k_from_above == k ? fmt::format(" (and back from {} m/s to the same root)", above.V)
                         : fmt::format("; from its row at {} m/s ({}) tracking reaches another "

@@ -293,9 +293,9 @@ constexpr double kMaxPlotW = 1240, kMaxPlotH = 640, kMinCanvasW = 980;
 // the time labels of shifted frames at the bottom.
 constexpr double kInnerTop = 40, kInnerBottom = 30, kInnerSide = 24;
 
-// Width of a character of the notes' 11.5 px DejaVu Sans, px: above the average of text
-// and numbers (about 6.3 px), so that a wrapped line stays inside the canvas.
-constexpr double kNoteCharWidth = 6.8;
+// Width of a character of the notes' 11.5 px DejaVu Sans, px: a little above the average
+// of their text and numbers (about 6.1 px), so that a wrapped line stays inside the canvas.
+constexpr double kNoteCharWidth = 6.4;
 
 // The notes broken at spaces into lines of at most width_px (continuations indented).
 std::vector<std::string> wrap_notes(const std::vector<std::string>& notes, double width_px) {
@@ -555,9 +555,14 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
       p.text(label, x, l.top + l.plot_h - 8, 0.5);
     }
   } else {
+    struct Placed {
+      double x0, x1, y;  // px: left, right, baseline
+    };
+    std::vector<Placed> placed;
     for (const auto& f : s.frames) {
       if (!f.outline_drawn) continue;
-      // Above the highest point of the outline (hull, fins).
+      // Above the highest point of the outline (hull, fins), raised above any label placed
+      // before it that it would overlap (superposed outlines have nearby tops).
       PlotPoint top{0.0, -1e300};
       for (const auto& line : f.outline)
         if (line.part == OutlinePart::hull || line.part == OutlinePart::fin)
@@ -566,8 +571,20 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
       double hull_x = 0.0;
       for (const auto& pt : f.outline.front().points) hull_x += pt.x;
       hull_x /= static_cast<double>(f.outline.front().points.size());
+      const std::string label = f.index == 0 ? "t = 0" : "t = " + seconds(f.t);
+      const double w = p.width(label), x = l.px(hull_x);
+      double y = l.py(top.y) - 7;
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (const Placed& q : placed)
+          if (x - 0.5 * w < q.x1 + 6 && x + 0.5 * w > q.x0 - 6 && std::abs(y - q.y) < 14) {
+            y = q.y - 14;
+            moved = true;
+          }
+      }
+      placed.push_back({x - 0.5 * w, x + 0.5 * w, y});
       p.colour(frame_colour(f.index));
-      p.text(f.index == 0 ? "t = 0" : "t = " + seconds(f.t), l.px(hull_x), l.py(top.y) - 7, 0.5);
+      p.text(label, x, y, 0.5);
     }
   }
   draw_wind(p, l);

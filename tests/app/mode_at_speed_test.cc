@@ -101,7 +101,7 @@ TEST(ModeAtSpeed, ModeplotSolvesBetweenRowsAsTheLinearModule) {
     expect_same(c.mode.ratios[1], r.ratio(1));  // z/theta, m/deg
     EXPECT_EQ(c.solved->branch, name);
     EXPECT_NEAR(c.options.trim_deg, r.eq.trim.alpha * 180.0 / std::numbers::pi, kSame);
-    EXPECT_NE(c.notes.front().find("solved at V = 21 m/s (not read from a row)"), std::string::npos)
+    EXPECT_NE(c.notes.front().find("solved at V = 21 m/s, not read from a row"), std::string::npos)
         << c.notes.front();
   }
 }
