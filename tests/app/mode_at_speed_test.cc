@@ -122,6 +122,27 @@ TEST(ModeAtSpeed, RenderSolvesBetweenRowsAsTheLinearModule) {
   EXPECT_EQ(m.drawing.source, render::HullSource::reference);
 }
 
+TEST(ModeAtSpeed, CoefficientsGivenByTheScenarioAreReadFromIt) {
+  // summary.json describes a given coefficient in words: the solve reads the scenario again.
+  const Sweep s(std::string(kScenario) +
+                "[aero.CD]\nkind = \"polynomial\"\ncoefficients = [0.06, 0, 0.5]\n");
+  ASSERT_FALSE(s.config.aero_overrides.empty());
+  const ModeplotCase c = read_sweep_mode(s.result, "long-2", 21.0, std::nullopt);
+  const Reference r = reference(s.config, linear::Axis::longitudinal, "long-2", 21.0);
+  expect_same(c.mode.root, r.root);
+  expect_same(c.mode.ratios[0], r.ratio(0));
+  // A scenario changed since the sweep no longer gives the rows: refused, rows still read.
+  std::ofstream(s.dir.path() / "case.toml")
+      << kScenario << "[aero.CD]\nkind = \"polynomial\"\ncoefficients = [0.09, 0, 0.5]\n";
+  try {
+    read_sweep_mode(s.result, "long-2", 21.0, std::nullopt);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.detail().find("cannot be solved between its rows"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(read_sweep_mode(s.result, "long-2", 20.0, std::nullopt).solved);
+}
+
 TEST(ModeAtSpeed, OutsideTheRowsIsRefused) {
   const Sweep s;
   for (double v : {19.0, 22.5}) {
