@@ -64,7 +64,10 @@ std::string least_stable_mode(const fs::path& case_dir, double speed) {
   }
   if (best.empty())
     throw InputError(case_dir.string(), 0, "--speed",
-                     fmt::format("no mode at V = {} m/s in {}", speed, kCaseFolder));
+                     fmt::format("no mode at V = {} m/s in {}; least-stable is chosen among the "
+                                 "modes of a row: name the mode (e.g. long-1) to have it solved "
+                                 "between the rows",
+                                 speed, kCaseFolder));
   return best;
 }
 

@@ -242,7 +242,7 @@ std::optional<std::string> hull_table_problem(std::span<const HullStation> t,
                        t.size(), t.size() == 1 ? "" : "s", kMinHullStations);
   for (std::size_t i = 0; i < t.size(); ++i)
     if (!std::isfinite(t[i].s) || !std::isfinite(t[i].r))
-      return at(i, fmt::format("station {} [{}, {}] is not finite", i + 1, t[i].s, t[i].r));
+      return at(i, fmt::format("the station [{}, {}] is not finite", t[i].s, t[i].r));
   if (t[0].s != 0.0 || t[0].r != 0.0)
     return at(0, fmt::format("the first station is [{}, {}]; expected [0, 0]: stations are "
                              "measured from the nose, where the hull closes on the axis",
@@ -250,11 +250,11 @@ std::optional<std::string> hull_table_problem(std::span<const HullStation> t,
   double r_max = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (i > 0 && !(t[i].s > t[i - 1].s))
-      return at(i, fmt::format("station {} at s = {} m is not aft of station {} at s = {} m; "
+      return at(i, fmt::format("s = {} m is not aft of the station before it (s = {} m); "
                                "expected stations increasing from the nose to the tail",
-                               i + 1, t[i].s, i, t[i - 1].s));
+                               t[i].s, t[i - 1].s));
     if (t[i].r < 0.0)
-      return at(i, fmt::format("station {} has radius {} m; expected a radius >= 0", i + 1, t[i].r));
+      return at(i, fmt::format("radius {} m at s = {} m; expected a radius >= 0", t[i].r, t[i].s));
     r_max = std::max(r_max, t[i].r);
   }
   if (!(r_max > 0.0)) return std::string("every radius is 0; expected a hull with some volume");

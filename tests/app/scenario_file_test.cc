@@ -71,7 +71,7 @@ TEST(ScenarioFile, HullTable) {
   };
   refused("[[0, 0], [1, 1], [2, 0]]", "hull.profile", "at least 4");
   refused("[[0, 0.3], [1, 1], [2, 1], [3, 0]]", "hull.profile[0]", "expected [0, 0]");
-  refused("[[0, 0], [2, 1], [1, 1], [3, 0]]", "hull.profile[2]", "not aft of station 2");
+  refused("[[0, 0], [2, 1], [1, 1], [3, 0]]", "hull.profile[2]", "not aft of the station before it");
   refused("[[0, 0], [1, 1], [2, -1], [3, 0]]", "hull.profile[2]", "radius >= 0");
   refused("[[0, 0], [1, 1], [2], [3, 0]]", "hull.profile[2]", "a pair [s, r]");
   refused("[[0, 0], [1, \"a\"], [2, 1], [3, 0]]", "hull.profile[1][1]", "expected a number");

@@ -200,7 +200,7 @@ TEST(HullDrawing, BadTablesAreRefusedSayingWhy) {
   EXPECT_FALSE(at);
   EXPECT_NE(problem({{0, 0.2}, {1, 1}, {2, 1}, {3, 0}}).find("expected [0, 0]"), std::string::npos);
   EXPECT_EQ(at, 0u);
-  EXPECT_NE(problem({{0, 0}, {1, 1}, {1, 1}, {3, 0}}).find("not aft of station 2"),
+  EXPECT_NE(problem({{0, 0}, {1, 1}, {1, 1}, {3, 0}}).find("not aft of the station before it"),
             std::string::npos);
   EXPECT_EQ(at, 2u);
   EXPECT_NE(problem({{0, 0}, {1, 1}, {2, -0.1}, {3, 0}}).find("radius >= 0"), std::string::npos);
