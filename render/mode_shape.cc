@@ -64,8 +64,9 @@ PlotPoint plan_point(const Trimmed& p, double phi, double psi, double y_shift) {
   return {p.x * c - y * s, p.x * s + y * c + y_shift};
 }
 
-std::vector<OutlinePolyline> side_outline(double trim, const std::array<double, 3>& q) {
-  const SideOutline& o = calbalm_outline();
+std::vector<OutlinePolyline> side_outline(const BalloonDrawing& d, double trim,
+                                          const std::array<double, 3>& q) {
+  const SideOutline& o = d.side;
   const double pitch = trim + q[2];
   const PlotPoint shift{q[0], -q[1]};
   auto line = [&](OutlinePart part, bool closed, const std::vector<SidePoint>& pts) {
@@ -78,8 +79,9 @@ std::vector<OutlinePolyline> side_outline(double trim, const std::array<double, 
           line(OutlinePart::bridle, false, o.bridle)};
 }
 
-std::vector<OutlinePolyline> plan_outline(double trim, const std::array<double, 3>& q) {
-  const PlanOutline& o = calblm2_outline();
+std::vector<OutlinePolyline> plan_outline(const BalloonDrawing& d, double trim,
+                                          const std::array<double, 3>& q) {
+  const PlanOutline& o = d.plan;
   const BodyPoint& cg = o.centre_of_mass;
   auto trim_all = [&](const std::vector<BodyPoint>& pts) {
     std::vector<Trimmed> v;
@@ -98,7 +100,7 @@ std::vector<OutlinePolyline> plan_outline(double trim, const std::array<double, 
     if (f == 0) {
       // The upper fin shows only aft of the hull's tail: its root leading edge (first and
       // last point) moves along the leading edge to the tail's x, as CALBLM2 does.
-      const double x_tail = trimmed(o.hull[kHullTail], cg, trim).x;
+      const double x_tail = trimmed(o.hull[d.tail], cg, trim).x;
       const Trimmed a = fin[0], b = fin[1];
       const double u = b.x == a.x ? 0.0 : std::clamp((x_tail - a.x) / (b.x - a.x), 0.0, 1.0);
       const Trimmed cut{a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), a.z + u * (b.z - a.z)};
@@ -142,12 +144,14 @@ std::array<double, 3> mode_coordinates(const ModeVector& mode, double amplitude_
 }
 
 std::vector<OutlinePolyline> balloon_outline_at(ModeAxis axis, double trim_rad,
-                                                const std::array<double, 3>& coordinates) {
-  return axis == ModeAxis::longitudinal ? side_outline(trim_rad, coordinates)
-                                        : plan_outline(trim_rad, coordinates);
+                                                const std::array<double, 3>& coordinates,
+                                                const BalloonDrawing& drawing) {
+  return axis == ModeAxis::longitudinal ? side_outline(drawing, trim_rad, coordinates)
+                                        : plan_outline(drawing, trim_rad, coordinates);
 }
 
-ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options) {
+ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& options,
+                           const BalloonDrawing& drawing) {
   check_options(options);
   if (!std::isfinite(mode.root.real()) || !std::isfinite(mode.root.imag()))
     throw std::invalid_argument("mode plot: the root is not finite");
@@ -174,7 +178,7 @@ ModeScene build_mode_scene(const ModeVector& mode, const ModeFrameOptions& optio
                         : PlotPoint{f.origin.x, f.coordinates[0]};
     f.outline_drawn = outline_drawn(options, n);
     if (f.outline_drawn) {
-      f.outline = balloon_outline_at(mode.axis, trim, f.coordinates);
+      f.outline = balloon_outline_at(mode.axis, trim, f.coordinates, drawing);
       for (auto& l : f.outline)
         for (auto& p : l.points) {
           p.x += f.origin.x;
@@ -278,6 +282,7 @@ struct Layout {
   double plot_w = 0, plot_h = 0;        // plot area, px
   double scale = 1;                     // px per m
   PlotPoint lo, hi;                     // world rectangle shown, m
+  std::vector<std::string> note_lines;  // the notes wrapped to the canvas width
   double px(double x) const { return left + (x - lo.x) * scale; }
   double py(double y) const { return top + (hi.y - y) * scale; }
 };
@@ -288,7 +293,36 @@ constexpr double kMaxPlotW = 1240, kMaxPlotH = 640, kMinCanvasW = 980;
 // the time labels of shifted frames at the bottom.
 constexpr double kInnerTop = 40, kInnerBottom = 30, kInnerSide = 24;
 
-Layout layout(const ModeScene& s, std::size_t notes) {
+// Width of a character of the notes' 11.5 px DejaVu Sans, px: a little above the average
+// of their text and numbers (about 6.1 px), so that a wrapped line stays inside the canvas.
+constexpr double kNoteCharWidth = 6.4;
+
+// The notes broken at spaces into lines of at most width_px (continuations indented).
+std::vector<std::string> wrap_notes(const std::vector<std::string>& notes, double width_px) {
+  const auto max_chars = static_cast<std::size_t>(std::max(20.0, width_px / kNoteCharWidth));
+  std::vector<std::string> lines;
+  for (const std::string& note : notes) {
+    std::string rest = note;
+    bool first = true;
+    while (!rest.empty()) {
+      const std::string indent = first ? "" : "    ";
+      const std::size_t room = max_chars - indent.size();
+      if (rest.size() <= room) {
+        lines.push_back(indent + rest);
+        break;
+      }
+      std::size_t cut = rest.rfind(' ', room);
+      if (cut == std::string::npos || cut == 0) cut = room;
+      lines.push_back(indent + rest.substr(0, cut));
+      rest = rest.substr(cut);
+      rest.erase(0, rest.find_first_not_of(' '));
+      first = false;
+    }
+  }
+  return lines;
+}
+
+Layout layout(const ModeScene& s, const std::vector<std::string>& notes) {
   Layout l;
   const double w = std::max(s.max.x - s.min.x, 1.0), h = std::max(s.max.y - s.min.y, 1.0);
   l.scale = std::min((kMaxPlotW - 2 * kInnerSide) / w, (kMaxPlotH - kInnerTop - kInnerBottom) / h);
@@ -299,7 +333,8 @@ Layout layout(const ModeScene& s, std::size_t notes) {
   l.plot_h = (l.hi.y - l.lo.y) * l.scale;
   l.width = std::ceil(std::max(l.plot_w + kMarginLeft + kMarginRight, kMinCanvasW));
   l.left = kMarginLeft + 0.5 * (l.width - kMarginLeft - kMarginRight - l.plot_w);
-  l.top = kHeader + 16.0 * static_cast<double>(notes);
+  l.note_lines = wrap_notes(notes, l.width - 32.0);
+  l.top = kHeader + 16.0 * static_cast<double>(l.note_lines.size());
   l.height = std::ceil(l.top + l.plot_h + kFooter);
   return l;
 }
@@ -416,7 +451,7 @@ void draw_wind(Painter& p, const Layout& l) {
 
 void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
   Painter p(cr);
-  const Layout l = layout(s, text.notes.size());
+  const Layout l = layout(s, text.notes);
   const Description d = describe(s);
   const ModeFrameOptions& o = s.options;
   const int n_frames = static_cast<int>(s.frames.size());
@@ -444,8 +479,8 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
   p.text(frames_text, 16, 84);
   p.font(11.5);
   p.colour({0.3, 0.3, 0.3});
-  for (std::size_t i = 0; i < text.notes.size(); ++i)
-    p.text(text.notes[i], 16, 84 + 16.0 * static_cast<double>(i + 1));
+  for (std::size_t i = 0; i < l.note_lines.size(); ++i)
+    p.text(l.note_lines[i], 16, 84 + 16.0 * static_cast<double>(i + 1));
 
   draw_axes(p, l, d);
   cairo_save(cr);
@@ -520,9 +555,14 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
       p.text(label, x, l.top + l.plot_h - 8, 0.5);
     }
   } else {
+    struct Placed {
+      double x0, x1, y;  // px: left, right, baseline
+    };
+    std::vector<Placed> placed;
     for (const auto& f : s.frames) {
       if (!f.outline_drawn) continue;
-      // Above the highest point of the outline (hull, fins).
+      // Above the highest point of the outline (hull, fins), raised above any label placed
+      // before it that it would overlap (superposed outlines have nearby tops).
       PlotPoint top{0.0, -1e300};
       for (const auto& line : f.outline)
         if (line.part == OutlinePart::hull || line.part == OutlinePart::fin)
@@ -531,8 +571,20 @@ void draw_scene(cairo_t* cr, const ModeScene& s, const ModePlotText& text) {
       double hull_x = 0.0;
       for (const auto& pt : f.outline.front().points) hull_x += pt.x;
       hull_x /= static_cast<double>(f.outline.front().points.size());
+      const std::string label = f.index == 0 ? "t = 0" : "t = " + seconds(f.t);
+      const double w = p.width(label), x = l.px(hull_x);
+      double y = l.py(top.y) - 7;
+      for (bool moved = true; moved;) {
+        moved = false;
+        for (const Placed& q : placed)
+          if (x - 0.5 * w < q.x1 + 6 && x + 0.5 * w > q.x0 - 6 && std::abs(y - q.y) < 14) {
+            y = q.y - 14;
+            moved = true;
+          }
+      }
+      placed.push_back({x - 0.5 * w, x + 0.5 * w, y});
       p.colour(frame_colour(f.index));
-      p.text(f.index == 0 ? "t = 0" : "t = " + seconds(f.t), l.px(hull_x), l.py(top.y) - 7, 0.5);
+      p.text(label, x, y, 0.5);
     }
   }
   draw_wind(p, l);
@@ -614,7 +666,7 @@ void write_mode_plot(const ModeScene& scene, const ModePlotText& text,
   if (ext != ".png" && ext != ".svg")
     throw std::invalid_argument(
         fmt::format("{}: a mode plot is written as .png or .svg", file.string()));
-  const Layout l = layout(scene, text.notes.size());
+  const Layout l = layout(scene, text.notes);
   const std::filesystem::path tmp = partial_name(file);
   try {
     if (ext == ".png") {
