@@ -3,16 +3,57 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <optional>
+#include <string>
 
 #include "models/errors.h"
 
 namespace kytoon::app {
 
+namespace {
+
+// Decimal digits after the point of the shortest text that reads back as v ("0.05": 2,
+// "1e-07": 7, "2.5e+20": 0); nullopt for more than 15 (no decimal the user would type).
+std::optional<int> decimals(double v) {
+  const std::string s = fmt::format("{}", v);
+  int digits = 0;
+  const auto e = s.find_first_of("eE");
+  const std::string mantissa = s.substr(0, e);
+  if (const auto dot = mantissa.find('.'); dot != std::string::npos)
+    digits = static_cast<int>(mantissa.size() - dot - 1);
+  if (e != std::string::npos) digits -= std::stoi(s.substr(e + 1));
+  digits = std::max(digits, 0);
+  if (digits > 15) return std::nullopt;
+  return digits;
+}
+
+}  // namespace
+
+// The speeds VMIN + i DELV as the decimals they stand for: with d the decimals of VMIN and
+// DELV (0.5 and 0.05: d = 2), the integers VMIN 10^d and DELV 10^d are exact, so
+// (VMIN 10^d + i DELV 10^d) / 10^d is one correctly rounded division: the double nearest
+// the decimal speed, the same as reading its text (0.85, not 0.8500000000000001 as
+// 0.5 + 7 * 0.05 gives in binary). Where the inputs have no short decimal form, or the
+// integers would not be exact, VMIN + i DELV in binary as before.
 std::vector<double> case_speeds(const CaseConfig& c) {
   if (c.speed_list) return *c.speed_list;
+  const auto& p = c.params;
   std::vector<double> v;
-  v.reserve(static_cast<std::size_t>(std::clamp(c.params.NVEL, 0, models::kMaxSpeeds)));
-  for (int i = 0; i < c.params.NVEL; ++i) v.push_back(c.params.VMIN + i * c.params.DELV);
+  v.reserve(static_cast<std::size_t>(std::clamp(p.NVEL, 0, models::kMaxSpeeds)));
+  const auto dv = decimals(p.VMIN), dd = decimals(p.DELV);
+  if (dv && dd) {
+    const int d = std::max(*dv, *dd);
+    const double scale = std::pow(10.0, d);  // exact for d <= 22
+    const double a = std::round(p.VMIN * scale), b = std::round(p.DELV * scale);
+    constexpr double kExact = 9007199254740992.0;  // 2^53: integers up to it are exact
+    const double last = a + std::max(p.NVEL - 1, 0) * b;
+    if (a / scale == p.VMIN && b / scale == p.DELV && std::abs(a) <= kExact &&
+        std::abs(b) <= kExact && std::abs(last) <= kExact) {
+      for (int i = 0; i < p.NVEL; ++i) v.push_back((a + i * b) / scale);
+      return v;
+    }
+  }
+  for (int i = 0; i < p.NVEL; ++i) v.push_back(p.VMIN + i * p.DELV);
   return v;
 }
 

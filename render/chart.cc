@@ -385,6 +385,9 @@ struct PanelLayout {
   std::vector<std::pair<Point, Point>> data_pieces;  // px: clipped line pieces and rules
   std::vector<PlacedText> labels;
   std::optional<PlacedText> note;
+  std::optional<PlacedText> caption;
+  std::vector<std::vector<Point>> markers;        // px: the symbols of each series
+  double ylabel_x = 0;            // left edge of the rotated y label
   PanelReport report;
 };
 
@@ -584,9 +587,10 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   const std::size_t n = fig.panels.size();
   L.panels.resize(n);
 
-  // Ranges.
+  // Ranges. Panels side by side never share their x axis.
+  const bool share = fig.share_x && !fig.side_by_side;
   // On logarithmic axes only the drawable (positive) values count.
-  const bool shared_logx = fig.share_x && n > 0 && fig.panels[0].x.log;
+  const bool shared_logx = share && n > 0 && fig.panels[0].x.log;
   DataExtent shared_x;
   for (const auto& p : fig.panels)
     for (const auto& se : p.series)
@@ -596,7 +600,7 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   for (std::size_t k = 0; k < n; ++k) {
     const Panel& p = fig.panels[k];
     auto& t = L.panels[k].t;
-    t.logx = fig.share_x ? shared_logx : p.x.log;
+    t.logx = share ? shared_logx : p.x.log;
     t.logy = p.y.log;
     DataExtent ex, ey;
     for (const auto& se : p.series)
@@ -605,11 +609,11 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
           ex.add(se.x[i]);
           ey.add(se.y[i]);
         }
-    t.x = fig.share_x ? resolve(fig.panels[0].x, shared_x) : resolve(p.x, ex);
+    t.x = share ? resolve(fig.panels[0].x, shared_x) : resolve(p.x, ex);
     t.y = resolve(p.y, ey);
     if (!(t.x.hi > t.x.lo)) t.x = nice_range(t.x, 1);
     if (!(t.y.hi > t.y.lo)) t.y = nice_range(t.y, 1);
-    L.panels[k].x_labels = !fig.share_x || k + 1 == n;
+    L.panels[k].x_labels = !share || k + 1 == n;
   }
 
   // Off-scale counts (they need only the ranges).
@@ -639,6 +643,15 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
 
   // Margins. Tick labels are measured for the automatic ticks; crowded ticks are coarsened
   // below, which only makes them fewer.
+  // A title or subtitle wider than the figure is set smaller until it fits (down to half
+  // size), so it is not cut at the right edge.
+  const auto fit_width = [&](const std::string& text, FontSpec& font) {
+    const double room = fig.width - 2 * L.pad;
+    const double w = measure(cr, text, font).width;
+    if (w > room && w > 0) font.size *= std::max(0.5, room / w);
+  };
+  fit_width(fig.title, L.title_font);
+  fit_width(fig.subtitle, L.subtitle_font);
   L.title_m = measure(cr, fig.title, L.title_font);
   L.subtitle_m = measure(cr, fig.subtitle, L.subtitle_font);
   L.axis_m = measure(cr, "Ag", L.axis_font);
@@ -667,7 +680,8 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
   bool any_note = false;
   for (std::size_t k = 0; k < n; ++k)
     if (const auto& off = fig.panels[k].off_scale;
-        !off.one.empty() && (off.include_x ? L.panels[k].report.off_any() : L.panels[k].report.off_y) > 0)
+        (!off.one.empty() && (off.include_x ? L.panels[k].report.off_any() : L.panels[k].report.off_y) > 0) ||
+        !fig.panels[k].caption.empty())
       any_note = true;
 
   double top = L.pad;
@@ -701,19 +715,35 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
       legend_w > 0 && (legend_outside || fig.legend_place == LegendPlace::outside_right);
   const double right = 28 * s + (outside ? legend_w + 16 * s : 0);
 
-  // Panel areas, stacked.
-  const double inter = fig.share_x ? 14 * s : xband + 18 * s;
-  const double avail = fig.height - top - xband - L.pad - note_band * static_cast<double>(n) -
-                       inter * static_cast<double>(n > 0 ? n - 1 : 0);
   double wsum = 0;
   for (const auto& p : fig.panels) wsum += std::max(p.weight, 0.01);
-  double y = top;
-  for (std::size_t k = 0; k < n; ++k) {
-    y += note_band;
-    const double h = avail * std::max(fig.panels[k].weight, 0.01) / wsum;
-    L.panels[k].t.area = {left, y, fig.width - right, y + h};
-    L.panels[k].report.area = L.panels[k].t.area;
-    y += h + inter;
+  if (fig.side_by_side) {
+    // Panel areas in a row; each panel's y tick labels and y label fill the gap left of it.
+    const double y0 = top + note_band, y1 = fig.height - xband - L.pad;
+    const double gap = left - L.pad + 24 * s;
+    const double avail = fig.width - left - right - gap * static_cast<double>(n > 0 ? n - 1 : 0);
+    double x = left;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double w = avail * std::max(fig.panels[k].weight, 0.01) / wsum;
+      L.panels[k].t.area = {x, y0, x + w, y1};
+      L.panels[k].report.area = L.panels[k].t.area;
+      L.panels[k].ylabel_x = x - left + L.pad;
+      x += w + gap;
+    }
+  } else {
+    // Panel areas, stacked.
+    const double inter = share ? 14 * s : xband + 18 * s;
+    const double avail = fig.height - top - xband - L.pad - note_band * static_cast<double>(n) -
+                         inter * static_cast<double>(n > 0 ? n - 1 : 0);
+    double y = top;
+    for (std::size_t k = 0; k < n; ++k) {
+      y += note_band;
+      const double h = avail * std::max(fig.panels[k].weight, 0.01) / wsum;
+      L.panels[k].t.area = {left, y, fig.width - right, y + h};
+      L.panels[k].report.area = L.panels[k].t.area;
+      L.panels[k].ylabel_x = L.ylabel_x;
+      y += h + inter;
+    }
   }
 
   // Ticks, coarsened where labels would crowd.
@@ -742,7 +772,7 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
         fit_ticks(r, axis.target_ticks, px_per_unit, min_gap, measure, ticks, step);
       for (double v : ticks) labels.push_back(tick_label(v, step));
     };
-    const Axis& xaxis = fig.share_x ? fig.panels[0].x : fig.panels[k].x;
+    const Axis& xaxis = share ? fig.panels[0].x : fig.panels[k].x;
     axis_ticks(pl.t.x, xaxis, pl.t.logx, pl.t.logx ? pl.t.px_per_decade_x() : 0,
                (a.x1 - a.x0) / (pl.t.x.hi - pl.t.x.lo), 16 * s, width, pl.xticks,
                pl.xtick_labels, pl.xminor);
@@ -783,11 +813,34 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     }
   }
 
+  // Symbols of the series, thinned to marker_spacing px along each polyline.
+  for (std::size_t k = 0; k < n; ++k) {
+    auto& pl = L.panels[k];
+    const Box marker_bounds = grown(pl.t.area, 20 * s);
+    for (const auto& se : fig.panels[k].series) {
+      std::vector<Point> pts;
+      if (se.marker != Marker::none) {
+        const double spacing = se.marker_spacing * s;
+        std::optional<Point> last;
+        for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
+          if (!pl.t.drawable(se.x[i], se.y[i])) continue;
+          const Point p{pl.t.px(se.x[i]), pl.t.py(se.y[i])};
+          if (!contains(marker_bounds, p.x, p.y)) continue;
+          if (spacing > 0 && last && std::hypot(p.x - last->x, p.y - last->y) < spacing) continue;
+          pts.push_back(p);
+          last = p;
+        }
+      }
+      pl.report.markers.push_back(static_cast<int>(pts.size()));
+      pl.markers.push_back(std::move(pts));
+    }
+  }
+
   // Legend place: a free corner (or top/bottom centre) of a panel, else outside right.
   if (legend_w > 0) {
     if (outside) {
       const auto& a = L.panels.front().t.area;
-      const double x0 = a.x1 + 16 * s;
+      const double x0 = L.panels.back().t.area.x1 + 16 * s;
       L.legend_box = Box{x0, a.y0, x0 + legend_w, a.y0 + legend_h};
     } else {
       const double in = 10 * s;
@@ -828,6 +881,15 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     pl.note = PlacedText{text, {x1 - m.width, y1 - m.height(), x1, y1}, L.note_font, kDarkGrey,
                          m.ascent, false};
   }
+  for (std::size_t k = 0; k < n; ++k) {
+    auto& pl = L.panels[k];
+    const std::string& text = fig.panels[k].caption;
+    if (text.empty()) continue;
+    const TextMetrics m = measure(cr, text, L.note_font);
+    const double x0 = pl.t.area.x0, y1 = pl.t.area.y0 - 5 * s;
+    pl.caption = PlacedText{text, {x0, y1 - m.height(), x0 + m.width, y1}, L.note_font, kBlack,
+                            m.ascent, false};
+  }
   return L;
 }
 
@@ -836,8 +898,8 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
 
 class Painter {
  public:
-  Painter(cairo_t* cr, const Layout& L, std::vector<std::string>* texts)
-      : cr_(cr), L_(L), texts_(texts) {}
+  Painter(cairo_t* cr, const Layout& L, std::vector<std::string>* texts, std::vector<Box>* boxes)
+      : cr_(cr), L_(L), texts_(texts), boxes_(boxes) {}
 
   void colour(const Colour& c, double alpha = 1) { cairo_set_source_rgba(cr_, c.r, c.g, c.b, alpha); }
   void dash(const std::vector<double>& d) {
@@ -847,14 +909,21 @@ class Painter {
   }
   void width(double w) { cairo_set_line_width(cr_, w * L_.s); }
 
-  // Text starting at x on the baseline; recorded for FigureReport::texts.
-  void text(const std::string& s, const FontSpec& f, double x, double baseline) {
+  // Text starting at x on the baseline; recorded for FigureReport::texts, and its box for
+  // FigureReport::text_boxes unless `record_box` is false (rotated text records its own).
+  void text(const std::string& s, const FontSpec& f, double x, double baseline,
+            bool record_box = true) {
     if (s.empty()) return;
+    const TextMetrics m = measure(cr_, s, f);
     set_font(cr_, f);
     cairo_move_to(cr_, x, baseline);
     cairo_show_text(cr_, s.c_str());
     cairo_new_path(cr_);
     if (texts_) texts_->push_back(s);
+    if (record_box) box({x, baseline - m.ascent, x + m.width, baseline + m.descent});
+  }
+  void box(const Box& b) {
+    if (boxes_) boxes_->push_back(b);
   }
   double advance(const std::string& s, const FontSpec& f) { return measure(cr_, s, f).width; }
 
@@ -992,6 +1061,7 @@ class Painter {
   cairo_t* cr_;
   const Layout& L_;
   std::vector<std::string>* texts_;
+  std::vector<Box>* boxes_;
 };
 
 // A polyline in pixels, broken at NaN (and at values <= 0 on a logarithmic axis), pre-clipped (so far-off points never reach cairo's
@@ -1097,13 +1167,9 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
   }
   P.dash({});
   const Box marker_bounds = grown(a, 20 * s);
-  for (const auto& se : panel.series) {
-    if (se.marker == Marker::none) continue;
-    for (std::size_t i = 0; i < se.x.size() && i < se.y.size(); ++i) {
-      if (!t.drawable(se.x[i], se.y[i])) continue;
-      const double px = t.px(se.x[i]), py = t.py(se.y[i]);
-      if (contains(marker_bounds, px, py)) P.marker(se.marker, px, py, se.marker_size, se.colour, false);
-    }
+  for (std::size_t i = 0; i < panel.series.size() && i < pl.markers.size(); ++i) {
+    const auto& se = panel.series[i];
+    for (const auto& p : pl.markers[i]) P.marker(se.marker, p.x, p.y, se.marker_size, se.colour, false);
   }
   for (const auto& m : panel.marks) {
     const double px = t.px(m.at.x), py = t.py(m.at.y);
@@ -1156,14 +1222,17 @@ void draw_panel(Painter& P, const Figure& fig, const Panel& panel, const PanelLa
   if (!panel.y.label.empty()) {
     const double w = P.advance(panel.y.label, L.axis_font);
     cairo_save(cr);
-    cairo_translate(cr, L.ylabel_x + L.axis_m.ascent, 0.5 * (a.y0 + a.y1) + 0.5 * w);
+    cairo_translate(cr, pl.ylabel_x + L.axis_m.ascent, 0.5 * (a.y0 + a.y1) + 0.5 * w);
     cairo_rotate(cr, -std::numbers::pi / 2);
-    P.text(panel.y.label, L.axis_font, 0, 0);
+    P.text(panel.y.label, L.axis_font, 0, 0, false);
     cairo_restore(cr);
+    P.box({pl.ylabel_x, 0.5 * (a.y0 + a.y1) - 0.5 * w, pl.ylabel_x + L.axis_m.height(),
+           0.5 * (a.y0 + a.y1) + 0.5 * w});
   }
 
   for (const auto& lab : pl.labels) P.placed(lab);
   if (pl.note) P.placed(*pl.note);
+  if (pl.caption) P.placed(*pl.caption);
 }
 
 void draw_legend(Painter& P, const Layout& L) {
@@ -1199,8 +1268,9 @@ void draw_legend(Painter& P, const Layout& L) {
   }
 }
 
-void draw(cairo_t* cr, const Figure& fig, const Layout& L, std::vector<std::string>* texts) {
-  Painter P(cr, L, texts);
+void draw(cairo_t* cr, const Figure& fig, const Layout& L, std::vector<std::string>* texts,
+          std::vector<Box>* boxes) {
+  Painter P(cr, L, texts, boxes);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   P.colour(kBlack);
@@ -1274,7 +1344,7 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
     check(cairo_surface_status(surface.get()), "cairo_image_surface_create", png);
     CairoPtr cr(cairo_create(surface.get()));
     cairo_set_font_options(cr.get(), fonts.p);
-    draw(cr.get(), figure, L, &report.texts);
+    draw(cr.get(), figure, L, &report.texts, &report.text_boxes);
     check(cairo_status(cr.get()), "drawing", png);
     const fs::path tmp = with_suffix(png, ".partial");
     check(cairo_surface_write_to_png(surface.get(), tmp.c_str()), "cairo_surface_write_to_png", png);
@@ -1289,7 +1359,7 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
       cairo_svg_surface_set_document_unit(surface.get(), CAIRO_SVG_UNIT_PX);
       CairoPtr cr(cairo_create(surface.get()));
       cairo_set_font_options(cr.get(), fonts.p);
-      draw(cr.get(), figure, L, nullptr);
+      draw(cr.get(), figure, L, nullptr, nullptr);
       check(cairo_status(cr.get()), "drawing", svg);
       cr.reset();
       cairo_surface_finish(surface.get());

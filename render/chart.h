@@ -104,6 +104,10 @@ struct Series {
   Marker marker = Marker::none;   // drawn at every finite point
   double marker_size = 6;         // px, full height
   bool count_off_scale = true;    // count finite points outside the panel (FigureReport)
+  double marker_spacing = 0;      // px (scaled as sizes are): a marker only where it lies at
+                                  // least this far from the last one drawn, so a densely
+                                  // sampled line keeps a readable row of symbols; 0: a marker
+                                  // at every point
 };
 
 // One symbol at a data point (not counted off scale). Open symbols get a white inside so
@@ -192,6 +196,8 @@ struct Panel {
   std::vector<Mark> marks;
   std::vector<Label> labels;
   OffScaleNote off_scale;
+  std::string caption;            // written above the panel's top left corner (e.g. what a
+                                  // zoom panel shows); empty: none
 };
 
 struct LegendEntry {
@@ -223,6 +229,8 @@ struct Figure {
   LegendPlace legend_place = LegendPlace::automatic;
   int legend_panel = -1;            // automatic: search only this panel's corners (index into
                                     // panels); -1: every panel, top to bottom
+  bool side_by_side = false;        // panels in a row, left to right, each with its own axes
+                                    // (share_x is then ignored); weight: share of the width
 };
 
 struct Box {
@@ -235,6 +243,7 @@ struct PanelReport {
   int off_x = 0;                  // series points with x outside the x range
   int off_y = 0;                  // series points with x inside and y outside the y range
   int off_any() const { return off_x + off_y; }
+  std::vector<int> markers;       // symbols drawn for each series (after marker_spacing)
 };
 
 struct FigureReport {
@@ -242,6 +251,8 @@ struct FigureReport {
   std::vector<std::string> texts;  // every string drawn, in drawing order (the SVG holds
                                    // text as glyph outlines, so tests read this)
   std::vector<Box> label_boxes;    // where the labels went, px
+  std::vector<Box> text_boxes;     // every text of the figure (title, subtitle, tick and axis
+                                   // labels, captions, off-scale notes, labels, legend), px
   int labels_skipped = 0;
   std::optional<Box> legend_box;   // px
   int legend_covered = 0;          // data points and line pieces under the legend

@@ -21,8 +21,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kZetas[] = {0.05, 0.1, 0.2, 0.3, 0.5, 0.7};
 
 std::string speed_text(double v) { return fmt::format("{:.3f} m/s", v); }
-// "V=10" for a label: the speed as the listing prints it, without trailing zeros.
-std::string short_speed(double v) { return fmt::format("V={:g}", v); }
+// "V=10" for a label: the speed as its shortest decimal.
+std::string short_speed(double v) { return "V=" + speed_decimal(v); }
 
 void check_input(const RootPlotData& data, const RootPlotOptions& o) {
   for (const auto& b : data.branches)
@@ -151,7 +151,7 @@ std::vector<LegendEntry> legend_for(const RootPlotData& data, const std::vector<
   if (div) out.push_back({"critical speed (divergence)", kBlack, 0, {}, Marker::diamond, 14, true});
   if (o.symbol_cycling) {
     for (std::size_t iv = 10; iv <= speeds.size(); iv += 10)
-      out.push_back({fmt::format("V = {:g} m/s", speeds[iv - 1]), kDarkGrey, 0, {},
+      out.push_back({fmt::format("V = {} m/s", speed_decimal(speeds[iv - 1])), kDarkGrey, 0, {},
                      nasa_symbol(symbol_number(iv)), 13, false});
     out.push_back({"other speeds", kDarkGrey, 0, {}, Marker::plus, 8, false});
   }
@@ -172,12 +172,24 @@ Range decay_range(Range bulk, int target) {
   return r;
 }
 
-// Automatic frequency range: from 0 to the bulk's top, with room below 0 so roots on the
-// real axis (Im = 0) and their symbols are not drawn on the frame.
-Range frequency_range(Range bulk, int target) {
+// Automatic frequency range: from 0 to the bulk's top, with room below 0 (`below` of the
+// span) so roots on the real axis (Im = 0) and their symbols are not drawn on the frame.
+Range frequency_range(Range bulk, int target, double below = 0.03) {
   Range r = padded_nice_range({0.0, std::max(bulk.hi, 0.0)}, target);
-  r.lo = -0.03 * (r.hi - r.lo);
+  r.lo = -below * (r.hi - r.lo);
   return r;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const auto i = static_cast<std::size_t>(pos);
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (pos - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return quantile(v, 0.5);
 }
 
 std::string title_of(const RootPlotData& d) {
@@ -193,30 +205,60 @@ bool is_drawn_root(double re, double im) {
   return im >= -1e-9 * std::hypot(re, im);
 }
 
-std::optional<Range> bulk_range(std::vector<double> values) {
-  std::erase_if(values, [](double v) { return !std::isfinite(v); });
-  if (values.empty()) return std::nullopt;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  const double median = 0.5 * (values[(n - 1) / 2] + values[n / 2]);
-  const std::size_t max_trim = n / 20;
-  std::size_t hi = n - 1, lo = 0;
-  for (std::size_t k = 0; k < max_trim && hi > lo; ++k) {
-    if (values[hi] - median > 1.5 * (values[hi - 1] - median) && values[hi] > values[hi - 1]) {
-      --hi;
-    } else {
-      break;
-    }
+std::optional<Range> bulk_range_of(const std::vector<std::vector<double>>& groups) {
+  std::vector<double> all;
+  Range hull{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const auto& g : groups) {
+    std::vector<double> v;
+    for (double x : g)
+      if (std::isfinite(x)) v.push_back(x);
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    const bool few = v.size() < 10;
+    hull.lo = std::min(hull.lo, few ? v.front() : quantile(v, 0.1));
+    hull.hi = std::max(hull.hi, few ? v.back() : quantile(v, 0.9));
+    all.insert(all.end(), v.begin(), v.end());
   }
-  for (std::size_t k = 0; k < max_trim && lo < hi; ++k) {
-    if (median - values[lo] > 1.5 * (median - values[lo + 1]) && values[lo] < values[lo + 1]) {
-      ++lo;
-    } else {
-      break;
+  if (all.empty()) return std::nullopt;
+  const auto [mn, mx] = std::minmax_element(all.begin(), all.end());
+  if (all.size() < 20) return Range{*mn, *mx};
+  const double reach = kFenceReach * (hull.hi - hull.lo);
+  const double lo_fence = hull.lo - reach, hi_fence = hull.hi + reach;
+  Range r{hull.lo, hull.hi};
+  for (double x : all)
+    if (x >= lo_fence && x <= hi_fence) {
+      r.lo = std::min(r.lo, x);
+      r.hi = std::max(r.hi, x);
     }
-  }
-  return Range{values[lo], values[hi]};
+  return r;
 }
+
+std::optional<Range> bulk_range(std::vector<double> values) {
+  return bulk_range_of({std::move(values)});
+}
+
+std::vector<double> round_speeds(const std::vector<double>& speeds, double step) {
+  std::vector<double> s;
+  for (double v : speeds)
+    if (std::isfinite(v)) s.push_back(v);
+  if (!(step > 0) || !std::isfinite(step) || s.empty()) return {};
+  std::sort(s.begin(), s.end());
+  s.erase(std::unique(s.begin(), s.end()), s.end());
+  const double first = std::ceil(s.front() / step - 1e-9), last = std::floor(s.back() / step + 1e-9);
+  if (!(last - first <= 10000)) return {};
+  std::vector<double> out;
+  for (double k = first; k <= last; k += 1) {
+    const double m = k * step;
+    auto it = std::lower_bound(s.begin(), s.end(), m);
+    double nearest = it == s.end() ? s.back() : *it;
+    if (it != s.begin() && (it == s.end() || m - *(it - 1) < *it - m)) nearest = *(it - 1);
+    if (std::abs(nearest - m) <= 0.5 * step * (1 + 1e-9) && (out.empty() || out.back() != nearest))
+      out.push_back(nearest);
+  }
+  return out;
+}
+
+std::string speed_decimal(double v) { return fmt::format("{}", v); }
 
 std::vector<double> sweep_speeds(const RootPlotData& data) {
   std::vector<double> v;
@@ -235,22 +277,85 @@ std::vector<double> sweep_speeds(const RootPlotData& data) {
 
 namespace {
 
-// The decay-rate and frequency axes: the ranges given, else the bulk of the points drawn
-// with about `re_ticks` and `im_ticks` ticks.
-std::pair<Range, Range> root_axes(const RootPlotOptions& o, const std::vector<double>& res,
-                                  const std::vector<double>& ims, int re_ticks, int im_ticks) {
+// The Re and Im axes: the ranges given, else the bulk of the points drawn (one group per
+// branch) with about `re_ticks` and `im_ticks` ticks; `below`: the room under Im = 0.
+std::pair<Range, Range> root_axes(const RootPlotOptions& o, const std::vector<std::vector<double>>& res,
+                                  const std::vector<std::vector<double>>& ims, int re_ticks,
+                                  int im_ticks, double below = 0.03) {
   Range rr{-1, 1}, ir{0, 1};
   if (auto g = given(o.re_range)) {
     rr = *g;
-  } else if (auto b = bulk_range(res)) {
+  } else if (auto b = bulk_range_of(res)) {
     rr = decay_range(*b, re_ticks);
   }
   if (auto g = given(o.im_range)) {
     ir = *g;
-  } else if (auto b = bulk_range(ims)) {
-    ir = frequency_range(*b, im_ticks);
+  } else if (auto b = bulk_range_of(ims)) {
+    ir = frequency_range(*b, im_ticks, below);
   }
   return {rr, ir};
+}
+
+// The speeds that get a dot: round speeds giving at most max_markers along the sweep (every
+// speed of a sweep with no speed near a round value).
+std::vector<double> marker_speeds(const std::vector<double>& speeds, const RootPlotOptions& o) {
+  if (speeds.empty()) return {};
+  const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());
+  auto r = round_speeds(speeds, nice_step(*hi - *lo, std::max(o.max_markers, 1)));
+  if (r.size() < 2) r = speeds;
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
+// The speeds labelled on the root locus: the report's every tenth speed with its symbols,
+// else round speeds at a nice step giving at most max_speed_labels along the sweep, and the
+// first and last speeds where no round one lies within half a step (so a branch's ends are
+// named: V=0.5 where the sweep starts at 0.5 m/s, V=17.5 at the end of 10, 12.5, 15, 17.5).
+std::vector<double> label_speeds(const std::vector<double>& speeds, const RootPlotOptions& o) {
+  std::vector<double> r;
+  if (o.symbol_cycling) {
+    for (std::size_t iv = 10; iv <= speeds.size(); iv += 10) r.push_back(speeds[iv - 1]);
+  } else if (!speeds.empty()) {
+    const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());
+    const double step = nice_step(*hi - *lo, std::max(o.max_speed_labels, 1));
+    r = round_speeds(speeds, step);
+    for (double end : {*lo, *hi})
+      if (std::none_of(r.begin(), r.end(), [&](double v) { return std::abs(v - end) < 0.5 * step; }))
+        r.push_back(end);
+  }
+  std::sort(r.begin(), r.end());
+  r.erase(std::unique(r.begin(), r.end()), r.end());
+  return r;
+}
+
+bool listed(const std::vector<double>& sorted, double v) {
+  return std::binary_search(sorted.begin(), sorted.end(), v);
+}
+
+// A branch's dots: a series of the points at the marker speeds, no line, not counted off
+// scale (its line series is).
+Series dot_series(const Series& line, const std::vector<double>& V, const std::vector<double>& marked,
+                  const RootPlotOptions& o) {
+  Series d;
+  d.colour = line.colour;
+  d.line_width = 0;
+  d.marker = Marker::dot;
+  d.marker_size = 5;
+  d.count_off_scale = false;
+  d.marker_spacing = o.marker_spacing;
+  for (std::size_t j = 0; j < V.size() && j < line.x.size(); ++j) {
+    if (!listed(marked, V[j]) || !std::isfinite(line.x[j]) || !std::isfinite(line.y[j])) continue;
+    d.x.push_back(line.x[j]);
+    d.y.push_back(line.y[j]);
+  }
+  return d;
+}
+
+bool is_partner(const RootPlotData& data, const std::string& mode) {
+  if (mode.size() < 2 || mode.back() != 'c') return false;
+  const std::string base = mode.substr(0, mode.size() - 1);
+  return std::any_of(data.branches.begin(), data.branches.end(),
+                     [&](const RootBranch& b) { return b.mode == base; });
 }
 
 }  // namespace
@@ -259,8 +364,8 @@ SpeedPanels speed_panels(Range vr, Range rr, Range ir) {
   Panel freq, decay;
   freq.x = {"wind speed V (m/s)", vr, 10, false};
   decay.x = freq.x;
-  freq.y = {"frequency Im(\u03bb) (rad/s)", ir, 7, false};
-  decay.y = {"decay rate Re(\u03bb) (1/s)", rr, 7, true};
+  freq.y = {"Im(\u03bb) (rad/s)", ir, 7, false};
+  decay.y = {"Re(\u03bb) (1/s): > 0 grows", rr, 7, true};
   freq.off_scale = {"frequency", "frequencies", false};
   decay.off_scale = {"decay rate", "decay rates", false};
 
@@ -284,10 +389,11 @@ SpeedPanels speed_panels(Range vr, Range rr, Range ir) {
 Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   check_input(data, o);
   const auto speeds = sweep_speeds(data);
-  const double s_marker = o.symbol_cycling ? 0 : 5;
+  const auto marked = marker_speeds(speeds, o);
 
   // Automatic scales from the drawn points (Im >= 0) inside the V window.
-  std::vector<double> vs, res, ims;
+  std::vector<double> vs;
+  std::vector<std::vector<double>> res(data.branches.size()), ims(data.branches.size());
   std::vector<bool> shown(data.branches.size(), false);
   for (std::size_t i = 0; i < data.branches.size(); ++i) {
     const auto& b = data.branches[i];
@@ -296,8 +402,8 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
       shown[i] = true;
       vs.push_back(b.V[j]);
       if (o.v_range && (b.V[j] < o.v_range->first || b.V[j] > o.v_range->second)) continue;
-      res.push_back(b.re[j]);
-      ims.push_back(std::max(b.im[j], 0.0));
+      res[i].push_back(b.re[j]);
+      ims[i].push_back(std::max(b.im[j], 0.0));
     }
   }
   const auto styles = branch_styles(data, shown);
@@ -314,16 +420,15 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   fig.width = o.width;
   fig.height = o.height;
   fig.title = title_of(data);
-  fig.subtitle = "Frequency and decay rate of each root against wind speed (program VPLOT); "
-                 "roots with Im(\u03bb) \u2265 0";
+  fig.subtitle = "Frequency (above) and growth rate (below) of each root against wind speed "
+                 "(program VPLOT); roots with Im(\u03bb) \u2265 0";
   if (o.symbol_cycling) fig.subtitle += "; symbols at every tenth speed";
   fig.share_x = true;
   auto [freq, decay] = speed_panels(vr, rr, ir);
 
   for (std::size_t i = 0; i < data.branches.size(); ++i) {
     const auto& b = data.branches[i];
-    Series f{b.mode, b.V, {}, styles[i].colour, 2.0, styles[i].dash,
-             s_marker > 0 ? Marker::dot : Marker::none, s_marker, true};
+    Series f{b.mode, b.V, {}, styles[i].colour, 2.0, styles[i].dash, Marker::none, 5, true};
     Series d = f;
     f.y.resize(b.V.size());
     d.y.resize(b.V.size());
@@ -339,6 +444,10 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
         decay.marks.push_back({{b.V[j], d.y[j]}, m, styles[i].colour, size, false});
       }
     }
+    if (!o.symbol_cycling) {
+      freq.series.push_back(dot_series(f, b.V, marked, o));
+      decay.series.push_back(dot_series(d, b.V, marked, o));
+    }
     freq.series.push_back(std::move(f));
     decay.series.push_back(std::move(d));
   }
@@ -353,9 +462,8 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
     Label lab;
     lab.text = speed_text(c.V);
     const double ytop = ir.hi - 0.06 * (ir.hi - ir.lo);
-    lab.at = {{c.V, ytop}, {c.V, ir.lo + 0.5 * (ir.hi - ir.lo)}};
+    lab.at = {{c.V, ytop}, {c.V, ir.lo + 0.5 * (ir.hi - ir.lo)}, {c.V, ir.lo + 0.3 * (ir.hi - ir.lo)}};
     lab.size = 15;
-    lab.optional = false;
     lab.priority = 10;
     freq.labels.push_back(lab);
   }
@@ -366,38 +474,58 @@ Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   return fig;
 }
 
-Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
-  check_input(data, o);
-  const auto speeds = sweep_speeds(data);
+std::optional<ZoomWindow> zoom_window(const RootPlotData& data, const RootPlotOptions& o,
+                                      Range main_re, Range main_im) {
+  if (!o.zoom) return std::nullopt;
+  const RootBranch* best = nullptr;
+  double best_re = 0, best_abs = 0;
+  std::vector<double> best_res, best_ims;
+  for (const auto& b : data.branches) {
+    std::vector<double> res, ims, mags;
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      if (!is_drawn_root(b.re[j], b.im[j])) continue;
+      if (o.v_range && (b.V[j] < o.v_range->first || b.V[j] > o.v_range->second)) continue;
+      res.push_back(b.re[j]);
+      ims.push_back(std::max(b.im[j], 0.0));
+      mags.push_back(std::hypot(b.re[j], b.im[j]));
+    }
+    if (res.size() < 2) continue;
+    const double mr = median_of(res), ma = median_of(mags);
+    if (!best || mr > best_re || (mr == best_re && ma < best_abs)) {
+      best = &b;
+      best_re = mr;
+      best_abs = ma;
+      best_res = std::move(res);
+      best_ims = std::move(ims);
+    }
+  }
+  if (!best) return std::nullopt;
+  const auto re_bulk = bulk_range(best_res), im_bulk = bulk_range(best_ims);
+  ZoomWindow z{best->mode, decay_range({std::min(re_bulk->lo, 0.0), re_bulk->hi}, 6),
+               frequency_range(*im_bulk, 6, 0.06)};
+  // A margin left of the branch too, so its symbols and labels are not cut by the frame.
+  z.re.lo -= 0.04 * (z.re.hi - z.re.lo);
+  const bool small = z.re.hi - z.re.lo < (main_re.hi - main_re.lo) / 3 &&
+                     z.im.hi - z.im.lo < (main_im.hi - main_im.lo) / 3;
+  if (!small) return std::nullopt;
+  return z;
+}
+
+namespace {
+
+// Everything of the root locus that lies in the window re x im: shade, axes, rays, branches
+// with dots and speed labels, critical speeds. `rays_labelled`: the rays carry their zeta.
+Panel locus_panel(const RootPlotData& data, const RootPlotOptions& o,
+                  const std::vector<BranchStyle>& styles, const std::vector<double>& speeds,
+                  const std::vector<double>& marked, const std::vector<double>& labelled,
+                  Range rr, Range ir, bool main) {
   auto in_window = [&](double v) {
     return !o.v_range || (v >= o.v_range->first && v <= o.v_range->second);
   };
-
-  std::vector<double> res, ims;
-  std::vector<bool> shown(data.branches.size(), false);
-  for (std::size_t i = 0; i < data.branches.size(); ++i) {
-    const auto& b = data.branches[i];
-    for (std::size_t j = 0; j < b.V.size(); ++j) {
-      if (!is_drawn_root(b.re[j], b.im[j]) || !in_window(b.V[j])) continue;
-      shown[i] = true;
-      res.push_back(b.re[j]);
-      ims.push_back(std::max(b.im[j], 0.0));
-    }
-  }
-  const auto styles = branch_styles(data, shown);
-  const auto [rr, ir] = root_axes(o, res, ims, 10, 8);
-
-  Figure fig;
-  fig.width = o.width;
-  fig.height = o.height;
-  fig.title = title_of(data);
-  fig.subtitle = "Root locus with wind speed V as parameter (program RTLOCUS); roots with "
-                 "Im(\u03bb) \u2265 0; rays of constant damping ratio \u03b6";
-  fig.share_x = false;
   Panel p;
-  p.x = {"decay rate Re(\u03bb) (1/s)", rr, 10, true};
-  p.y = {"frequency Im(\u03bb) (rad/s)", ir, 8, false};
-  p.off_scale = {"root", "roots", true};
+  p.x = {"Re(\u03bb) (1/s): > 0 grows", rr, main ? 10 : 6, true};
+  p.y = {"Im(\u03bb) (rad/s)", ir, main ? 8 : 6, false};
+  if (main) p.off_scale = {"root", "roots", true};
 
   if (rr.hi > 0) {
     p.shades.push_back({{0, rr.hi}, ir, kUnstableTint, 0.07});
@@ -428,35 +556,45 @@ Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
       lab.around = false;
       lab.colour = {0.35, 0.35, 0.35};
       lab.size = 13;
-      lab.priority = 5;
+      lab.priority = main ? 5 : -2;
       p.labels.push_back(lab);
     }
   }
 
+  const double im_span = ir.hi - ir.lo;
   for (std::size_t i = 0; i < data.branches.size(); ++i) {
     const auto& b = data.branches[i];
-    Series se{b.mode, {}, {}, styles[i].colour, 2.0, styles[i].dash,
-              o.symbol_cycling ? Marker::none : Marker::dot, 5, true};
+    const bool partner = is_partner(data, b.mode);
+    Series se{main ? b.mode : std::string(), {}, {}, styles[i].colour, 2.0, styles[i].dash,
+              Marker::none, 5, main};
     for (std::size_t j = 0; j < b.V.size(); ++j) {
       const bool drawn = is_drawn_root(b.re[j], b.im[j]) && in_window(b.V[j]);
       se.x.push_back(drawn ? b.re[j] : kNaN);
       se.y.push_back(drawn ? std::max(b.im[j], 0.0) : kNaN);
       if (!drawn) continue;
-      const int k = symbol_number(sweep_index(speeds, b.V[j]));
-      if (o.symbol_cycling)
-        p.marks.push_back({{se.x.back(), se.y.back()}, k > 0 ? nasa_symbol(k) : Marker::plus,
-                           styles[i].colour, k > 0 ? 14.0 : 8.0, false});
-      if (k > 0) {
-        Label lab;
-        lab.text = short_speed(b.V[j]);
-        lab.at = {{se.x.back(), se.y.back()}};
-        lab.colour = styles[i].colour;
-        lab.size = 14;
-        lab.gap = o.symbol_cycling ? 10 : 7;
-        lab.priority = 1;
-        p.labels.push_back(lab);
+      const Point at{se.x.back(), se.y.back()};
+      if (o.symbol_cycling) {
+        const int k = symbol_number(sweep_index(speeds, b.V[j]));
+        p.marks.push_back({at, k > 0 ? nasa_symbol(k) : Marker::plus, styles[i].colour,
+                           k > 0 ? 14.0 : 8.0, false});
       }
+      if (!listed(labelled, b.V[j])) continue;
+      Label lab;
+      lab.text = short_speed(b.V[j]);
+      lab.at = {at};
+      lab.colour = styles[i].colour;
+      lab.size = 14;
+      lab.gap = o.symbol_cycling ? 10 : 7;
+      lab.priority = 1;
+      // On the real axis, where a pair's two real roots run side by side, a branch's labels
+      // go above the axis and its conjugate partner's below, so the two rows do not mix.
+      if (at.y <= 1e-9 * im_span) {
+        lab.within = partner ? std::make_pair(Point{rr.lo, ir.lo}, Point{rr.hi, 0.0})
+                             : std::make_pair(Point{rr.lo, 0.0}, Point{rr.hi, ir.hi});
+      }
+      p.labels.push_back(lab);
     }
+    if (!o.symbol_cycling) p.series.push_back(dot_series(se, b.V, marked, o));
     p.series.push_back(std::move(se));
   }
 
@@ -467,17 +605,73 @@ Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
     lab.text = speed_text(c.V);
     lab.at = {{c.re, std::max(c.im, 0.0)}};
     lab.gap = 11;
-    lab.optional = false;
     lab.priority = 10;
     p.labels.push_back(lab);
   }
-
-  fig.legend = legend_for(data, styles, o, speeds, shown);
-  if (fig.legend.empty()) fig.legend_place = LegendPlace::none;  // not the series fallback
-  fig.panels = {std::move(p)};
-  return fig;
+  return p;
 }
 
+}  // namespace
+
+Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
+  check_input(data, o);
+  const auto speeds = sweep_speeds(data);
+  const auto marked = marker_speeds(speeds, o);
+  const auto labelled = label_speeds(speeds, o);
+  auto in_window = [&](double v) {
+    return !o.v_range || (v >= o.v_range->first && v <= o.v_range->second);
+  };
+
+  std::vector<std::vector<double>> res(data.branches.size()), ims(data.branches.size());
+  std::vector<bool> shown(data.branches.size(), false);
+  bool partner_on_axis = false;  // a partner's labels go below the real axis: room for them
+  for (std::size_t i = 0; i < data.branches.size(); ++i) {
+    const auto& b = data.branches[i];
+    const bool partner = is_partner(data, b.mode);
+    for (std::size_t j = 0; j < b.V.size(); ++j) {
+      if (!is_drawn_root(b.re[j], b.im[j]) || !in_window(b.V[j])) continue;
+      shown[i] = true;
+      res[i].push_back(b.re[j]);
+      ims[i].push_back(std::max(b.im[j], 0.0));
+      partner_on_axis = partner_on_axis || (partner && listed(labelled, b.V[j]));
+    }
+  }
+  const auto styles = branch_styles(data, shown);
+  const auto [rr, ir] = root_axes(o, res, ims, 10, 8, partner_on_axis ? 0.06 : 0.03);
+  const auto zoom = zoom_window(data, o, rr, ir);
+
+  Figure fig;
+  fig.width = o.width;
+  fig.height = o.height;
+  fig.title = title_of(data);
+  fig.subtitle = "Root locus with wind speed V as parameter (program RTLOCUS); roots with "
+                 "Im(\u03bb) \u2265 0; rays of constant damping ratio \u03b6";
+  fig.share_x = false;
+  Panel p = locus_panel(data, o, styles, speeds, marked, labelled, rr, ir, true);
+  fig.panels.push_back(std::move(p));
+  if (zoom) {
+    // The zoom's window, outlined on the main panel.
+    auto& main = fig.panels.front();
+    const Colour edge{0.2, 0.2, 0.2};
+    const Point c00{zoom->re.lo, zoom->im.lo}, c10{zoom->re.hi, zoom->im.lo},
+        c11{zoom->re.hi, zoom->im.hi}, c01{zoom->re.lo, zoom->im.hi};
+    for (const auto& [a, b] : {std::pair{c00, c10}, {c10, c11}, {c11, c01}, {c01, c00}})
+      main.segments.push_back({a, b, edge, 1.2, {3, 3}});
+    Panel z = locus_panel(data, o, styles, speeds, marked, labelled, zoom->re, zoom->im, false);
+    // The box is a few pixels at the origin when the zoom is much smaller than the window.
+    const bool tiny = zoom->re.hi - zoom->re.lo < 0.05 * (rr.hi - rr.lo) &&
+                      zoom->im.hi - zoom->im.lo < 0.05 * (ir.hi - ir.lo);
+    z.caption = fmt::format("Zoom on the least-stable roots ({}): {}",
+                            tiny ? "at the origin at left" : "box at left", zoom->mode);
+    z.weight = 0.55;
+    fig.panels.push_back(std::move(z));
+    fig.side_by_side = true;
+    fig.legend_panel = 0;
+  }
+  fig.legend = legend_for(data, styles, o, speeds, shown);
+  if (fig.legend.empty()) fig.legend_place = LegendPlace::none;  // not the series fallback
+  return fig;
+}
 PlotReport write_speed_plot(const RootPlotData& data, const RootPlotOptions& options,
                             const std::filesystem::path& stem) {
   const Figure fig = speed_plot_figure(data, options);
@@ -502,6 +696,12 @@ PlotReport write_root_locus(const RootPlotData& data, const RootPlotOptions& opt
   r.off_scale_re = r.figure.panels[0].off_x;
   r.off_scale_im = r.figure.panels[0].off_y;
   r.off_scale = r.off_scale_re + r.off_scale_im;
+  if (r.figure.panels.size() > 1) {
+    r.zoom_re = r.figure.panels[1].x;
+    r.zoom_im = r.figure.panels[1].y;
+    const auto z = zoom_window(data, options, r.re, r.im);
+    if (z) r.zoom_mode = z->mode;
+  }
   return r;
 }
 

@@ -57,6 +57,12 @@ struct RootPlotOptions {
   std::optional<std::pair<double, double>> re_range;  // 1/s
   std::optional<std::pair<double, double>> im_range;  // rad/s
   int width = 1400, height = 1000;                    // px
+  // Without symbol cycling: dots at round speeds (round_speeds with a step giving at most
+  // this many along the sweep), at least marker_spacing px apart along a branch.
+  int max_markers = 50;
+  double marker_spacing = 9;                          // px of a 1400 x 1000 figure
+  int max_speed_labels = 6;                           // root locus: round-speed labels, at most
+  bool zoom = true;                                   // root locus: zoom panel (below)
 };
 
 struct PlotReport {
@@ -66,20 +72,48 @@ struct PlotReport {
   int off_scale_im = 0, off_scale_re = 0, off_scale = 0;
   Range v, re, im;                // the ranges drawn (v: speed plot only)
   FigureReport figure;            // texts drawn, label and legend places
+  // Root locus: the zoom panel on the least-stable roots, when drawn (figure.panels[1]).
+  std::optional<Range> zoom_re, zoom_im;
+  std::string zoom_mode;          // the least-stable branch the zoom is chosen for
 };
+
+// The root locus's zoom window: the least-stable branch (of the points drawn, the one whose
+// median Re(lambda) is greatest, ties to the smaller median |lambda|) with the origin and a
+// margin, when its extent is under a third of the main window's in both directions (else
+// the main panel shows it well enough: nullopt). Ranges in 1/s and rad/s.
+struct ZoomWindow {
+  std::string mode;
+  Range re, im;
+};
+std::optional<ZoomWindow> zoom_window(const RootPlotData& data, const RootPlotOptions& options,
+                                      Range main_re, Range main_im);
 
 // Points drawn: Im(lambda) >= 0, where |Im| <= 1e-9 |lambda| counts as 0 (a real root whose
 // imaginary part is roundoff).
 bool is_drawn_root(double re, double im);
 
-// The range holding the bulk of `values` (non-finite ones ignored): min and max, after
-// leaving out isolated extremes. An extreme is isolated when it lies more than 1.5 times as
-// far from the median as the next value inward; at most 5 % of the points are left out at
-// each end. This keeps an automatic scale on the bulk (the LRC longitudinal case has one
-// root at 94 rad/s at V = 1 m/s, 24 and 11 rad/s at 2 and 3 m/s, everything else below
-// 8 rad/s), and the points left out are counted off scale as the report does.
-// nullopt when there is no finite value.
+// The range holding the bulk of grouped values (a group per root branch; non-finite values
+// ignored): the min and max of the values inside a fence around the groups' cores. A
+// group's core runs from its 10th to its 90th percentile (all of it under 10 values); the
+// fence extends the hull C of the cores by half its span, kFenceReach |C|, at each end.
+// A far tail, such as the heave root of the LRC longitudinal case that falls from 375 rad/s
+// at 0.5 m/s to below 8 rad/s by 3 m/s while every other root stays under 8 rad/s, lies
+// outside the fence however densely it is sampled, and is counted off scale as the report
+// does; a branch spread evenly over its range keeps all of it, as its extremes lie within
+// 1/8 of its core's span of the core. Under 20 values in all: their min and max (too few to
+// call any an outlier). nullopt when there is no finite value.
+inline constexpr double kFenceReach = 0.5;
+std::optional<Range> bulk_range_of(const std::vector<std::vector<double>>& groups);
+// The same for one group.
 std::optional<Range> bulk_range(std::vector<double> values);
+
+// The sweep speeds nearest to the multiples of `step` inside the sweep's range, each once,
+// ascending (a multiple with no speed within step/2 is left out): the round speeds at
+// which the plots put markers and speed labels. Empty for step <= 0.
+std::vector<double> round_speeds(const std::vector<double>& speeds, double step);
+
+// A speed as the shortest decimal text that reads back as it ("0.85", "22.361694").
+std::string speed_decimal(double v);
 
 // The distinct speeds of the sweep, in sweep order (the 10th of them gets the first symbol).
 std::vector<double> sweep_speeds(const RootPlotData& data);
