@@ -71,6 +71,7 @@ kytoon_test(models_turbulence_test models/turbulence_test.cc)
 
 set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(render_root_plots_test render/root_plots_test.cc)
+kytoon_test(render_root_plots_sweeps_test render/root_plots_sweeps_test.cc)
 kytoon_test(render_mode_shape_test render/mode_shape_test.cc)
 kytoon_test(render_crosscheck_plot_test render/crosscheck_plot_test.cc)
 set(KYTOON_TEST_LIBS kytoon::render)

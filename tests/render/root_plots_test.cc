@@ -1,6 +1,7 @@
 // Tests the root plots of programs VPLOT and RTLOCUS (render/root_plots, render/chart) and `kytoon plot` (app/plot_command): nice ticks, robust scales, off-scale counts, line breaks where a branch leaves Im >= 0, symbol cycling, PNG/SVG files, sweep folders.
 #include "support/temp_dir.h"
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <atomic>
@@ -259,12 +260,14 @@ TEST(RootPlots, BranchLabelsCarryThePhysicalNames) {
   EXPECT_EQ(branch_label(b), "long-2: a, b, c, ...");
 }
 
-TEST(RootPlots, BulkRangeLeavesOutIsolatedExtremesOnly) {
-  std::vector<double> im;
-  for (const auto& b : synthetic().branches)
+TEST(RootPlots, BulkRangeLeavesOutFarTailsOnly) {
+  std::vector<std::vector<double>> im;
+  for (const auto& b : synthetic().branches) {
+    im.emplace_back();
     for (std::size_t j = 0; j < b.V.size(); ++j)
-      if (is_drawn_root(b.re[j], b.im[j])) im.push_back(b.im[j]);
-  const auto r = bulk_range(im);
+      if (is_drawn_root(b.re[j], b.im[j])) im.back().push_back(b.im[j]);
+  }
+  const auto r = bulk_range_of(im);
   ASSERT_TRUE(r);
   // 95.1, 23.7 and 10.7 rad/s are left out; the next value, 94/16 + 0.4, is the top.
   EXPECT_DOUBLE_EQ(r->hi, 94.0 / 16 + 0.4);
@@ -279,6 +282,108 @@ TEST(RootPlots, BulkRangeLeavesOutIsolatedExtremesOnly) {
   std::vector<double> few{1, 2, 3, 1000};  // too few points (under 20) to call any an outlier
   EXPECT_DOUBLE_EQ(bulk_range(few)->hi, 1000);
   EXPECT_FALSE(bulk_range({}));
+  EXPECT_FALSE(bulk_range_of({{}, {std::nan("")}}));
+}
+
+// A densely sampled far tail, as a 1000-speed sweep gives where the old isolated-extreme
+// rule saw no gap: three branches over V = 0.5 .. 50.45 m/s in steps of 0.05, one of them
+// falling as 375 (0.5 / V)^2 rad/s from 375 rad/s at the first speed; a few far points of
+// another branch (a root tracked into a far place for five speeds).
+RootPlotData dense_tail() {
+  RootPlotData d;
+  d.axis = "longitudinal";
+  RootBranch a{"long-1", {}, {}, {}, {}}, b{"long-2", {}, {}, {}, {}}, c{"long-3", {}, {}, {}, {}};
+  for (int i = 0; i < 1000; ++i) {
+    const double V = (50 + 5 * i) / 100.0;
+    for (auto* x : {&a, &b, &c}) x->V.push_back(V);
+    a.re.push_back(-0.01 * V);
+    a.im.push_back(1 + 0.1 * V);
+    b.re.push_back(-0.1 * V);
+    b.im.push_back(i >= 500 && i < 505 ? 300.0 : 0.3);
+    c.re.push_back(-0.05 * V);
+    c.im.push_back(375 * (0.5 / V) * (0.5 / V) + 0.05 * V);
+  }
+  d.branches = {a, b, c};
+  return d;
+}
+
+TEST(RootPlots, ScalesHoldTheBulkAndCountTheFarPointsOffScale) {
+  TempDir tmp;
+  const RootPlotData d = dense_tail();
+  for (const bool locus : {false, true}) {
+    const PlotReport r = locus ? write_root_locus(d, {}, tmp.path() / "locus")
+                               : write_speed_plot(d, {}, tmp.path() / "speed");
+    // The bulk: everything but the tail lies below 1 + 0.1 * 50.45 = 6.045 rad/s; the scale
+    // ends above it but far below the tail's 375 rad/s (at most twice the bulk's top).
+    EXPECT_GE(r.im.hi, 6.045) << locus;
+    EXPECT_LE(r.im.hi, 12.5) << locus;
+    // The off-scale count is exactly the points above the drawn range (none is below it,
+    // and every decay rate is on scale).
+    int above = 0;
+    for (const auto& b : d.branches)
+      for (double im : b.im) above += im > r.im.hi;
+    EXPECT_GE(above, 5 + 20) << locus;  // the five far points and the tail's first speeds
+    EXPECT_EQ(r.off_scale_im, above) << locus;
+    EXPECT_EQ(r.off_scale_re, 0) << locus;
+    EXPECT_TRUE(has_text(r.figure, fmt::format("{} {} off scale", above,
+                                               locus ? "roots" : "frequencies")));
+  }
+  // Given ranges still override the automatic ones.
+  RootPlotOptions o;
+  o.im_range = {0.0, 400.0};
+  EXPECT_EQ(write_speed_plot(d, o, tmp.path() / "all").off_scale, 0);
+}
+
+// Path length in px of a polyline of data points, drawn on a panel of the given report.
+double pixel_length(const Series& s, const PanelReport& p) {
+  double len = 0;
+  const double kx = (p.area.x1 - p.area.x0) / (p.x.hi - p.x.lo);
+  const double ky = (p.area.y1 - p.area.y0) / (p.y.hi - p.y.lo);
+  for (std::size_t i = 1; i < s.x.size(); ++i)
+    if (std::isfinite(s.x[i]) && std::isfinite(s.x[i - 1]) && std::isfinite(s.y[i]) && std::isfinite(s.y[i - 1]))
+      len += std::hypot((s.x[i] - s.x[i - 1]) * kx, (s.y[i] - s.y[i - 1]) * ky);
+  return len;
+}
+
+TEST(RootPlots, MarkersAreThinnedToTheirSpacingAlongEachBranch) {
+  TempDir tmp;
+  const RootPlotData d = dense_tail();
+  const RootPlotOptions o;
+  for (const bool locus : {false, true}) {
+    const Figure fig = locus ? root_locus_figure(d, o) : speed_plot_figure(d, o);
+    const PlotReport r = locus ? write_root_locus(d, o, tmp.path() / "locus")
+                               : write_speed_plot(d, o, tmp.path() / "speed");
+    ASSERT_EQ(r.figure.panels.size(), fig.panels.size());
+    int dotted = 0;
+    for (std::size_t k = 0; k < fig.panels.size(); ++k) {
+      const auto& panel = fig.panels[k];
+      const auto& rep = r.figure.panels[k];
+      ASSERT_EQ(rep.markers.size(), panel.series.size());
+      for (std::size_t i = 0; i < panel.series.size(); ++i) {
+        const Series& s = panel.series[i];
+        if (s.marker == Marker::none) {
+          EXPECT_EQ(rep.markers[i], 0);
+          continue;
+        }
+        ++dotted;
+        EXPECT_EQ(s.line_width, 0);  // the dots ride on the branch's own line series
+        // Round speeds: at most max_markers + 1 (both ends of the range on a multiple).
+        EXPECT_LE(rep.markers[i], o.max_markers + 1) << k << " " << i;
+        // Spacing: consecutive dots at least marker_spacing px apart along the branch (the
+        // figure is 1400 x 1000, where sizes are not scaled), so no more than its length
+        // allows.
+        EXPECT_LE(rep.markers[i], std::floor(pixel_length(s, rep) / o.marker_spacing) + 1)
+            << k << " " << i;
+      }
+    }
+    EXPECT_GE(dotted, 3) << locus;  // one dot series per branch at least on the main panels
+  }
+  // The report's symbols instead: every speed gets its NASA symbol or plus sign as marks.
+  RootPlotOptions sym;
+  sym.symbol_cycling = true;
+  const Figure fig = speed_plot_figure(d, sym);
+  for (const auto& s : fig.panels[0].series) EXPECT_EQ(s.marker, Marker::none);
+  EXPECT_EQ(fig.panels[0].marks.size(), 3000u);
 }
 
 TEST(RootPlots, OnlyRootsWithNonNegativeFrequencyAreDrawn) {
@@ -287,6 +392,15 @@ TEST(RootPlots, OnlyRootsWithNonNegativeFrequencyAreDrawn) {
   EXPECT_TRUE(is_drawn_root(-1, -1e-14));  // roundoff of a real root
   EXPECT_FALSE(is_drawn_root(-1, -0.3));
   EXPECT_FALSE(is_drawn_root(std::nan(""), 1));
+}
+
+// The branches' line series of a panel, in branch order (the dot series beside them draw no
+// line).
+std::vector<const Series*> lines(const Panel& p) {
+  std::vector<const Series*> out;
+  for (const auto& s : p.series)
+    if (s.line_width > 0) out.push_back(&s);
+  return out;
 }
 
 // Number of unbroken runs of finite values.
@@ -313,17 +427,18 @@ TEST(RootPlots, BranchLeavingNonNegativeFrequencyBreaksTheLine) {
   const Figure fig = speed_plot_figure(d, {});
   ASSERT_EQ(fig.panels.size(), 2u);
   for (const auto& panel : fig.panels) {
-    ASSERT_EQ(panel.series.size(), 5u);
-    EXPECT_EQ(runs(panel.series[4].y), 2);  // long-4: two pieces
-    EXPECT_EQ(runs(panel.series[0].y), 1);  // long-1: whole sweep
+    const auto line = lines(panel);
+    ASSERT_EQ(line.size(), 5u);
+    EXPECT_EQ(runs(line[4]->y), 2);  // long-4: two pieces
+    EXPECT_EQ(runs(line[0]->y), 1);  // long-1: whole sweep
     // long-1c appears only where it is real, from 13 m/s on.
-    EXPECT_EQ(runs(panel.series[1].y), 1);
-    EXPECT_TRUE(std::isnan(panel.series[1].y[11]));
-    EXPECT_TRUE(std::isfinite(panel.series[1].y[12]));
+    EXPECT_EQ(runs(line[1]->y), 1);
+    EXPECT_TRUE(std::isnan(line[1]->y[11]));
+    EXPECT_TRUE(std::isfinite(line[1]->y[12]));
   }
   const Figure locus = root_locus_figure(d, {});
-  EXPECT_EQ(runs(locus.panels[0].series[4].y), 2);
-  EXPECT_EQ(runs(locus.panels[0].series[1].x), 1);
+  EXPECT_EQ(runs(lines(locus.panels[0])[4]->y), 2);
+  EXPECT_EQ(runs(lines(locus.panels[0])[1]->x), 1);
 }
 
 TEST(RootPlots, LegendListsModesInNameOrderWithPartnersAfterTheirBase) {
@@ -340,12 +455,14 @@ TEST(RootPlots, LegendListsModesInNameOrderWithPartnersAfterTheirBase) {
 
 TEST(RootPlots, ConjugatePartnerSharesColourAndIsDashed) {
   const Figure fig = speed_plot_figure(synthetic(), {});
-  const auto& s = fig.panels[0].series;
-  EXPECT_EQ(s[0].colour.r, s[1].colour.r);
-  EXPECT_EQ(s[0].colour.b, s[1].colour.b);
-  EXPECT_TRUE(s[0].dash.empty());
-  EXPECT_FALSE(s[1].dash.empty());
-  EXPECT_NE(s[0].colour.b, s[2].colour.b);
+  const auto s = lines(fig.panels[0]);
+  EXPECT_EQ(s[0]->colour.r, s[1]->colour.r);
+  EXPECT_EQ(s[0]->colour.b, s[1]->colour.b);
+  EXPECT_TRUE(s[0]->dash.empty());
+  EXPECT_FALSE(s[1]->dash.empty());
+  EXPECT_NE(s[0]->colour.b, s[2]->colour.b);
+  // No symbol on the dashed line itself: its dashes stay visible between the thinned dots.
+  EXPECT_EQ(s[1]->marker, Marker::none);
 }
 
 TEST(RootPlots, SpeedPlotCountsFrequenciesOffScaleAsVplot) {
@@ -415,8 +532,8 @@ TEST(RootPlots, FilesDecodeAndCarryTitleAxesLegendAndCriticalSpeed) {
   }
   for (const auto* r : {&s, &l}) {
     EXPECT_TRUE(has_text(r->figure, "Synthetic balloon: longitudinal"));
-    EXPECT_TRUE(has_text(r->figure, "frequency Im(\u03bb) (rad/s)"));
-    EXPECT_TRUE(has_text(r->figure, "decay rate Re(\u03bb) (1/s)"));
+    EXPECT_TRUE(has_text(r->figure, "Im(\u03bb) (rad/s)"));
+    EXPECT_TRUE(has_text(r->figure, "Re(\u03bb) (1/s): > 0 grows"));
     for (const char* mode : {"long-1", "long-1c", "long-2", "long-3"})
       EXPECT_TRUE(has_text(r->figure, mode)) << mode;
     EXPECT_TRUE(has_text(r->figure, "16.667 m/s"));
