@@ -113,16 +113,18 @@ int main(int argc, char** argv) {
   auto* plot_cmd = app.add_subcommand(
       "plot",
       "The report's root plots of a sweep result (programs VPLOT and RTLOCUS): speed_plot\n"
-      "(frequency and decay rate against wind speed) and root_locus, as PNG and SVG, in each\n"
-      "axis folder.");
+      "(frequency Im above, growth rate Re below, against wind speed) and root_locus (Im\n"
+      "against Re, with a zoom panel on the least-stable roots when they are small on the\n"
+      "main one), as PNG and SVG, in each axis folder.");
   plot_cmd->add_option("DIR", plot.dir, "result folder of kytoon sweep (or one axis folder)")
       ->required();
   plot_cmd->add_flag("--symbols", plot.symbol_cycling,
                      "the report's symbol cycling: NASA symbols (circle, square, diamond, ...) at\n"
-                     "every tenth speed, plus signs elsewhere");
+                     "every tenth speed, plus signs elsewhere (default: dots at round speeds)");
   plot_cmd->add_option("--v-range", v_range, "LO HI: wind-speed axis, m/s (default: the sweep)")
       ->expected(2)->allow_extra_args(false);
-  plot_cmd->add_option("--re-range", re_range, "LO HI: decay-rate axis, 1/s (default: the data)")
+  plot_cmd->add_option("--re-range", re_range,
+                       "LO HI: Re(lambda) axis, 1/s (default: the bulk of the data, as --im-range)")
       ->expected(2)->allow_extra_args(false);
   plot_cmd->add_option("--im-range", im_range,
                        "LO HI: frequency axis, rad/s (default: the bulk of the data; the\n"

@@ -885,9 +885,15 @@ Layout make_layout(cairo_t* cr, const Figure& fig, bool legend_outside) {
     auto& pl = L.panels[k];
     const std::string& text = fig.panels[k].caption;
     if (text.empty()) continue;
-    const TextMetrics m = measure(cr, text, L.note_font);
+    // Set smaller (down to 60 %) where it is wider than the panel, and clear of the note.
+    FontSpec font = L.note_font;
+    double room = pl.t.area.x1 - pl.t.area.x0;
+    if (pl.note) room = std::min(room, pl.note->box.x0 - 12 * s - pl.t.area.x0);
+    const double w = measure(cr, text, font).width;
+    if (w > room && w > 0) font.size *= std::max(0.6, room / w);
+    const TextMetrics m = measure(cr, text, font);
     const double x0 = pl.t.area.x0, y1 = pl.t.area.y0 - 5 * s;
-    pl.caption = PlacedText{text, {x0, y1 - m.height(), x0 + m.width, y1}, L.note_font, kBlack,
+    pl.caption = PlacedText{text, {x0, y1 - m.height(), x0 + m.width, y1}, font, kBlack,
                             m.ascent, false};
   }
   return L;

@@ -150,9 +150,17 @@ std::vector<LegendEntry> legend_for(const RootPlotData& data, const std::vector<
   if (osc) out.push_back({"critical speed (oscillatory)", kBlack, 0, {}, Marker::star, 16, true});
   if (div) out.push_back({"critical speed (divergence)", kBlack, 0, {}, Marker::diamond, 14, true});
   if (o.symbol_cycling) {
-    for (std::size_t iv = 10; iv <= speeds.size(); iv += 10)
-      out.push_back({fmt::format("V = {} m/s", speed_decimal(speeds[iv - 1])), kDarkGrey, 0, {},
-                     nasa_symbol(symbol_number(iv)), 13, false});
+    // One entry per symbol: the speeds it marks (the sequence repeats after ten symbols,
+    // every 100th speed; a long sweep lists the first two and the step).
+    const std::size_t tenth = speeds.size() / 10;
+    for (std::size_t k = 1; k <= std::min<std::size_t>(tenth, 10); ++k) {
+      std::vector<std::string> vs;
+      for (std::size_t iv = 10 * k; iv <= speeds.size(); iv += 100) vs.push_back(speed_decimal(speeds[iv - 1]));
+      std::string text = "V = " + vs[0];
+      if (vs.size() >= 2) text += ", " + vs[1];
+      text += vs.size() > 2 ? ", ... m/s (every 100th speed)" : " m/s";
+      out.push_back({text, kDarkGrey, 0, {}, nasa_symbol(static_cast<int>(k)), 13, false});
+    }
     out.push_back({"other speeds", kDarkGrey, 0, {}, Marker::plus, 8, false});
   }
   return out;
@@ -307,13 +315,14 @@ std::vector<double> marker_speeds(const std::vector<double>& speeds, const RootP
   return r;
 }
 
-// The speeds labelled on the root locus: the report's every tenth speed with its symbols,
-// else round speeds at a nice step giving at most max_speed_labels along the sweep, and the
+// The speeds labelled on the root locus: the report's every tenth speed with its symbols
+// (on a sweep of up to 100 speeds, the report's own size; beyond, the symbols' legend names
+// them and the labels are as without symbols), else round speeds at a nice step giving at most max_speed_labels along the sweep, and the
 // first and last speeds where no round one lies within half a step (so a branch's ends are
 // named: V=0.5 where the sweep starts at 0.5 m/s, V=17.5 at the end of 10, 12.5, 15, 17.5).
 std::vector<double> label_speeds(const std::vector<double>& speeds, const RootPlotOptions& o) {
   std::vector<double> r;
-  if (o.symbol_cycling) {
+  if (o.symbol_cycling && speeds.size() <= 100) {
     for (std::size_t iv = 10; iv <= speeds.size(); iv += 10) r.push_back(speeds[iv - 1]);
   } else if (!speeds.empty()) {
     const auto [lo, hi] = std::minmax_element(speeds.begin(), speeds.end());

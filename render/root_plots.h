@@ -1,8 +1,9 @@
 // The report's two root plots, from plain data (no dependence on linear/):
-//  - speed plot, program VPLOT: frequency Im(lambda) and decay rate Re(lambda) of every root
-//    against wind speed V, two panels on one V axis;
+//  - speed plot, program VPLOT: frequency Im(lambda) and growth rate Re(lambda) of every
+//    root against wind speed V, two panels on one V axis, frequency above, Re below;
 //  - root locus, program RTLOCUS: Im(lambda) against Re(lambda), V as the parameter along
-//    each branch, with rays of constant damping ratio.
+//    each branch, with rays of constant damping ratio, speed labels at round speeds and,
+//    where the least-stable roots are small on it, a zoom panel on them to its right.
 // As the report prints and plots only the roots with Im(lambda) >= 0 (a complex pair is
 // represented by its member of positive frequency), only those points are drawn: the
 // branch of a conjugate partner appears only where it is real. The points off scale are

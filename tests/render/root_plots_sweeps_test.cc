@@ -89,6 +89,9 @@ TEST_F(RealSweeps, TextsNeverOverlapAndLabelsStayInsideThePlotArea) {
         // Every text of the figure (title, ticks, axis labels, notes, captions, legend and
         // the placed labels) apart from every other.
         ASSERT_EQ(f.text_boxes.size(), f.texts.size()) << where;
+        const Box page{0, 0, static_cast<double>(o.width), static_cast<double>(o.height)};
+        for (std::size_t i = 0; i < f.text_boxes.size(); ++i)
+          EXPECT_TRUE(inside(f.text_boxes[i], page)) << where << ": '" << f.texts[i] << "' leaves the figure";
         for (std::size_t i = 0; i < f.text_boxes.size(); ++i)
           for (std::size_t j = i + 1; j < f.text_boxes.size(); ++j)
             EXPECT_FALSE(overlap(f.text_boxes[i], f.text_boxes[j]))
