@@ -146,7 +146,9 @@ std::vector<LegendEntry> legend_for(const RootPlotData& data, const std::vector<
                    o.symbol_cycling ? Marker::none : Marker::dot, 5, true});
   }
   bool osc = false, div = false;
-  for (const auto& c : data.critical) (c.kind == "divergence" ? div : osc) = true;
+  for (const auto& c : data.critical)
+    if (!o.v_range || (c.V >= o.v_range->first && c.V <= o.v_range->second))
+      (c.kind == "divergence" ? div : osc) = true;
   if (osc) out.push_back({"critical speed (oscillatory)", kBlack, 0, {}, Marker::star, 16, true});
   if (div) out.push_back({"critical speed (divergence)", kBlack, 0, {}, Marker::diamond, 14, true});
   if (o.symbol_cycling) {
@@ -304,6 +306,13 @@ std::pair<Range, Range> root_axes(const RootPlotOptions& o, const std::vector<st
   return {rr, ir};
 }
 
+// The sweep's speeds inside the V range given (all without one).
+std::vector<double> windowed(std::vector<double> speeds, const RootPlotOptions& o) {
+  if (o.v_range)
+    std::erase_if(speeds, [&](double v) { return v < o.v_range->first || v > o.v_range->second; });
+  return speeds;
+}
+
 // The speeds that get a dot: round speeds giving at most max_markers along the sweep (every
 // speed of a sweep with no speed near a round value).
 std::vector<double> marker_speeds(const std::vector<double>& speeds, const RootPlotOptions& o) {
@@ -398,7 +407,7 @@ SpeedPanels speed_panels(Range vr, Range rr, Range ir) {
 Figure speed_plot_figure(const RootPlotData& data, const RootPlotOptions& o) {
   check_input(data, o);
   const auto speeds = sweep_speeds(data);
-  const auto marked = marker_speeds(speeds, o);
+  const auto marked = marker_speeds(windowed(speeds, o), o);
 
   // Automatic scales from the drawn points (Im >= 0) inside the V window.
   std::vector<double> vs;
@@ -625,8 +634,8 @@ Panel locus_panel(const RootPlotData& data, const RootPlotOptions& o,
 Figure root_locus_figure(const RootPlotData& data, const RootPlotOptions& o) {
   check_input(data, o);
   const auto speeds = sweep_speeds(data);
-  const auto marked = marker_speeds(speeds, o);
-  const auto labelled = label_speeds(speeds, o);
+  const auto marked = marker_speeds(windowed(speeds, o), o);
+  const auto labelled = label_speeds(windowed(speeds, o), o);
   auto in_window = [&](double v) {
     return !o.v_range || (v >= o.v_range->first && v <= o.v_range->second);
   };

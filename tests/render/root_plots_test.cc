@@ -515,6 +515,20 @@ TEST(RootPlots, OverriddenRangesAreUsedAndOffScalePointsCounted) {
   EXPECT_THROW(write_speed_plot(d, o, tmp.path() / "bad"), std::invalid_argument);
 }
 
+TEST(RootPlots, SpeedWindowChoosesTheLabelsAndTheLegendsCriticalSpeeds) {
+  RootPlotOptions o;
+  o.v_range = {0.0, 10.0};  // below the critical speed, 16.667 m/s
+  const Figure locus = root_locus_figure(synthetic(), o);
+  for (const auto& e : locus.legend) EXPECT_EQ(e.text.find("critical speed"), std::string::npos);
+  // Round speeds of the window 1 .. 10 m/s (a step of 2 m/s: at most six), not of the sweep.
+  bool two = false;
+  for (const auto& l : locus.panels[0].labels) {
+    EXPECT_NE(l.text, "V=20");
+    two = two || l.text == "V=2";
+  }
+  EXPECT_TRUE(two);
+}
+
 TEST(RootPlots, FilesDecodeAndCarryTitleAxesLegendAndCriticalSpeed) {
   TempDir tmp;
   const RootPlotData d = synthetic();
