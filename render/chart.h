@@ -219,8 +219,8 @@ enum class LegendPlace {
 
 struct Figure {
   int width = 1400, height = 1000;  // px of the PNG (and of the SVG's viewBox)
-  std::string title;                // bold, top left
-  std::string subtitle;             // under the title
+  std::string title;                // bold, top left; both set smaller (to half size at most)
+  std::string subtitle;             // under the title; where wider than the figure
   std::vector<Panel> panels;        // stacked top to bottom
   bool share_x = true;              // one x range (the first panel's axis), x ticks labelled
                                     // and the x label written on the bottom panel only
