@@ -17,6 +17,7 @@ add_library(kytoon_app
   sweep_report.cc
   sweep_command.cc
   plot_command.cc
+  simulation_plot.cc
   modeplot_command.cc
   simulate_command.cc
   crosscheck_command.cc

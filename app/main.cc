@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <optional>
+#include <string>
 #include <unistd.h>
 
 #include "app/crosscheck_command.h"
@@ -17,6 +19,7 @@
 #include "app/plot_command.h"
 #include "app/render_command.h"
 #include "app/simulate_command.h"
+#include "app/simulation_plot.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -110,13 +113,21 @@ int main(int argc, char** argv) {
 
   kytoon::app::PlotRequest plot;
   std::vector<double> v_range, re_range, im_range;
+  std::optional<std::string> plot_case;
   auto* plot_cmd = app.add_subcommand(
       "plot",
       "The report's root plots of a sweep result (programs VPLOT and RTLOCUS): speed_plot\n"
       "(frequency and decay rate against wind speed) and root_locus, as PNG and SVG, in each\n"
-      "axis folder.");
-  plot_cmd->add_option("DIR", plot.dir, "result folder of kytoon sweep (or one axis folder)")
+      "axis folder. Of a simulation result: the time histories of attitude, c.m. position,\n"
+      "body rates and tether tension (time_history_attitude, _position, _rates, _tension, PNG\n"
+      "and SVG), written into the simulation folder (each case folder).");
+  plot_cmd->add_option("DIR", plot.dir,
+                       "result folder of kytoon sweep (or one axis or case folder of it), or of\n"
+                       "kytoon simulate (or one case folder of it)")
       ->required();
+  plot_cmd->add_option("--case", plot_case,
+                       "N|TITLE|all: with a simulation result of several cases, the case(s) to\n"
+                       "plot (default: all)");
   plot_cmd->add_flag("--symbols", plot.symbol_cycling,
                      "the report's symbol cycling: NASA symbols (circle, square, diamond, ...) at\n"
                      "every tenth speed, plus signs elsewhere");
@@ -132,7 +143,8 @@ int main(int argc, char** argv) {
                        "plot folder (default <sweep folder>-plots, beside the sweep: its next\n"
                        "run replaces the sweep folder whole); the sweep's layout is kept\n"
                        "(longitudinal/, case-N-<slug>/lateral/, ...) and earlier plots there are\n"
-                       "kept");
+                       "kept. A simulation's time histories go into the simulation folder\n"
+                       "unless --out names another");
   plot_cmd->add_flag("--force", plot.force, force_help);
 
   kytoon::app::ModeplotRequest modeplot;
@@ -179,7 +191,8 @@ int main(int argc, char** argv) {
       "Time-domain run of the nonlinear model: 6-DOF balloon on a lumped-mass tether (quasi-\n"
       "static or dynamic), ground contact, CVODE integration, from the static equilibrium at\n"
       "the wind speed with an optional disturbance. Writes trajectory.csv, tether.csv,\n"
-      "summary.json.");
+      "summary.json (with the response: peak and RMS about the mean, final state), and with\n"
+      "--plots the time histories of `kytoon plot`.");
   auto& sc = simulate.config;
   sim_cmd->add_option("INPUT", simulate.input, "scenario (.toml) or card deck: the balloon")
       ->required();
@@ -199,6 +212,9 @@ int main(int argc, char** argv) {
                       "result folder (default kytoon-results/<input name>-simulation); replaced\n"
                       "only if it is new, empty or an earlier kytoon simulate result");
   sim_cmd->add_flag("--force", simulate.force, force_help);
+  sim_cmd->add_flag("--plots", simulate.plots,
+                    "also write the time histories of `kytoon plot` (time_history_attitude,\n"
+                    "_position, _rates, _tension; PNG and SVG) in each case folder");
   sim_cmd->add_option("--pitch", sc.disturbance.pitch_deg, "initial pitch offset, deg");
   sim_cmd->add_option("--yaw", sc.disturbance.yaw_deg, "initial yaw offset, deg");
   sim_cmd->add_option("--roll", sc.disturbance.roll_deg, "initial roll offset, deg");
@@ -553,7 +569,10 @@ int main(int argc, char** argv) {
         if (o->count() > 0 && !o->get_lnames().empty()) simulate.given.insert("--" + o->get_lnames()[0]);
       kytoon::app::run_simulate_command(simulate, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
-    if (*plot_cmd) kytoon::app::run_plot_command(plot, std::cout);
+    if (*plot_cmd) {
+      if (plot_case) kytoon::app::run_simulation_plot_command(plot, plot_case, std::cout);
+      else kytoon::app::run_plot_command(plot, std::cout);
+    }
     if (*check_cmd) {
       check.settings.fit = !no_fit;
       kytoon::app::run_crosscheck_command(check, std::cout, ::isatty(STDERR_FILENO) != 0);

@@ -4,6 +4,7 @@
 #include "app/case_selection.h"
 #include "app/csv_file.h"
 #include "app/output_files.h"
+#include "app/simulation_plot.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -229,6 +230,10 @@ fs::path sweep_root(const fs::path& dir) {
 }  // namespace
 
 void run_plot_command(const PlotRequest& request, std::ostream& out) {
+  // A simulation result (or a case folder of one): its time histories; a folder of neither
+  // kind is refused naming both (app/simulation_plot.h).
+  if (is_simulation_folder(request.dir)) return run_simulation_plot_command(request, std::nullopt, out);
+  check_plot_folder(request.dir);
   check_range(request.v_range, "--v-range");
   check_range(request.re_range, "--re-range");
   check_range(request.im_range, "--im-range");

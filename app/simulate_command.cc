@@ -7,11 +7,16 @@
 #include <initializer_list>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "app/case_selection.h"
 #include "app/output_files.h"
 #include "app/parameter_use.h"
 #include "app/scenario_file.h"
+#include "app/simulation_plot.h"
 #include "app/sweep_command.h"
 #include "app/sweep_report.h"
 #include "app/version.h"
@@ -275,6 +280,119 @@ SimulateCase prepare_case(const SimulateRequest& request, CaseConfig c) {
   return SimulateCase{std::move(c), config, tether, added_mass, tether_interval};
 }
 
+// Mean, extremes, peak (largest |value - mean|) and RMS about the mean of one quantity over
+// all samples.
+struct Statistics {
+  double mean = 0, min = 0, max = 0, peak = 0, rms = 0;
+};
+
+Statistics statistics(const std::vector<sim::Sample>& samples, double (*of)(const sim::Sample&)) {
+  Statistics s;
+  if (samples.empty()) return s;
+  s.min = s.max = of(samples.front());
+  double sum = 0;
+  for (const auto& x : samples) {
+    const double v = of(x);
+    sum += v;
+    s.min = std::min(s.min, v);
+    s.max = std::max(s.max, v);
+  }
+  const double n = static_cast<double>(samples.size());
+  s.mean = sum / n;
+  double squares = 0;
+  for (const auto& x : samples) {
+    const double d = of(x) - s.mean;
+    squares += d * d;
+    s.peak = std::max(s.peak, std::abs(d));
+  }
+  s.rms = std::sqrt(squares / n);
+  return s;
+}
+
+nlohmann::json statistics_json(const Statistics& s) {
+  return {{"mean", s.mean}, {"min", s.min}, {"max", s.max}, {"peak", s.peak}, {"rms", s.rms}};
+}
+
+// `x` with `decimals` decimals, never "-0.000".
+std::string fixed(double x, int decimals) {
+  const double half_unit = 0.5 * std::pow(10.0, -decimals);
+  return fmt::format("{:.{}f}", std::abs(x) < half_unit ? 0.0 : x, decimals);
+}
+
+// The response of a run (summary.json's `response`) and its lines on the terminal.
+std::pair<nlohmann::json, std::string> response_summary(const std::vector<sim::Sample>& samples) {
+  struct Row {
+    const char* key;
+    const char* name;
+    const char* unit;
+    int decimals;
+    double (*of)(const sim::Sample&);
+  };
+  const Row rows[] = {
+      {"pitch_deg", "pitch", "deg", 3, [](const sim::Sample& s) { return s.euler_deg.y(); }},
+      {"yaw_deg", "yaw", "deg", 3, [](const sim::Sample& s) { return s.euler_deg.z(); }},
+      {"tension_winch", "tension at the winch", "N", 2,
+       [](const sim::Sample& s) { return s.tension_winch; }},
+      {"tension_top", "tension at the balloon", "N", 2,
+       [](const sim::Sample& s) { return s.tension_top; }}};
+  if (samples.empty()) throw NumericalError("the simulation returned no samples");
+  const sim::Sample& first = samples.front();
+  const sim::Sample& last = samples.back();
+  nlohmann::json j = {{"about", "mean"},
+                      {"from", first.t},
+                      {"to", last.t},
+                      {"samples", samples.size()}};
+  std::string text = fmt::format(
+      "  response over t = {:g} .. {:g} s ({} samples), about the mean: peak = largest "
+      "|value - mean|, RMS of value - mean\n",
+      first.t, last.t, samples.size());
+  for (const Row& r : rows) {
+    const Statistics s = statistics(samples, r.of);
+    j[r.key] = statistics_json(s);
+    text += fmt::format("    {:<24}mean {:>10} {:<3}  peak {:>9} {:<3}  RMS {:>9} {}\n", r.name,
+                        fixed(s.mean, r.decimals), r.unit, fixed(s.peak, r.decimals), r.unit,
+                        fixed(s.rms, r.decimals), r.unit);
+  }
+  j["final"] = {{"t", last.t},
+                {"x", last.cm_E.x()},
+                {"y", last.cm_E.y()},
+                {"z", last.cm_E.z()},
+                {"altitude", -last.cm_E.z()},
+                {"roll_deg", last.euler_deg.x()},
+                {"pitch_deg", last.euler_deg.y()},
+                {"yaw_deg", last.euler_deg.z()},
+                {"tension_winch", last.tension_winch},
+                {"tension_top", last.tension_top}};
+  text += fmt::format(
+      "  final state at t = {:g} s: x {} m, y {} m, altitude {} m; pitch {}, yaw {}, roll {} "
+      "deg; tension {} N at the winch, {} N at the balloon\n",
+      last.t, fixed(last.cm_E.x(), 3), fixed(last.cm_E.y(), 3), fixed(-last.cm_E.z(), 3),
+      fixed(last.euler_deg.y(), 3), fixed(last.euler_deg.z(), 3), fixed(last.euler_deg.x(), 3),
+      fixed(last.tension_winch, 2), fixed(last.tension_top, 2));
+  return {std::move(j), std::move(text)};
+}
+
+// The samples as the time histories' plain data (as read_time_history reads them back).
+render::TimeHistory time_history(const std::vector<sim::Sample>& samples) {
+  constexpr double kDeg = 180.0 / M_PI;
+  render::TimeHistory h;
+  for (const auto& s : samples) {
+    h.t.push_back(s.t);
+    h.x.push_back(s.cm_E.x());
+    h.y.push_back(s.cm_E.y());
+    h.altitude.push_back(-s.cm_E.z());
+    h.roll_deg.push_back(s.euler_deg.x());
+    h.pitch_deg.push_back(s.euler_deg.y());
+    h.yaw_deg.push_back(s.euler_deg.z());
+    h.p.push_back(s.rates_B.x() * kDeg);
+    h.q.push_back(s.rates_B.y() * kDeg);
+    h.r.push_back(s.rates_B.z() * kDeg);
+    h.tension_winch.push_back(s.tension_winch);
+    h.tension_top.push_back(s.tension_top);
+  }
+  return h;
+}
+
 // Runs one case into `folder` (existing), shown to the user as `shown`; returns what to
 // print once the result is in place.
 std::string run_case(const SimulateRequest& request, const SimulateCase& run, const fs::path& folder,
@@ -400,7 +518,20 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
         {"nonlinear_iterations", st.nonlinear_iterations},
         {"error_test_failures", st.error_test_failures},
         {"last_step", st.last_step}}}};
+  auto [response, response_text] = response_summary(r.samples);
+  j["response"] = std::move(response);
   write_text_file(folder / "summary.json", j.dump(2) + "\n");
+  std::string plot_line;
+  if (request.plots) {
+    try {
+      plot_line = write_time_history_files(time_history(r.samples),
+                                           time_history_options(j, folder / "summary.json"),
+                                           folder, shown);
+    } catch (const std::invalid_argument& e) {
+      throw NumericalError(fmt::format("{}: the time histories cannot be drawn: {}",
+                                       (shown / "trajectory.csv").string(), e.what()));
+    }
+  }
   std::vector<std::string> weather;
   if (config.turbulence)
     weather.push_back(fmt::format(
@@ -421,7 +552,7 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
              "results in {}/\n  trim pitch {:.4f} deg; {} steps, {} right-hand-side evaluations\n",
              c.title, config.duration, config.wind_speed, tether, config.segments, added_mass,
              shown.string(), r.trim_pitch * 180.0 / M_PI, st.steps, st.rhs_evaluations) +
-         wind_line;
+         wind_line + plot_line + response_text;
 }
 
 }  // namespace

@@ -49,6 +49,8 @@ struct SimulateRequest {
   // scenario's [simulation] table, which overrides the defaults.
   std::set<std::string> given;
   bool force = false;  // may replace a kytoon result of another kind in `out`
+  bool plots = false;  // --plots: also the time-history figures of `kytoon plot` in each
+                       // case folder (app/simulation_plot.h)
   // --case N|TITLE|all (app/case_selection.h); default: case 1, with a note when the input
   // has several. `all`: each case into `out`/case-N-<slug>/ and an index summary.json.
   std::optional<std::string> case_choice;
@@ -66,6 +68,10 @@ inline constexpr int kMaxTetherSegments = 200;
 // a variable the nonlinear model does not read is an InputError (app/parameter_use.h).
 // Throws InputError (exit 2) or NumericalError (exit 1); writes nothing unless the run
 // completed (the result folder is staged from the start). Progress goes to `progress` when it is a terminal.
+// After the files, each case prints its response: the mean, peak (largest |value - mean|)
+// and RMS about the mean (the standard deviation) of pitch, yaw and the tension at both ends
+// over all samples of trajectory.csv, and the final state; summary.json holds the same numbers
+// under `response` (docs/simulation.md, "Response summary").
 void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress);
 
 }  // namespace kytoon::app

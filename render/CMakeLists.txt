@@ -26,6 +26,7 @@ add_library(kytoon_render
   frf_plot.cc
   gust_plots.cc
   crosscheck_plot.cc
+  time_history_plot.cc
   balloon_outline.cc
   mode_shape.cc
   scene.cc

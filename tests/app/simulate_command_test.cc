@@ -1,7 +1,8 @@
 // The kytoon executable's simulate with wind: bad turbulence, profile and gust options exit 2
 // naming the option and write nothing; the same seed gives the same files; a turbulent run
 // has a wind that varies at the balloon, and its summary echoes the wind and the seed; a
-// discrete gust and a height profile reach the balloon as asked.
+// discrete gust and a height profile reach the balloon as asked; the printed response summary
+// and summary.json's `response` are the statistics of trajectory.csv.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -184,6 +186,77 @@ TEST_F(SimulateCommand, SteadyWindIsTheMeanAndAGustArrivesAtTheBalloonWhenAsked)
   EXPECT_LT(u0, 19.5);
   EXPECT_EQ(read_json(at("profile") / "summary.json")["simulation"]["wind"]["profile"]["kind"],
             "power-law");
+}
+
+TEST_F(SimulateCommand, TheResponseSummaryIsThatOfTheTrajectory) {
+  ASSERT_EQ(status(" --pitch 3 --yaw 2 --tether dynamic" + kRun + out_arg("r")), 0) << err();
+  const Table t = read_table(at("r") / "trajectory.csv");
+  const nlohmann::json response = read_json(at("r") / "summary.json")["response"];
+  EXPECT_EQ(response["about"], "mean");
+  EXPECT_EQ(response["samples"], t.rows.size());
+  EXPECT_EQ(response["from"], t.column("t").front());
+  EXPECT_EQ(response["to"], t.column("t").back());
+  const std::string printed = run_.out();
+  struct Quantity {
+    std::string column, name;
+    double printed_unit;  // the last printed digit: 3 decimals of deg, 2 of N
+  };
+  for (const Quantity& q : {Quantity{"pitch_deg", "pitch", 1e-3}, Quantity{"yaw_deg", "yaw", 1e-3},
+                            Quantity{"tension_winch", "tension at the winch", 1e-2},
+                            Quantity{"tension_top", "tension at the balloon", 1e-2}}) {
+    SCOPED_TRACE(q.column);
+    // The statistics of the column, summed in the order of its rows.
+    const std::vector<double> v = t.column(q.column);
+    double sum = 0, lo = v.front(), hi = v.front();
+    for (double x : v) {
+      sum += x;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    const double mean = sum / static_cast<double>(v.size());
+    double squares = 0, peak = 0;
+    for (double x : v) {
+      squares += (x - mean) * (x - mean);
+      peak = std::max(peak, std::abs(x - mean));
+    }
+    const double rms = std::sqrt(squares / static_cast<double>(v.size()));
+    ASSERT_GT(peak, 10 * q.printed_unit);  // the disturbance moves every one of them
+    // summary.json: the CSV holds the samples' doubles exactly (shortest round-trip form) and
+    // they are summed in the same order, so the numbers agree to the last bits (4 ulp).
+    const nlohmann::json& s = response[q.column];
+    EXPECT_DOUBLE_EQ(s["mean"].get<double>(), mean);
+    EXPECT_DOUBLE_EQ(s["rms"].get<double>(), rms);
+    EXPECT_DOUBLE_EQ(s["peak"].get<double>(), peak);
+    EXPECT_EQ(s["min"].get<double>(), lo);
+    EXPECT_EQ(s["max"].get<double>(), hi);
+    // The terminal: the same numbers to the printed digits (half a unit of the last one).
+    std::smatch m;
+    const std::regex line("\\n +" + q.name + " +mean +(\\S+) \\S+ +peak +(\\S+) \\S+ +RMS +(\\S+) ");
+    ASSERT_TRUE(std::regex_search(printed, m, line)) << printed;
+    EXPECT_NEAR(std::stod(m[1]), mean, 0.5 * q.printed_unit);
+    EXPECT_NEAR(std::stod(m[2]), peak, 0.5 * q.printed_unit);
+    EXPECT_NEAR(std::stod(m[3]), rms, 0.5 * q.printed_unit);
+  }
+  // The final state: the last row.
+  const nlohmann::json& f = response["final"];
+  for (const char* c : {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "tension_winch",
+                        "tension_top"})
+    EXPECT_EQ(f[c].get<double>(), t.column(c).back()) << c;
+  EXPECT_EQ(f["altitude"].get<double>(), -t.column("z").back());
+  std::smatch m;
+  const std::regex final_line(
+      "final state at t = (\\S+) s: x (\\S+) m, y (\\S+) m, altitude (\\S+) m; pitch (\\S+), "
+      "yaw (\\S+), roll (\\S+) deg; tension (\\S+) N at the winch, (\\S+) N at the balloon");
+  ASSERT_TRUE(std::regex_search(printed, m, final_line)) << printed;
+  // Printed to 3 decimals (m, deg) and 2 (N): half a unit of the last digit.
+  EXPECT_NEAR(std::stod(m[2]), t.column("x").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[3]), t.column("y").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[4]), -t.column("z").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[5]), t.column("pitch_deg").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[6]), t.column("yaw_deg").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[7]), t.column("roll_deg").back(), 0.5e-3);
+  EXPECT_NEAR(std::stod(m[8]), t.column("tension_winch").back(), 0.5e-2);
+  EXPECT_NEAR(std::stod(m[9]), t.column("tension_top").back(), 0.5e-2);
 }
 
 }  // namespace
