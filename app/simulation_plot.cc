@@ -128,7 +128,9 @@ void check_plot_folder(const std::string& dir) {
   const char* expected = "expected a result folder of kytoon sweep (roots.csv in longitudinal/ or "
                          "lateral/, or in case-N-<slug>/<axis>/) or of kytoon simulate "
                          "(trajectory.csv and summary.json)";
-  if (!fs::is_directory(d, ec)) throw InputError(dir, 0, "DIR", fmt::format("is not a folder: {}", expected));
+  if (!fs::exists(d, ec)) throw InputError(dir, 0, "DIR", fmt::format("does not exist: {}", expected));
+  if (!fs::is_directory(d, ec))
+    throw InputError(dir, 0, "DIR", fmt::format("is a file, not a folder: {}", expected));
   if (is_simulation_folder(d) || has_roots(d)) return;
   for (const auto& e : fs::directory_iterator(d, ec))
     if (case_folder_number(e.path().filename().string()) && e.is_directory(ec) && has_roots(e.path()))
@@ -180,10 +182,10 @@ render::TimeHistoryOptions time_history_options(const nlohmann::json& j, const f
   if (!V || !tether)
     throw InputError(file.string(), 0, !V ? "simulation.wind_speed" : "simulation.tether",
                      "is missing: expected the summary.json of a `kytoon simulate` result");
-  const std::string title = text_at(j, {"case", "title"}, file).value_or("");
+  o.case_title = text_at(j, {"case", "title"}, file).value_or("");
   const auto segments = number_at(j, {"simulation", "segments"}, file);
-  o.title = fmt::format("{}{}V = {:g} m/s, {} tether{}", title, title.empty() ? "" : " at ", *V,
-                        *tether, segments ? fmt::format(" ({:g} segments)", *segments) : "");
+  o.run = fmt::format("V = {:g} m/s, {} tether{}", *V, *tether,
+                      segments ? fmt::format(" ({:g} segments)", *segments) : "");
 
   // What moves the balloon: the disturbance at t = 0, then the wind beyond its mean.
   std::vector<std::string> parts;
@@ -234,7 +236,7 @@ render::TimeHistoryOptions time_history_options(const nlohmann::json& j, const f
     parts.push_back(fmt::format("{} gust{}{}", *shape, comps.empty() ? std::string() : fmt::format(" ({} m/s)", comps),
                                 at ? fmt::format(" at t = {:g} s", *at) : ""));
   }
-  o.subtitle = join(parts, "; ");
+  o.conditions = join(parts, "; ");
   return o;
 }
 
@@ -284,8 +286,9 @@ void run_simulation_plot_command(const PlotRequest& request,
   // Into the simulation result itself (its own files, listed in its marker), or a plot folder.
   const bool elsewhere = request.out && !same_folder(*request.out, root);
   const fs::path target = elsewhere ? fs::path(*request.out) : root;
-  StagedDirectory staged(target, elsewhere ? ResultKind::plot : ResultKind::simulate,
-                         elsewhere && request.force, WriteMode::merge);
+  const ResultKind kind = elsewhere ? ResultKind::plot : ResultKind::simulate;
+  check_output_folder(target, kind, elsewhere && request.force, elsewhere ? "--out" : "DIR");
+  StagedDirectory staged(target, kind, elsewhere && request.force, WriteMode::merge);
   std::string printed;
   for (const std::size_t i : chosen) {
     const fs::path rel = labels[i].folder;

@@ -39,7 +39,7 @@ void check_plot_folder(const std::string& dir);
 // finite number, and for times that decrease.
 render::TimeHistory read_time_history(const std::filesystem::path& trajectory_csv);
 
-// The figures' title (the case, the speed and the tether model) and subtitle (the
+// The figures' case title, run (the speed and the tether model) and conditions (the
 // disturbance and the wind beyond the mean) from a simulation's summary.json; `file` names it
 // in messages (InputError for a missing or mistyped key).
 render::TimeHistoryOptions time_history_options(const nlohmann::json& summary,

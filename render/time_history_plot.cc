@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace kytoon::render {
@@ -95,15 +96,64 @@ Series line(const TimeHistory& h, const Quantity& q) {
 std::string caption(TimeHistoryGroup g) {
   switch (g) {
     case TimeHistoryGroup::attitude: return "Attitude (Euler angles relative to facing the wind)";
-    case TimeHistoryGroup::position:
-      return "Position of the c.m. (earth axes from the winch: x downwind, y = z \u00d7 x)";
-    case TimeHistoryGroup::rates: return "Body rates (q pitch, r yaw, p roll)";
+    case TimeHistoryGroup::position: return "Position of the c.m. (earth axes from the winch)";
+    case TimeHistoryGroup::rates: return "Body rates";
     case TimeHistoryGroup::tension: return "Tether tension";
   }
   return "";
 }
 
+// The number of characters (UTF-8 code points) of `s`.
+std::size_t characters(const std::string& s) {
+  return static_cast<std::size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+// `s` cut to at most `n` characters, the last an ellipsis when it was cut (at a code point).
+std::string ellipsized(const std::string& s, std::size_t n) {
+  if (characters(s) <= n) return s;
+  std::string out;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool starts = (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
+    if (starts && ++count > n - 1) break;
+    out += s[i];
+  }
+  while (!out.empty() && (out.back() == ' ' || out.back() == ';' || out.back() == ','))
+    out.pop_back();
+  return out + "\u2026";
+}
+
+std::string joined(const std::vector<std::string>& parts, const char* separator) {
+  std::string s;
+  for (const auto& p : parts) {
+    if (p.empty()) continue;
+    if (!s.empty()) s += separator;
+    s += p;
+  }
+  return s;
+}
+
 }  // namespace
+
+std::pair<std::string, std::string> time_history_titles(TimeHistoryGroup group,
+                                                        const TimeHistoryOptions& o) {
+  const double scale = std::sqrt(o.width / 1400.0 * o.height / 1000.0);
+  const double room = o.width - 2 * 16 * scale;  // the chart's padding either side
+  const auto fits = [&](double char_width) {
+    return static_cast<std::size_t>(std::max(1.0, room / (char_width * scale)));
+  };
+  const std::size_t title_room = fits(kTitleCharWidth), subtitle_room = fits(kSubtitleCharWidth);
+  std::string title = o.case_title.empty() ? o.run : joined({o.case_title, o.run}, ": ");
+  std::string run_line;  // the run, when it moves under the title
+  if (characters(title) > title_room && !o.case_title.empty()) {
+    title = o.case_title;
+    run_line = o.run;
+  }
+  std::string subtitle = joined({run_line, caption(group), o.conditions}, "; ");
+  if (characters(subtitle) > subtitle_room) subtitle = joined({run_line, o.conditions}, "; ");
+  return {ellipsized(title, title_room), ellipsized(subtitle, subtitle_room)};
+}
 
 std::string time_history_stem(TimeHistoryGroup group) {
   switch (group) {
@@ -182,9 +232,7 @@ Figure time_history_figure(const TimeHistory& h, TimeHistoryGroup group,
   Figure fig;
   fig.width = o.width;
   fig.height = o.height;
-  fig.title = o.title;
-  fig.subtitle = caption(group);
-  if (!o.subtitle.empty()) fig.subtitle += "; " + o.subtitle;
+  std::tie(fig.title, fig.subtitle) = time_history_titles(group, o);
   fig.share_x = true;
   for (const auto& qs : panels) {
     Panel p;

@@ -49,11 +49,27 @@ inline constexpr std::array<TimeHistoryGroup, 4> kTimeHistoryGroups = {
 // ..._tension.
 std::string time_history_stem(TimeHistoryGroup group);
 
+// The texts above the panels. The title is "<case>: <run>"; the subtitle the group's
+// caption, then `conditions`. The chart writes each on one line, so texts that would not fit
+// the figure's width (estimated from the font's average glyph width) are rearranged: the
+// run moves to the start of the subtitle, the caption is left out (the panels' labels name
+// the quantities), and what is still too long ends in an ellipsis.
 struct TimeHistoryOptions {
-  std::string title;     // bold, top left: the case, speed and tether model
-  std::string subtitle;  // after the group's caption under the title: disturbance, wind
+  std::string case_title;  // the case, e.g. "LRC balloon - reference configuration"
+  std::string run;         // the speed and tether model, e.g. "V = 20 m/s, dynamic tether"
+  std::string conditions;  // the disturbance and the wind, e.g. "pitch +5 deg at t = 0"
   int width = 1400, height = 1000;  // px, at least 400 x 300
 };
+
+// Estimated widths of a character of the chart's title and subtitle (bold 26 px and regular
+// 17 px at 1400 x 1000, DejaVu Sans), px: a little above the average glyph widths of text in
+// these fonts (0.57 and 0.49 of the size, measured on the figures), so that an estimate that
+// fits is drawn inside the figure.
+inline constexpr double kTitleCharWidth = 26 * 0.59, kSubtitleCharWidth = 17 * 0.53;
+
+// The title and subtitle of a group's figure, as described above.
+std::pair<std::string, std::string> time_history_titles(TimeHistoryGroup group,
+                                                        const TimeHistoryOptions& o);
 
 // Above this many samples a series is reduced to the extremes of kLineBuckets runs.
 inline constexpr std::size_t kMaxLinePoints = 20000;

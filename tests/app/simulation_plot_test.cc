@@ -117,9 +117,12 @@ TEST_F(SimulationPlot, TheSeriesAreTheTrajectorysQuantitiesWithEverySample) {
   const render::TimeHistory h = read_time_history(at("sim") / "trajectory.csv");
   const render::TimeHistoryOptions o =
       time_history_options(read_json(at("sim") / "summary.json"), at("sim") / "summary.json");
-  EXPECT_EQ(o.title, "LRC balloon - reference configuration at V = 15 m/s, quasi-static tether "
-                     "(6 segments)");
-  EXPECT_NE(o.subtitle.find("pitch +2 deg at t = 0"), std::string::npos) << o.subtitle;
+  EXPECT_EQ(o.case_title, "LRC balloon - reference configuration");
+  EXPECT_EQ(o.run, "V = 15 m/s, quasi-static tether (6 segments)");
+  EXPECT_EQ(o.conditions, "pitch +2 deg at t = 0");
+  EXPECT_EQ(render::time_history_titles(render::TimeHistoryGroup::attitude, o).first,
+            "LRC balloon - reference configuration: V = 15 m/s, quasi-static tether "
+            "(6 segments)");
   // 3 s every 0.1 s: 31 samples, each drawn.
   ASSERT_EQ(csv.rows.size(), 31u);
   const auto column = [&](const std::string& name, double scale) {

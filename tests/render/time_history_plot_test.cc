@@ -47,10 +47,12 @@ TimeHistory sample_history(std::size_t n = 401) {
 
 TimeHistoryOptions options() {
   TimeHistoryOptions o;
-  o.title = "Test balloon at V = 20 m/s, dynamic tether (10 segments)";
-  o.subtitle = "pitch +5 deg at t = 0";
+  o.case_title = "Test balloon";
+  o.run = "V = 20 m/s, dynamic tether (10 segments)";
+  o.conditions = "pitch +5 deg at t = 0";
   return o;
 }
+const std::string kTitle = "Test balloon: V = 20 m/s, dynamic tether (10 segments)";
 
 TEST(TimeHistoryPlot, EachGroupHasItsQuantitiesOnePanelEachWithUnits) {
   const TimeHistory h = sample_history();
@@ -73,7 +75,7 @@ TEST(TimeHistoryPlot, EachGroupHasItsQuantitiesOnePanelEachWithUnits) {
   for (const auto& e : expected) {
     SCOPED_TRACE(time_history_stem(e.group));
     const Figure f = time_history_figure(h, e.group, options());
-    EXPECT_EQ(f.title, options().title);
+    EXPECT_EQ(f.title, kTitle);
     EXPECT_NE(f.subtitle.find("pitch +5 deg at t = 0"), std::string::npos) << f.subtitle;
     EXPECT_TRUE(f.share_x);
     ASSERT_EQ(f.panels.size(), e.series.size());
@@ -103,6 +105,36 @@ TEST(TimeHistoryPlot, EachGroupHasItsQuantitiesOnePanelEachWithUnits) {
   EXPECT_EQ(t.panels[0].series[1].name, "at the balloon");
   EXPECT_EQ(time_history_figure(h, TimeHistoryGroup::attitude, options()).legend_place,
             LegendPlace::none);
+}
+
+TEST(TimeHistoryPlot, LongTitlesAreRearrangedToFitTheWidth) {
+  // Short texts: the title "<case>: <run>", the subtitle the caption and the conditions.
+  const auto [title, subtitle] = time_history_titles(TimeHistoryGroup::tension, options());
+  EXPECT_EQ(title, kTitle);
+  EXPECT_EQ(subtitle, "Tether tension; pitch +5 deg at t = 0");
+  // A long case title: the run moves under it, ahead of the conditions.
+  TimeHistoryOptions o = options();
+  o.case_title = "Aerostat of the coastal survey, second flight series with the long tether";
+  const auto [t2, s2] = time_history_titles(TimeHistoryGroup::tension, o);
+  EXPECT_EQ(t2, o.case_title);
+  EXPECT_EQ(s2, o.run + "; Tether tension; pitch +5 deg at t = 0");
+  // Still too long, and on a small figure: cut with an ellipsis, within the estimated room
+  // (the chart's padding of 16 px either side, the estimated glyph widths).
+  o.case_title += " and a title that goes on and on";
+  o.conditions = "pitch +5 deg, yaw +3 deg, roll +2 deg, c.m. offset (1, 2, 3) m at t = 0; light "
+                 "von-karman turbulence (seed 1); power-law profile; 1-cosine gust (u 3 m/s) at t = 5 s";
+  o.width = 700;
+  o.height = 500;
+  const auto [t3, s3] = time_history_titles(TimeHistoryGroup::position, o);
+  const double scale = std::sqrt(0.5 * 0.5), room = 700 - 32 * scale;
+  const auto count = [](const std::string& s) {
+    return std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; });
+  };
+  EXPECT_LE(static_cast<double>(count(t3)), room / (kTitleCharWidth * scale));
+  EXPECT_LE(static_cast<double>(count(s3)), room / (kSubtitleCharWidth * scale));
+  EXPECT_EQ(t3.substr(t3.size() - 3), "\u2026");
+  EXPECT_EQ(s3.substr(0, o.run.size()), o.run);  // the caption left out first
+  EXPECT_EQ(s3.substr(s3.size() - 3), "\u2026");
 }
 
 TEST(TimeHistoryPlot, ColoursPairEachAngleWithItsRate) {
@@ -200,7 +232,7 @@ TEST(TimeHistoryPlot, WritesFourFiguresAsPngAndSvg) {
     std::stringstream ss;
     ss << in.rdbuf();
     EXPECT_NE(ss.str().find("<svg"), std::string::npos);
-    EXPECT_NE(ss.str().find("<title>" + o.title + "</title>"), std::string::npos);
+    EXPECT_NE(ss.str().find("<title>" + kTitle + "</title>"), std::string::npos);
     // Every point on scale; the axis labels drawn with their units.
     for (const auto& p : reports[k].panels) EXPECT_EQ(p.off_any(), 0);
     EXPECT_NE(std::find(reports[k].texts.begin(), reports[k].texts.end(), "time t (s)"),
