@@ -23,10 +23,10 @@ kytoon_runtime_library(CAIRO ${KYTOON_CAIRO_SONAME})
 add_library(kytoon_render
   chart.cc
   root_plots.cc
+  time_history_plot.cc
   frf_plot.cc
   gust_plots.cc
   crosscheck_plot.cc
-  time_history_plot.cc
   balloon_outline.cc
   mode_shape.cc
   scene.cc
