@@ -35,6 +35,8 @@ struct OffscreenRenderer::Impl {
   std::vector<std::uint8_t> scratch;            // read-back of a supersampled target
   std::vector<Eigen::Vector4f> strip;           // clip coordinates of the polyline strips
   std::vector<GLsizei> strip_counts;            // vertices of each strip
+  std::vector<float> strip_alpha;               // alpha factor of each strip vertex (fading lines)
+  std::vector<Eigen::Vector4f> strip_colour;    // RGBA of each strip vertex (fading lines)
   bool pack_invert = false;
 
   ~Impl() {
@@ -196,41 +198,55 @@ void box_filter(const std::uint8_t* big, Image& image) {
 }
 
 // Appends to `strip` (clip coordinates) one triangle strip per run of `line` in front of the
-// near plane, 2 * half target pixels wide across the line in window coordinates, with
-// mitred joins (the mitre capped at twice the half width), and each strip's vertex count to
-// `counts`.
+// near plane, 2 * half target pixels wide across the line in window coordinates (of a bw x
+// bh viewport), with mitred joins (the mitre capped at twice the half width), each strip's
+// vertex count to `counts` and, when the line has point_alpha, each vertex's factor to
+// `alphas`.
 void polyline_strips(const Polyline& line, const Eigen::Matrix4f& view,
                      const Eigen::Matrix4f& projection, float near_m, int bw, int bh, float half,
-                     std::vector<Eigen::Vector4f>& strip, std::vector<GLsizei>& counts) {
+                     std::vector<Eigen::Vector4f>& strip, std::vector<GLsizei>& counts,
+                     std::vector<float>& alphas) {
   strip.clear();
   counts.clear();
+  alphas.clear();
+  const bool faded = !line.point_alpha.empty();
+  const auto factor = [&](std::size_t i) {
+    return faded && i < line.point_alpha.size() ? line.point_alpha[i] : 1.0f;
+  };
   // Runs of eye-space points with z <= -near (the camera looks along -z), a segment that
-  // crosses the near plane cut at it.
-  std::vector<std::vector<Vec3f>> runs(1);
+  // crosses the near plane cut at it; each point with its alpha factor.
+  struct EyePoint {
+    Vec3f e;
+    float a;
+  };
+  std::vector<std::vector<EyePoint>> runs(1);
   const auto inside = [&](const Vec3f& e) { return e.z() <= -near_m; };
-  Vec3f previous = Vec3f::Zero();
+  EyePoint previous{Vec3f::Zero(), 1.0f};
   for (std::size_t i = 0; i < line.points.size(); ++i) {
-    const Vec3f e = (view * line.points[i].homogeneous()).head<3>();
-    if (i > 0 && inside(e) != inside(previous)) {
-      const float t = (-near_m - previous.z()) / (e.z() - previous.z());
-      runs.back().push_back(previous + t * (e - previous));
-      if (!inside(e)) runs.emplace_back();  // the run ends at the plane
+    const EyePoint p{(view * line.points[i].homogeneous()).head<3>(), factor(i)};
+    if (i > 0 && inside(p.e) != inside(previous.e)) {
+      const float t = (-near_m - previous.e.z()) / (p.e.z() - previous.e.z());
+      runs.back().push_back({previous.e + t * (p.e - previous.e), previous.a + t * (p.a - previous.a)});
+      if (!inside(p.e)) runs.emplace_back();  // the run ends at the plane
     }
-    if (inside(e)) runs.back().push_back(e);
-    previous = e;
+    if (inside(p.e)) runs.back().push_back(p);
+    previous = p;
   }
   const Eigen::Vector2f to_window(0.5f * static_cast<float>(bw), 0.5f * static_cast<float>(bh));
   std::vector<Eigen::Vector4f> clip;
   std::vector<Eigen::Vector2f> window;
-  for (const std::vector<Vec3f>& run : runs) {
+  std::vector<float> factors;
+  for (const std::vector<EyePoint>& run : runs) {
     clip.clear();
     window.clear();
-    for (const Vec3f& e : run) {
-      const Eigen::Vector4f c = projection * e.homogeneous();
+    factors.clear();
+    for (const EyePoint& p : run) {
+      const Eigen::Vector4f c = projection * p.e.homogeneous();
       const Eigen::Vector2f w = (c.head<2>() / c.w()).cwiseProduct(to_window);
       if (!window.empty() && (w - window.back()).squaredNorm() < 1e-8f) continue;  // no length
       clip.push_back(c);
       window.push_back(w);
+      factors.push_back(p.a);
     }
     const std::size_t n = window.size();
     if (n < 2) continue;
@@ -252,6 +268,10 @@ void polyline_strips(const Polyline& line, const Eigen::Matrix4f& view,
       d.head<2>() = offset.cwiseQuotient(to_window) * clip[k].w();
       strip.push_back(clip[k] + d);
       strip.push_back(clip[k] - d);
+      if (faded) {
+        alphas.push_back(factors[k]);
+        alphas.push_back(factors[k]);
+      }
     }
     counts.push_back(static_cast<GLsizei>(2 * n));
   }
@@ -271,20 +291,24 @@ void draw_mesh(const Mesh& mesh) {
     const GLfloat colour[4] = {mesh.colour.r, mesh.colour.g, mesh.colour.b, mesh.alpha};
     glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE, colour);
   }
+  if (mesh.depth_bias > 0.0f) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-mesh.depth_bias, -mesh.depth_bias);
+  }
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT,
                  mesh.indices.data());
+  if (mesh.depth_bias > 0.0f) glDisable(GL_POLYGON_OFFSET_FILL);
 }
 
-}  // namespace
-
-Image OffscreenRenderer::render(const Frame3d& frame) {
-  for (std::size_t i = 0; i < frame.meshes.size(); ++i) check_mesh(frame.meshes[i], i);
-  Impl& m = *impl_;
-  CurrentContext current(m.ctx, m.osmesa_buffer);
-  const int bw = m.scale * m.width, bh = m.scale * m.height;
-
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
-  glViewport(0, 0, bw, bh);
+// Draws `frame` into the GL viewport (vx, vy, vw, vh) of the bound draw target (pixels of
+// the target, from its bottom-left corner), clearing that rectangle first. `scale`: target
+// pixels per output pixel (line widths are output pixels).
+void draw_scene(const Frame3d& frame, int vx, int vy, int vw, int vh, int scale,
+                std::vector<Eigen::Vector4f>& strip, std::vector<GLsizei>& strip_counts,
+                std::vector<float>& strip_alpha, std::vector<Eigen::Vector4f>& strip_colour) {
+  glViewport(vx, vy, vw, vh);
+  glScissor(vx, vy, vw, vh);
+  glEnable(GL_SCISSOR_TEST);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glClearColor(frame.background.r, frame.background.g, frame.background.b, 1.0f);
@@ -294,13 +318,12 @@ Image OffscreenRenderer::render(const Frame3d& frame) {
   glDepthFunc(GL_LESS);
 
   const Eigen::Matrix4f projection =
-      projection_matrix(frame.camera, static_cast<float>(m.width) / static_cast<float>(m.height));
+      projection_matrix(frame.camera, static_cast<float>(vw) / static_cast<float>(vh));
   const Eigen::Matrix4f view = view_matrix(frame.camera);
   glMatrixMode(GL_PROJECTION);
   glLoadMatrixf(projection.data());  // Eigen's default storage is column-major, as GL's
   glMatrixMode(GL_MODELVIEW);
   glLoadMatrixf(view.data());
-
   // Light: a directional light given in world coordinates, so set with the view matrix loaded.
   const Light& light = frame.light;
   const Vec3f dir = light.direction.normalized();
@@ -356,20 +379,62 @@ Image OffscreenRenderer::render(const Frame3d& frame) {
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   for (const Polyline& line : frame.lines) {
-    const float half = 0.5f * std::max(line.width_px * static_cast<float>(m.scale), 1.0f);
-    polyline_strips(line, view, projection, frame.camera.near_m, bw, bh, half, m.strip,
-                    m.strip_counts);
-    if (m.strip.empty()) continue;
-    glDepthMask(line.alpha >= 1.0f ? GL_TRUE : GL_FALSE);
-    glColor4f(line.colour.r, line.colour.g, line.colour.b, line.alpha);
-    glVertexPointer(4, GL_FLOAT, sizeof(Eigen::Vector4f), m.strip.data());
+    const float half = 0.5f * std::max(line.width_px * static_cast<float>(scale), 1.0f);
+    polyline_strips(line, view, projection, frame.camera.near_m, vw, vh, half, strip,
+                    strip_counts, strip_alpha);
+    if (strip.empty()) continue;
+    const bool faded = !strip_alpha.empty();
+    const bool opaque =
+        line.alpha >= 1.0f && std::all_of(line.point_alpha.begin(), line.point_alpha.end(),
+                                          [](float a) { return a >= 1.0f; });
+    glDepthMask(opaque ? GL_TRUE : GL_FALSE);
+    if (faded) {
+      strip_colour.resize(strip_alpha.size());
+      for (std::size_t i = 0; i < strip_alpha.size(); ++i)
+        strip_colour[i] = Eigen::Vector4f(line.colour.r, line.colour.g, line.colour.b,
+                                          line.alpha * std::clamp(strip_alpha[i], 0.0f, 1.0f));
+      glEnableClientState(GL_COLOR_ARRAY);
+      glColorPointer(4, GL_FLOAT, sizeof(Eigen::Vector4f), strip_colour.data());
+    } else {
+      glColor4f(line.colour.r, line.colour.g, line.colour.b, line.alpha);
+    }
+    glVertexPointer(4, GL_FLOAT, sizeof(Eigen::Vector4f), strip.data());
     GLint first = 0;
-    for (GLsizei count : m.strip_counts) {
+    for (GLsizei count : strip_counts) {
       glDrawArrays(GL_TRIANGLE_STRIP, first, count);
       first += count;
     }
+    if (faded) glDisableClientState(GL_COLOR_ARRAY);
   }
   glDisableClientState(GL_VERTEX_ARRAY);
+  glDisable(GL_SCISSOR_TEST);
+}
+
+}  // namespace
+
+Image OffscreenRenderer::render(const Frame3d& frame) {
+  for (std::size_t i = 0; i < frame.meshes.size(); ++i) check_mesh(frame.meshes[i], i);
+  for (std::size_t k = 0; k < frame.insets.size(); ++k)
+    for (std::size_t i = 0; i < frame.insets[k].frame.meshes.size(); ++i)
+      check_mesh(frame.insets[k].frame.meshes[i], i);
+  Impl& m = *impl_;
+  CurrentContext current(m.ctx, m.osmesa_buffer);
+  const int bw = m.scale * m.width, bh = m.scale * m.height;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+  draw_scene(frame, 0, 0, bw, bh, m.scale, m.strip, m.strip_counts, m.strip_alpha,
+             m.strip_colour);
+  for (const Inset& inset : frame.insets) {
+    // The rectangle clipped to the image, in output pixels from the top-left corner.
+    const Viewport& v = inset.viewport;
+    const int x0 = std::clamp(v.x, 0, m.width), x1 = std::clamp(v.x + v.width, 0, m.width);
+    const int y0 = std::clamp(v.y, 0, m.height), y1 = std::clamp(v.y + v.height, 0, m.height);
+    if (x1 <= x0 || y1 <= y0 || v.width <= 0 || v.height <= 0) continue;
+    // The camera's projection is that of the whole rectangle, clipped by the target's edges.
+    draw_scene(inset.frame, m.scale * v.x, m.scale * (m.height - v.y - v.height),
+               m.scale * v.width, m.scale * v.height, m.scale, m.strip, m.strip_counts,
+               m.strip_alpha, m.strip_colour);
+  }
 
   Image image;
   image.width = m.width;

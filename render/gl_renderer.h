@@ -10,11 +10,15 @@
 //      of a face lit with the normal facing the viewer); unlit meshes take mesh.colour as is;
 //   2. translucent meshes (alpha < 1), same lighting, blended with alpha "over" what is
 //      there, depth-tested but not depth-written, in the order given (no sorting);
-//   3. polylines, unlit, depth-tested, blended when alpha < 1 (and then not depth-written):
+//   3. polylines, unlit, depth-tested, blended when alpha < 1 or a point_alpha factor is
+//      below 1 (and then not depth-written; the factor interpolated along the line):
 //      screen-aligned triangle strips width_px output pixels wide measured across the line
 //      (at least one sample), mitred joins, cut where they cross the near plane. Not GL's
 //      wide lines: without multisampling those are measured along the minor axis, which
-//      makes a 45 degree line 29 % thinner (measured).
+//      makes a 45 degree line 29 % thinner (measured);
+//   4. each inset (Frame3d::insets) the same way into its own rectangle of the image,
+//      cleared to its background first, its camera's aspect that of the rectangle.
+// A mesh with depth_bias > 0 is drawn with glPolygonOffset(-depth_bias, -depth_bias).
 // The camera loads exactly view_matrix() and projection_matrix() of render/scene.h, so
 // render::project() predicts where a point lands (pixel (x, y) from the top-left corner).
 //

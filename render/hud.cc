@@ -7,9 +7,11 @@
 
 namespace kytoon::render {
 
-void draw_hud(Image& image, const std::vector<std::string>& lines) {
-  if (lines.empty() || image.width <= 0 || image.height <= 0) return;
-  const double size = std::max(9.0, 16.0 * image.height / 720.0);  // font size, px
+namespace {
+
+// Draws `lines` in a block whose top-left corner is (ox, oy) of `image`, `size` px text.
+void text_block(Image& image, int ox, int oy, const std::vector<std::string>& lines, double size) {
+  if (lines.empty() || ox >= image.width || oy >= image.height || ox < 0 || oy < 0) return;
   const double pad = 0.6 * size, step = 1.35 * size;
   // Measure the text on a scratch surface, then draw it on a transparent ARGB surface of the
   // backdrop's size only and blend that corner over the image (the frame's hot path: the
@@ -29,8 +31,8 @@ void draw_hud(Image& image, const std::vector<std::string>& lines) {
     cairo_text_extents(measure.get(), l.c_str(), &e);
     width = std::max(width, e.x_advance);
   }
-  const int w = std::min(image.width, static_cast<int>(std::ceil(width + 3.0 * pad)) + 1);
-  const int h = std::min(image.height,
+  const int w = std::min(image.width - ox, static_cast<int>(std::ceil(width + 3.0 * pad)) + 1);
+  const int h = std::min(image.height - oy,
                          static_cast<int>(std::ceil(step * static_cast<double>(lines.size()) + 1.5 * pad)) + 1);
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h), &cairo_surface_destroy);
@@ -55,12 +57,43 @@ void draw_hud(Image& image, const std::vector<std::string>& lines) {
       const std::uint32_t p = row[x];
       const unsigned a = p >> 24;
       if (a == 0) continue;
-      std::uint8_t* d = image.pixel(x, y);
+      std::uint8_t* d = image.pixel(ox + x, oy + y);
       const unsigned src[3] = {(p >> 16) & 0xff, (p >> 8) & 0xff, p & 0xff};
       for (int c = 0; c < 3; ++c)
         d[c] = static_cast<std::uint8_t>(src[c] + (d[c] * (255u - a) + 127u) / 255u);
     }
   }
+}
+
+double font_size(const Image& image) { return std::max(9.0, 16.0 * image.height / 720.0); }
+
+}  // namespace
+
+void draw_hud(Image& image, const std::vector<std::string>& lines) {
+  if (lines.empty() || image.width <= 0 || image.height <= 0) return;
+  text_block(image, 0, 0, lines, font_size(image));
+}
+
+void draw_inset_frame(Image& image, const Viewport& inset, const std::string& label) {
+  const int x0 = std::max(0, inset.x), y0 = std::max(0, inset.y);
+  const int x1 = std::min(image.width, inset.x + inset.width);
+  const int y1 = std::min(image.height, inset.y + inset.height);
+  if (x1 <= x0 || y1 <= y0) return;
+  // A 2 px dark border just inside the rectangle.
+  const int border = std::max(1, static_cast<int>(std::lround(2.0 * image.height / 720.0)));
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x)
+      if (x - x0 < border || x1 - 1 - x < border || y - y0 < border || y1 - 1 - y < border) {
+        std::uint8_t* d = image.pixel(x, y);
+        d[0] = 40, d[1] = 44, d[2] = 52, d[3] = 255;
+      }
+  if (label.empty()) return;
+  // The label as a caption just above the rectangle (text_block's height for one line),
+  // where it hides nothing of the view; inside its top edge when there is no room above.
+  const double size = 0.85 * font_size(image);
+  const int caption = static_cast<int>(std::ceil(1.35 * size + 1.5 * 0.6 * size)) + 1;
+  const int oy = inset.y - caption >= 0 ? inset.y - caption : y0 + border;
+  text_block(image, std::max(0, x0 - static_cast<int>(0.5 * 0.6 * size)), oy, {label}, size);
 }
 
 }  // namespace kytoon::render

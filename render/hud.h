@@ -14,4 +14,10 @@ namespace kytoon::render {
 // (16 px per line at 720 px); an empty list leaves the image unchanged.
 void draw_hud(Image& image, const std::vector<std::string>& lines);
 
+// The frame of an inset view (render/scene.h, Frame3d::insets): a dark border 2 px wide (at
+// 720 px; scaled with the image height) just inside `inset`, and `label` as a caption just
+// above it (inside its top-left corner when the image has no room above) on the same
+// backdrop as the heads-up display, its text 85 % of the display's.
+void draw_inset_frame(Image& image, const Viewport& inset, const std::string& label);
+
 }  // namespace kytoon::render

@@ -42,6 +42,8 @@ constexpr kytoon::render::LibraryName kOSMesa{KYTOON_OSMESA_SONAME, "libosmesa6"
   X(void, glClearDepth, (GLclampd depth), (depth))                                                 \
   X(void, glColor4f, (GLfloat red, GLfloat green, GLfloat blue, GLfloat alpha), (red, green,       \
       blue, alpha))                                                                                \
+  X(void, glColorPointer, (GLint size, GLenum type, GLsizei stride, const GLvoid* ptr), (size,     \
+      type, stride, ptr))                                                                          \
   X(void, glCullFace, (GLenum mode), (mode))                                                       \
   X(void, glDepthFunc, (GLenum func), (func))                                                      \
   X(void, glDepthMask, (GLboolean flag), (flag))                                                   \
@@ -71,11 +73,13 @@ constexpr kytoon::render::LibraryName kOSMesa{KYTOON_OSMESA_SONAME, "libosmesa6"
   X(void, glMatrixMode, (GLenum mode), (mode))                                                     \
   X(void, glNormalPointer, (GLenum type, GLsizei stride, const GLvoid* ptr), (type, stride, ptr))  \
   X(void, glPixelStorei, (GLenum pname, GLint param), (pname, param))                              \
+  X(void, glPolygonOffset, (GLfloat factor, GLfloat units), (factor, units))                       \
   X(void, glReadPixels, (GLint x, GLint y, GLsizei width, GLsizei height, GLenum format,           \
       GLenum type, GLvoid* pixels), (x, y, width, height, format, type, pixels))                   \
   X(void, glRenderbufferStorageMultisample, (GLenum target, GLsizei samples,                       \
       GLenum internalformat, GLsizei width, GLsizei height), (target, samples, internalformat,     \
       width, height))                                                                              \
+  X(void, glScissor, (GLint x, GLint y, GLsizei width, GLsizei height), (x, y, width, height))     \
   X(void, glShadeModel, (GLenum mode), (mode))                                                     \
   X(void, glVertexPointer, (GLint size, GLenum type, GLsizei stride, const GLvoid* ptr), (size,    \
       type, stride, ptr))                                                                          \

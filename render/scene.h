@@ -31,6 +31,11 @@ struct Mesh {
   // A closed opaque mesh wound counter-clockwise outside: its back faces are hidden, and the
   // backend may skip them (GL_CULL_FACE; ~20 % of the frame time for the balloon scene).
   bool cull_back_faces = false;
+  // > 0: drawn this many depth-buffer steps (and as much again per unit of depth slope)
+  // nearer the camera than it is (glPolygonOffset(-depth_bias, -depth_bias)), so that a
+  // translucent copy lying on an opaque surface (a ghost on the balloon) shows over it
+  // everywhere instead of interleaving with it where the two surfaces cross in depth.
+  float depth_bias = 0.0f;
 };
 
 // A polyline of constant width in pixels (of the output image), not lit.
@@ -39,6 +44,9 @@ struct Polyline {
   Rgb colour;
   float width_px = 1.0f;
   float alpha = 1.0f;
+  // Empty, or one factor per point multiplying `alpha` there (interpolated along the line):
+  // a line that fades out. A line with any factor below 1 is blended and not depth-written.
+  std::vector<float> point_alpha;
 };
 
 struct Camera {
@@ -50,14 +58,24 @@ struct Camera {
 };
 
 struct Light {
-  // Towards the light, world (need not be unit): above, upwind and on the +y side, from where
-  // the side, front and plan cameras look, so that the faces they see are lit.
-  Vec3f direction{-0.45f, 0.45f, -0.75f};
+  // Towards the light, world (need not be unit): above, upwind and on the -y side, from where
+  // the side, front and plan cameras look (render/balloon_scene.h), so that the faces they
+  // see are lit.
+  Vec3f direction{-0.45f, -0.45f, -0.75f};
   float ambient = 0.35f, diffuse = 0.65f, specular = 0.15f;
 };
 
+// A rectangle of the output image, pixels from its top-left corner.
+struct Viewport {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
+struct Inset;
+
 // One frame: what to draw and from where. The text of the heads-up display is drawn by the
-// caller onto the finished image (render/hud.h); the backend ignores `hud`.
+// caller onto the finished image (render/hud.h); the backend ignores `hud`. Insets are
+// second, smaller views drawn over the frame, each into its own rectangle cleared to its
+// own background, with its own camera (aspect: the rectangle's) and its own meshes and lines.
 struct Frame3d {
   std::vector<Mesh> meshes;
   std::vector<Polyline> lines;
@@ -65,6 +83,12 @@ struct Frame3d {
   Light light;
   Rgb background{0.93f, 0.95f, 0.97f};
   std::vector<std::string> hud;
+  std::vector<Inset> insets;  // drawn in order after the frame; insets of an inset are ignored
+};
+
+struct Inset {
+  Viewport viewport;  // inside the image (the backend clips it to the image)
+  Frame3d frame;      // line widths are pixels of the output image, as in the frame
 };
 
 // An RGBA image, 8 bits per channel, rows from the TOP of the image down.

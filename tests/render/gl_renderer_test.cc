@@ -344,6 +344,105 @@ TEST_P(GlRendererAa, Deterministic) {
 
 // Renderers on two threads at once give the bytes one gives alone (gl_renderer.h: distinct
 // renderers may run on distinct threads).
+// (f) An inset is drawn into its own rectangle: cleared to its own background, seen by its
+// own camera with the rectangle's aspect, over the frame; outside it the frame is untouched.
+TEST_P(GlRendererAa, InsetDrawsItsOwnViewInItsRectangle) {
+  Frame3d f = base_frame();
+  const Rgb red{1, 0, 0}, blue{0, 0, 1}, green{0, 1, 0};
+  f.meshes.push_back(rectangle(0.0f, -20, 20, -40, 0, red));  // fills the frame
+  Inset in;
+  in.viewport = {96, 64, 48, 36};  // output pixels from the top-left corner
+  in.frame = base_frame();
+  in.frame.background = blue;
+  // A 2 m green square at the inset camera's target: the middle of the inset (11 px across:
+  // 0.175 m a pixel at 10 m on a 36 px high view).
+  in.frame.meshes.push_back(rectangle(0.0f, -1.0f, 1.0f, -21.0f, -19.0f, green));
+  f.insets.push_back(in);
+  const Image image = renderer_.render(f);
+  // Outside the rectangle: the frame's red. Inside, away from the square: the inset's blue.
+  EXPECT_TRUE(pixel_near(image, 90, 70, red, kFlat));
+  EXPECT_TRUE(pixel_near(image, 150, 100, red, kFlat));
+  EXPECT_TRUE(pixel_near(image, 98, 66, blue, kFlat));
+  EXPECT_TRUE(pixel_near(image, 141, 97, blue, kFlat));
+  // The square where the inset camera projects it on a 48 x 36 image, offset by the
+  // rectangle's corner: its centre, and pixels 2 px either side of its projected edge.
+  const Projected centre = project(in.frame.camera, 48, 36, Vec3f(0, 0, -20));
+  const Projected corner = project(in.frame.camera, 48, 36, Vec3f(1.0f, 0, -21.0f));
+  EXPECT_NEAR(centre.x, 24.0f, 1e-3f);  // the middle of the inset (float rounding)
+  EXPECT_TRUE(pixel_near(image, 96 + static_cast<int>(centre.x), 64 + static_cast<int>(centre.y),
+                         green, kFlat));
+  const int half = static_cast<int>(std::abs(corner.x - centre.x));
+  ASSERT_GE(half, 3);
+  EXPECT_TRUE(pixel_near(image, 96 + 24 + half + 2, 64 + 18, blue, kFlat));  // just outside
+  EXPECT_TRUE(pixel_near(image, 96 + 24 + half - 2, 64 + 18, green, kFlat));  // just inside
+  // A rectangle partly outside the image is clipped, not refused.
+  f.insets[0].viewport = {140, 100, 48, 36};
+  const Image clipped = renderer_.render(f);
+  EXPECT_TRUE(pixel_near(clipped, 150, 110, blue, kFlat));
+  EXPECT_TRUE(pixel_near(clipped, 130, 110, red, kFlat));
+}
+
+// (g) point_alpha fades a line along its length, linearly between its points: from the
+// line's colour at a factor of 1 to the background at 0 (blended as alpha "over": kBlend).
+TEST_P(GlRendererAa, PointAlphaFadesALineAlongItsLength) {
+  Frame3d f = base_frame();
+  Polyline line;
+  line.colour = {0.1f, 0.2f, 0.9f};
+  line.width_px = 5.0f;
+  line.points = {Vec3f(3, 0, -20), Vec3f(0, 0, -20), Vec3f(-3, 0, -20)};
+  line.point_alpha = {1.0f, 0.5f, 0.0f};
+  f.lines.push_back(line);
+  const Image image = renderer_.render(f);
+  const auto over = [&](float a) {
+    return Rgb{a * line.colour.r + (1 - a) * f.background.r,
+               a * line.colour.g + (1 - a) * f.background.g,
+               a * line.colour.b + (1 - a) * f.background.b};
+  };
+  // The factor is interpolated linearly along the line (parallel to the image, so in metres
+  // as on the image): 1/6 per metre, so half a pixel (0.025 m at 10 m) between the sampled
+  // pixel's centre and the point moves it by 0.004, under one level of the line's contrast
+  // with the background (about 220 levels): kBlend + 1.
+  for (const float x : {2.9f, 1.5f, 0.0f, -1.5f, -2.9f}) {
+    const float a = 0.5f + x / 6.0f;  // 1 at x = 3 m, 0 at x = -3 m
+    const Pixel p = pixel_of(f.camera, Vec3f(x, 0, -20));
+    EXPECT_TRUE(pixel_near(image, p.x, p.y, over(a), kBlend + 1)) << "x " << x;
+  }
+}
+
+// (h) depth_bias: a translucent copy lying exactly on an opaque surface (same vertices,
+// a plane sloped in depth) shows over all of it; without the bias the depth test (GL_LESS)
+// hides the copy where the depths are equal.
+TEST_P(GlRendererAa, DepthBiasShowsACoincidentTranslucentCopyOverTheSurface) {
+  Frame3d f = base_frame();
+  Mesh surface;
+  surface.positions = {Vec3f(-2, -1, -21.5f), Vec3f(2, 1, -21.5f), Vec3f(2, 1, -18.5f),
+                       Vec3f(-2, -1, -18.5f)};
+  surface.indices = {0, 1, 2, 0, 2, 3};
+  surface.colour = {1, 0, 0};
+  surface.unlit = true;
+  Mesh copy = surface;
+  copy.colour = {0, 0, 1};
+  copy.alpha = 0.5f;
+  const Rgb blended{0.5f, 0.0f, 0.5f};
+  for (const bool biased : {true, false}) {
+    copy.depth_bias = biased ? 2.0f : 0.0f;
+    f.meshes = {surface, copy};
+    const Image image = renderer_.render(f);
+    int shown = 0, total = 0;
+    for (float x = -1.6f; x <= 1.6f; x += 0.2f)
+      for (float z = -21.2f; z <= -18.8f; z += 0.2f) {
+        const Pixel p = pixel_of(f.camera, Vec3f(x, 0.5f * x, z));
+        ++total;
+        shown += pixel_near(image, p.x, p.y, blended, kBlend) ? 1 : 0;
+      }
+    if (biased) {
+      EXPECT_EQ(shown, total);  // the copy over every sampled point
+    } else {
+      EXPECT_LT(shown, total);  // the fault the bias removes
+    }
+  }
+}
+
 TEST(GlRenderer, TwoThreadsAtOnce) {
   const Frame3d f = sphere_frame();
   const Image alone = OffscreenRenderer(kW, kH, 2).render(f);
