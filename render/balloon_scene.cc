@@ -593,29 +593,46 @@ void add_ground_grid(Frame3d& frame, const Bounds& motion_bounds, double spacing
   const double y1 = std::ceil((area.hi.y() + margin_m) / spacing_m) * spacing_m;
 
   Mesh ground;  // seen from above (-z): e1 = x, e2 = -y gives x cross (-y) = -z
-  quad(ground, Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0), Vec3::UnitX(), -Vec3::UnitY(),
-       0.5 * (x1 - x0), 0.5 * (y1 - y0));
-  ground.colour = {0.80f, 0.85f, 0.76f};
+  quad(ground, Vec3::Zero(), Vec3::UnitX(), -Vec3::UnitY(), kGroundHalfSize, kGroundHalfSize);
+  ground.colour = kGroundColour;
   frame.meshes.push_back(std::move(ground));
 
+  // The fade: from the area's edge out to `fade` beyond it.
+  const double fade = std::max(kGridFadeMin, kGridFadeScale * std::max(x1 - x0, y1 - y0));
+  const double fx0 = std::floor((x0 - fade) / spacing_m) * spacing_m;
+  const double fx1 = std::ceil((x1 + fade) / spacing_m) * spacing_m;
+  const double fy0 = std::floor((y0 - fade) / spacing_m) * spacing_m;
+  const double fy1 = std::ceil((y1 + fade) / spacing_m) * spacing_m;
+  const auto alpha_at = [&](double x, double y) {
+    const double dx = std::max({x0 - x, 0.0, x - x1}), dy = std::max({y0 - y, 0.0, y - y1});
+    return static_cast<float>(std::max(0.0, 1.0 - std::hypot(dx, dy) / fade));
+  };
   constexpr double kLift = -0.02;  // lines 2 cm above the plane
   const Rgb grid{0.62f, 0.66f, 0.60f}, axis{0.35f, 0.38f, 0.34f};
+  // One line from a to b (along x or y), a point every spacing, each with its fade.
   auto line = [&](const Vec3& a, const Vec3& b, bool on_axis) {
     Polyline l;
-    l.points = {to_f(a), to_f(b)};
+    const auto steps = std::max(1L, static_cast<long>(std::lround((b - a).norm() / spacing_m)));
+    for (long k = 0; k <= steps; ++k) {
+      const Vec3 p = a + (b - a) * (static_cast<double>(k) / static_cast<double>(steps));
+      l.points.push_back(to_f(Vec3(p.x(), p.y(), kLift)));
+      l.point_alpha.push_back(alpha_at(p.x(), p.y()));
+    }
     l.colour = on_axis ? axis : grid;
     l.width_px = on_axis ? 2.0f : 1.0f;
     frame.lines.push_back(std::move(l));
   };
-  const auto nx = static_cast<long>(std::lround((x1 - x0) / spacing_m));
-  const auto ny = static_cast<long>(std::lround((y1 - y0) / spacing_m));
+  const auto nx = static_cast<long>(std::lround((fx1 - fx0) / spacing_m));
+  const auto ny = static_cast<long>(std::lround((fy1 - fy0) / spacing_m));
   for (long i = 0; i <= nx; ++i) {
-    const double x = x0 + static_cast<double>(i) * spacing_m;
-    line(Vec3(x, y0, kLift), Vec3(x, y1, kLift), std::abs(x) < 0.5 * spacing_m);
+    const double x = fx0 + static_cast<double>(i) * spacing_m;
+    if (alpha_at(x, 0.5 * (y0 + y1)) <= 0.0f) continue;  // wholly faded out
+    line(Vec3(x, fy0, 0.0), Vec3(x, fy1, 0.0), std::abs(x) < 0.5 * spacing_m);
   }
   for (long j = 0; j <= ny; ++j) {
-    const double y = y0 + static_cast<double>(j) * spacing_m;
-    line(Vec3(x0, y, kLift), Vec3(x1, y, kLift), std::abs(y) < 0.5 * spacing_m);
+    const double y = fy0 + static_cast<double>(j) * spacing_m;
+    if (alpha_at(0.5 * (x0 + x1), y) <= 0.0f) continue;
+    line(Vec3(fx0, y, 0.0), Vec3(fx1, y, 0.0), std::abs(y) < 0.5 * spacing_m);
   }
 }
 
@@ -703,18 +720,17 @@ Camera look(const Vec3& target, const Vec3& f, const Vec3& up, double d,
     near = std::min(near, depth);
     far = std::max(far, depth);
   }
-  const double diagonal = (corners[7] - corners[0]).norm();
-  // Room for what is drawn outside the box: the ground grid reaches 25 m beyond it by
-  // default, the wind arrow may lie upwind of it.
   c.near_m = static_cast<float>(std::max(0.05, 0.2 * near));
-  c.far_m = static_cast<float>(far + diagonal + 100.0);
+  // Room for the ground plane, which reaches kGroundHalfSize from the winch (the horizon).
+  c.far_m = static_cast<float>(std::max(far, 0.0) + 3.0 * kGroundHalfSize);
   return c;
 }
 
-// Horizontal unit direction from the box centre to the orbiting eye at azimuth psi.
+// Unit direction from the box centre to the orbiting eye at azimuth psi (rad): psi = 0 on the
+// -y side (where side looks from), psi = pi/2 downwind (+x).
 Vec3 orbit_offset(double psi) {
   const double el = kOrbitElevationDeg * kDeg;
-  return Vec3(std::cos(el) * std::sin(psi), std::cos(el) * std::cos(psi), -std::sin(el));
+  return Vec3(std::cos(el) * std::sin(psi), -std::cos(el) * std::cos(psi), -std::sin(el));
 }
 
 constexpr std::array<std::string_view, 5> kCameraNames = {"side", "front", "plan", "chase",
@@ -722,8 +738,15 @@ constexpr std::array<std::string_view, 5> kCameraNames = {"side", "front", "plan
 
 }  // namespace
 
+double orbit_azimuth_deg(double t, double orbit_deg_per_s) {
+  if (!std::isfinite(t) || !std::isfinite(orbit_deg_per_s))
+    bad(fmt::format("orbit: t {} s and the orbit speed {} deg/s must be finite", t,
+                    orbit_deg_per_s));
+  return orbit_deg_per_s * t;
+}
+
 Camera frame_camera(CameraKind kind, const Bounds& motion_bounds, int width, int height, double t,
-                    double period, const Eigen::Vector3d& cm_E) {
+                    double orbit_deg_per_s, const Eigen::Vector3d& cm_E) {
   if (motion_bounds.empty()) bad("frame_camera: the motion bounds are empty");
   if (!motion_bounds.lo.allFinite() || !motion_bounds.hi.allFinite())
     bad("frame_camera: the motion bounds are not finite");
@@ -749,35 +772,49 @@ Camera frame_camera(CameraKind kind, const Bounds& motion_bounds, int width, int
   };
   switch (kind) {
     case CameraKind::side:
-      return centred(-Vec3::UnitY(), up_alt);
+      return centred(Vec3::UnitY(), up_alt);
     case CameraKind::front:
       return centred(Vec3::UnitX(), up_alt);
     case CameraKind::plan:
-      return centred(Vec3::UnitZ(), Vec3::UnitX());
+      return centred(Vec3::UnitZ(), Vec3::UnitY());
     case CameraKind::chase: {
       if (!finite(cm_E)) bad("frame_camera: chase: the c.m. position is not finite");
       const double el = kChaseElevationDeg * kDeg, az = kChaseAzimuthDeg * kDeg;
-      const Vec3 offset(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
+      const Vec3 offset(std::cos(el) * std::cos(az), -std::cos(el) * std::sin(az), -std::sin(el));
       const Vec3 f = -offset;
       return look(cm_E, f, up_alt, fit_distance(corners, cm_E, f, up_alt, fit), corners);
     }
     case CameraKind::orbit: {
-      if (!(period > 0.0) || !std::isfinite(period) || !std::isfinite(t))
-        bad(fmt::format("frame_camera: orbit: period {} s must be positive and t {} s finite",
-                        period, t));
+      const double psi = orbit_azimuth_deg(t, orbit_deg_per_s) * kDeg;
       const Vec3 target = box.centre();
       double d = 0.0;
       for (int k = 0; k < kOrbitSamples; ++k)
         d = std::max(d, fit_distance(corners, target, -orbit_offset(2.0 * kPi * k / kOrbitSamples),
                                      up_alt, fit));
-      double turns = std::fmod(t / period, 1.0);
-      if (turns < 0.0) turns += 1.0;
-      const Vec3 f = -orbit_offset(2.0 * kPi * turns);
+      const Vec3 f = -orbit_offset(std::remainder(psi, 2.0 * kPi));
       d = std::max(d, fit_distance(corners, target, f, up_alt, fit));
       return look(target, f, up_alt, d, corners);
     }
   }
   bad("frame_camera: unknown camera kind");
+}
+
+CameraKind inset_camera_kind(CameraKind main) {
+  return main == CameraKind::front || main == CameraKind::plan ? main : CameraKind::side;
+}
+
+Viewport inset_viewport(int width, int height) {
+  if (width <= 0 || height <= 0)
+    bad(fmt::format("inset_viewport: image size {} x {} px must be positive", width, height));
+  const int margin = std::max(2, static_cast<int>(std::lround(kInsetMargin * height)));
+  int w = std::max(1, static_cast<int>(std::lround(kInsetWidth * width)));
+  int h = std::max(1, static_cast<int>(std::lround(w / kInsetAspect)));
+  // A tall image: the inset no higher than kInsetWidth of its height either.
+  if (h > kInsetWidth * height) {
+    h = std::max(1, static_cast<int>(std::lround(kInsetWidth * height)));
+    w = std::max(1, static_cast<int>(std::lround(h * kInsetAspect)));
+  }
+  return {std::max(0, width - margin - w), std::max(0, height - margin - h), w, h};
 }
 
 std::optional<CameraKind> parse_camera(std::string_view name) {

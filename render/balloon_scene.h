@@ -145,10 +145,19 @@ void add_tether(Frame3d& frame, const std::vector<Eigen::Vector3d>& nodes_E, dou
 void add_winch(Frame3d& frame, const Eigen::Vector3d& winch_E = Eigen::Vector3d::Zero(),
                double size_m = 1.0);
 
-// The ground: the plane z = 0 as one quad and grid lines every spacing_m at multiples of
-// spacing_m (drawn 2 cm above the plane so the depth test keeps them), covering the x-y
-// extent of motion_bounds and the winch (origin) grown by margin_m and rounded out to the
-// spacing. The lines through the origin (the x and y axes) are drawn darker.
+// The ground: the plane z = 0 as one quad kGroundHalfSize (1000 km) either way of the winch,
+// so that in every camera it reaches the horizon (its edge lies under a tenth of a pixel
+// below the true horizon at 720 px for an eye up to 100 m high), and grid lines every
+// spacing_m at multiples of spacing_m (drawn 2 cm above the plane so the depth test keeps
+// them) over the x-y extent of motion_bounds and the winch (origin) grown by margin_m and
+// rounded out to the spacing, continued beyond it with their alpha fading linearly to zero
+// over max(kGridFadeMin, kGridFadeScale x the area's larger side) from the area's edge, so
+// that no edge of the grid shows either. The lines through the origin (the x and y axes) are
+// drawn darker.
+inline constexpr double kGroundHalfSize = 1.0e6;  // m
+inline constexpr double kGridFadeMin = 150.0;     // m
+inline constexpr double kGridFadeScale = 2.0;
+inline constexpr Rgb kGroundColour{0.80f, 0.85f, 0.76f};
 void add_ground_grid(Frame3d& frame, const Bounds& motion_bounds, double spacing_m = 10.0,
                      double margin_m = 15.0);
 
@@ -167,39 +176,65 @@ void add_trace(Frame3d& frame, const std::vector<Eigen::Vector3d>& cm_history_E,
                Rgb colour = {0.15f, 0.35f, 0.75f}, float width_px = 2.0f);
 
 // ---------------------------------------------------------------------------------------
-// Cameras. Each frames the motion box (everything that moves over the whole motion) so that
-// every corner projects inside the image with kFrameMargin of its width and height to spare
-// on each side, at the least distance that does so along the camera's direction (fov_y of
+// Cameras. Each frames the box it is given (normally the bounds of the balloon's own motion,
+// for a close-up, or of everything that moves, for the whole system) so that every corner
+// projects inside the image with kFrameMargin of its width and height to spare on each
+// side, at the least distance that does so along the camera's direction (fov_y of
 // render::Camera, 35 deg). Up on the image is altitude except for plan.
-//  - side: from the +y side looking along -y: wind (+x) blowing left to right, the winch on
-//    the left, the balloon (facing the wind) seen from its port side with the nose to the
-//    left, as docs/frames.md draws it. (Looking along +y would show the starboard side with
-//    the wind from the right, the CALBALM / render/mode_shape.h view.) Level, target the
-//    box centre.
+//
+// Which way the pictures look (docs/frames.md): as the report's mode plots (CALBALM,
+// CALBLM2; render/mode_shape.h), the balloon's nose points to the RIGHT of the image with
+// the wind coming from the right.
+//  - side: from the -y side looking along +y, level: the balloon's starboard side (body y at
+//    zero yaw is -y_E) toward the camera, the nose to the right, the wind (+x) blowing right
+//    to left, the winch to the right of the balloon, altitude up: CALBALM's side view. Target
+//    the box centre.
 //  - front: from upwind looking downwind along +x, level: +y to the right, the balloon's
 //    nose toward the camera (its starboard side on the left of the image).
-//  - plan: from above looking down (+z), up on the image = +x (downwind), +y to the right,
-//    like a map with the wind blowing up the page.
+//  - plan: from ABOVE looking down (+z), up on the image = +y, so the nose (upwind, -x) points
+//    right and the wind blows right to left, as in the side view; the balloon's starboard
+//    side (-y) is DOWN on the image. CALBLM2's lateral view, nose right and starboard up, is
+//    drawn from BELOW: the plan is that view seen from the other side of the page (a yaw
+//    that turns the nose up there turns it down here).
 //  - chase: behind (downwind of) and above the c.m., kChaseElevationDeg up and
-//    kChaseAzimuthDeg round toward +y, looking at the c.m.; the distance is the least that
-//    keeps the whole box in view with the c.m. on the image centre, so it changes smoothly
-//    as the c.m. moves. For a close-up pass the bounds of the balloon's own motion.
-//  - orbit: circling the box centre at kOrbitElevationDeg, one revolution per `period` s,
-//    starting at t = 0 where side is and turning toward downwind (counter-clockwise on the
-//    plan view); the distance is the same for every t (the worst of kOrbitSamples azimuths
-//    and the current one).
+//    kChaseAzimuthDeg round toward -y (the side camera's side, so the nose points right of
+//    the image centre), looking at the c.m.; the distance is the least that keeps the whole
+//    box in view with the c.m. on the image centre, so it changes smoothly as the c.m. moves.
+//  - orbit: circling the box centre at kOrbitElevationDeg and orbit_deg_per_s degrees per
+//    second (orbit_azimuth_deg), starting at t = 0 where side looks from (-y) and, for a
+//    positive speed, turning toward downwind (behind the balloon); the distance is the same
+//    for every t (the worst of kOrbitSamples azimuths and the current one).
+// Every camera's far plane lies beyond the ground's edge (kGroundHalfSize).
 enum class CameraKind { side, front, plan, chase, orbit };
 
 inline constexpr double kFrameMargin = 0.06;      // free share of the image on each side
 inline constexpr double kChaseElevationDeg = 25.0;
 inline constexpr double kChaseAzimuthDeg = 30.0;
 inline constexpr double kOrbitElevationDeg = 20.0;
+inline constexpr double kDefaultOrbitDegPerS = 10.0;  // 36 s a revolution
 inline constexpr int kOrbitSamples = 72;
 
-// t (s) and period (s, > 0) are used by orbit, cm_E (world, m) by chase. An empty box, a
-// non-positive image size or period, or non-finite inputs throw std::invalid_argument.
+// The orbit camera's azimuth at t (s) for orbit_deg_per_s: orbit_deg_per_s * t degrees from
+// the side camera's direction, whatever the movie's length. Non-finite inputs throw
+// std::invalid_argument.
+double orbit_azimuth_deg(double t, double orbit_deg_per_s);
+
+// t (s) and orbit_deg_per_s (any finite value; 0 keeps the orbit camera where side is, a
+// negative one turns it the other way) are used by orbit, cm_E (world, m) by chase. An empty
+// box, a non-positive image size or non-finite inputs throw std::invalid_argument.
 Camera frame_camera(CameraKind kind, const Bounds& motion_bounds, int width, int height,
-                    double t, double period, const Eigen::Vector3d& cm_E);
+                    double t, double orbit_deg_per_s, const Eigen::Vector3d& cm_E);
+
+// The inset that shows the whole system beside a close-up: a rectangle kInsetWidth of the
+// image's width (and at most kInsetWidth of its height), kInsetAspect wide to high, in the
+// bottom-right corner kInsetMargin of the height from the edges; and the camera it uses for a
+// close-up of `main`: front and plan keep their own view, the others (side, chase, orbit)
+// show the side view, where the tether's shape reads best.
+inline constexpr double kInsetWidth = 0.28;
+inline constexpr double kInsetAspect = 4.0 / 3.0;
+inline constexpr double kInsetMargin = 0.02;
+Viewport inset_viewport(int width, int height);
+CameraKind inset_camera_kind(CameraKind main);
 
 // Camera names: "side", "front", "plan", "chase", "orbit" (case-insensitive on parsing).
 std::optional<CameraKind> parse_camera(std::string_view name);

@@ -13,6 +13,7 @@
 
 #include "models/balloon_parameters.h"
 #include "render/balloon_outline.h"
+#include "render/mode_shape.h"
 #include "render/scene.h"
 #include "sim/balloon_body.h"
 #include "sim/frames.h"
@@ -420,7 +421,7 @@ TEST(AddWinch, StandsOnTheGroundAtTheWinch) {
   EXPECT_NEAR(b.centre().y(), 2.0, kFloatBody);
 }
 
-TEST(AddGroundGrid, PlaneAtZeroAndLinesEveryTenMetresPastTheMotion) {
+TEST(AddGroundGrid, PlaneToTheHorizonAndLinesEveryTenMetresFadingPastTheMotion) {
   const Bounds motion = swinging_motion();
   Frame3d f;
   add_ground_grid(f, motion);
@@ -431,23 +432,44 @@ TEST(AddGroundGrid, PlaneAtZeroAndLinesEveryTenMetresPastTheMotion) {
     EXPECT_EQ(ground.positions[i].z(), 0.0f);
     EXPECT_NEAR((d(ground.normals[i]) - Vec3(0, 0, -1)).norm(), 0.0, kUnit);  // facing up
   }
+  // The plane reaches kGroundHalfSize from the winch every way (float rounding of 1e6 m:
+  // 0.06 m; 1 m is far below anything a camera could tell at that distance).
   const Bounds plane = mesh_bounds(ground);
-  EXPECT_LE(plane.lo.x(), std::min(motion.lo.x(), 0.0) - 15.0);
-  EXPECT_GE(plane.hi.x(), motion.hi.x() + 15.0);
-  EXPECT_LE(plane.lo.y(), motion.lo.y() - 15.0);
-  EXPECT_GE(plane.hi.y(), motion.hi.y() + 15.0);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(plane.lo[k], -kGroundHalfSize, 1.0);
+    EXPECT_NEAR(plane.hi[k], kGroundHalfSize, 1.0);
+  }
   ASSERT_GE(f.lines.size(), 8u);
   int through_origin = 0;
+  // The full-strength area: the motion and the winch grown by the 15 m margin.
+  const double x0 = std::min(motion.lo.x(), 0.0) - 15.0, x1 = motion.hi.x() + 15.0;
+  const double y0 = motion.lo.y() - 15.0, y1 = motion.hi.y() + 15.0;
+  double reach = 0.0;
   for (const Polyline& l : f.lines) {
-    ASSERT_EQ(l.points.size(), 2u);
-    const Vec3 a = d(l.points[0]), b = d(l.points[1]);
+    ASSERT_GE(l.points.size(), 2u);
+    ASSERT_EQ(l.point_alpha.size(), l.points.size());
+    const Vec3 a = d(l.points.front()), b = d(l.points.back());
     EXPECT_NEAR(a.z(), -0.02, kFloatBody);  // 2 cm above the plane
     const bool along_y = a.x() == b.x();
     const double at = along_y ? a.x() : a.y();
     EXPECT_NEAR(std::remainder(at, 10.0), 0.0, kFloatBody) << "a line off the 10 m grid";
     if (std::abs(at) < kFloatBody) ++through_origin;
+    // Full strength over the area, fading to nothing at both ends.
+    EXPECT_EQ(l.point_alpha.front(), 0.0f);
+    EXPECT_EQ(l.point_alpha.back(), 0.0f);
+    for (std::size_t i = 0; i < l.points.size(); ++i) {
+      const Vec3 p = d(l.points[i]);
+      const bool inside = p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1;
+      if (inside) {
+        EXPECT_EQ(l.point_alpha[i], 1.0f) << p.transpose();
+      }
+      EXPECT_GE(l.point_alpha[i], 0.0f);
+      EXPECT_LE(l.point_alpha[i], 1.0f);
+      reach = std::max(reach, p.x() - x1);
+    }
   }
   EXPECT_EQ(through_origin, 2);  // the x and y axes through the winch
+  EXPECT_GE(reach, kGridFadeMin);  // the fade is at least kGridFadeMin long
 }
 
 TEST(AddWindArrow, AlongPlusXUpwindOfTheBalloonAtItsAltitude) {
@@ -618,21 +640,21 @@ TEST(FrameCamera, ViewDirectionsAsDocumented) {
   const Bounds box = swinging_motion();
   const Vec3 c = box.centre();
   auto at = [&](const Camera& cam, const Vec3& p) { return project(cam, kWidth, kHeight, p.cast<float>()); };
-  // side: from +y, wind (+x) left to right, altitude up.
+  // side: from -y, the wind (+x) blowing right to left, altitude up.
   const Camera side = frame_camera(CameraKind::side, box, kWidth, kHeight, 0, kPeriod, c);
-  EXPECT_GT(side.eye.y(), box.hi.y());
-  EXPECT_GT(at(side, c + Vec3::UnitX()).x, at(side, c).x);
+  EXPECT_LT(side.eye.y(), box.lo.y());
+  EXPECT_LT(at(side, c + Vec3::UnitX()).x, at(side, c).x);
   EXPECT_LT(at(side, c - Vec3::UnitZ()).y, at(side, c).y);
   // front: from upwind, +y to the right, altitude up.
   const Camera front = frame_camera(CameraKind::front, box, kWidth, kHeight, 0, kPeriod, c);
   EXPECT_LT(front.eye.x(), box.lo.x());
   EXPECT_GT(at(front, c + Vec3::UnitY()).x, at(front, c).x);
   EXPECT_LT(at(front, c - Vec3::UnitZ()).y, at(front, c).y);
-  // plan: from above, +x (downwind) up, +y to the right.
+  // plan: from above, +y up on the image, +x (downwind) to the left.
   const Camera plan = frame_camera(CameraKind::plan, box, kWidth, kHeight, 0, kPeriod, c);
   EXPECT_LT(plan.eye.z(), box.lo.z());
-  EXPECT_LT(at(plan, c + Vec3::UnitX()).y, at(plan, c).y);
-  EXPECT_GT(at(plan, c + Vec3::UnitY()).x, at(plan, c).x);
+  EXPECT_LT(at(plan, c + Vec3::UnitY()).y, at(plan, c).y);
+  EXPECT_LT(at(plan, c + Vec3::UnitX()).x, at(plan, c).x);
 }
 
 TEST(FrameCamera, ChaseFollowsTheCm) {
@@ -653,26 +675,57 @@ TEST(FrameCamera, ChaseFollowsTheCm) {
   }
 }
 
-TEST(FrameCamera, OrbitTurnsOncePerPeriod) {
+TEST(FrameCamera, OrbitStartsAtTheSideAndTurnsTowardDownwind) {
   const Bounds box = swinging_motion();
   const Vec3 cm = box.centre();
-  const Camera start = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0.0, kPeriod, cm);
-  for (double t : {kPeriod, 2.0 * kPeriod, -kPeriod}) {
-    const Camera again = frame_camera(CameraKind::orbit, box, kWidth, kHeight, t, kPeriod, cm);
+  constexpr double kSpeed = 30.0;  // deg/s: a quarter turn in 3 s
+  const Camera start = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0.0, kSpeed, cm);
+  for (double t : {12.0, 24.0, -12.0}) {  // whole turns
+    const Camera again = frame_camera(CameraKind::orbit, box, kWidth, kHeight, t, kSpeed, cm);
     EXPECT_NEAR((d(again.eye) - d(start.eye)).norm(), 0.0, kFloatWorld) << t;
     EXPECT_NEAR((d(again.target) - d(start.target)).norm(), 0.0, kFloatWorld) << t;
   }
-  // It starts where side looks from, turns toward downwind, is opposite at half a period
+  // It starts where side looks from, turns toward downwind, is opposite at half a turn
   // and keeps its distance.
-  EXPECT_GT(start.eye.y(), box.hi.y());
-  const Camera quarter = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0.25 * kPeriod, kPeriod, cm);
+  EXPECT_LT(start.eye.y(), box.lo.y());
+  const Camera quarter = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 3.0, kSpeed, cm);
   EXPECT_GT(quarter.eye.x(), box.hi.x());
-  const Camera half = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0.5 * kPeriod, kPeriod, cm);
-  EXPECT_LT(half.eye.y(), box.lo.y());
+  const Camera half = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 6.0, kSpeed, cm);
+  EXPECT_GT(half.eye.y(), box.hi.y());
   const double r0 = (d(start.eye) - box.centre()).norm();
   EXPECT_NEAR((d(quarter.eye) - box.centre()).norm(), r0, kFloatWorld);
   EXPECT_NEAR((d(half.eye) - box.centre()).norm(), r0, kFloatWorld);
   EXPECT_LT(start.eye.z(), box.centre().z());  // above
+  // Speed 0 stays where it starts.
+  const Camera still = frame_camera(CameraKind::orbit, box, kWidth, kHeight, 7.3, 0.0, cm);
+  EXPECT_NEAR((d(still.eye) - d(start.eye)).norm(), 0.0, kFloatWorld);
+}
+
+// The azimuth advances by speed x dt between frames whatever the movie's length: the eye's
+// horizontal direction from the target turns by exactly that angle between consecutive
+// frames of a 30 frames/s movie, at the same frame times for a movie of 10 frames or 1000.
+TEST(FrameCamera, OrbitAzimuthAdvancesBySpeedTimesDtIndependentOfTheFrameCount) {
+  const Bounds box = swinging_motion();
+  const Vec3 cm = box.centre();
+  constexpr double kFps = 30.0;
+  for (double speed : {10.0, 25.0, -7.5}) {
+    const auto azimuth = [&](int frame) {
+      const double t = frame / kFps;
+      const Camera c = frame_camera(CameraKind::orbit, box, kWidth, kHeight, t, speed, cm);
+      const Vec3 off = d(c.eye) - d(c.target);
+      return std::atan2(off.x(), -off.y()) * 180.0 / kPi;  // 0 on -y, +90 downwind
+    };
+    for (int frames : {10, 1000}) {
+      for (int k = 0; k + 1 < std::min(frames, 40); ++k) {
+        // Float eye/target (6e-6 relative at ~30 m): 1e-3 deg is far above that rounding
+        // and far below a frame's turn (0.25 deg at 7.5 deg/s).
+        EXPECT_NEAR(std::remainder(azimuth(k + 1) - azimuth(k), 360.0), speed / kFps, 1e-3)
+            << "speed " << speed << " frames " << frames << " frame " << k;
+      }
+      EXPECT_NEAR(orbit_azimuth_deg((frames - 1) / kFps, speed), speed * (frames - 1) / kFps,
+                  1e-9 * std::abs(speed) * frames);  // one multiplication's rounding
+    }
+  }
 }
 
 TEST(FrameCamera, BadInputIsRefused) {
@@ -680,7 +733,9 @@ TEST(FrameCamera, BadInputIsRefused) {
   const Vec3 cm = box.centre();
   EXPECT_THROW(frame_camera(CameraKind::side, Bounds{}, kWidth, kHeight, 0, kPeriod, cm), std::invalid_argument);
   EXPECT_THROW(frame_camera(CameraKind::side, box, 0, kHeight, 0, kPeriod, cm), std::invalid_argument);
-  EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0, 0.0, cm), std::invalid_argument);
+  EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0, NAN, cm), std::invalid_argument);
+  EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0, INFINITY, cm),
+               std::invalid_argument);
   EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, NAN, kPeriod, cm), std::invalid_argument);
   EXPECT_THROW(frame_camera(CameraKind::chase, box, kWidth, kHeight, 0, kPeriod, Vec3(NAN, 0, 0)),
                std::invalid_argument);
@@ -691,6 +746,168 @@ TEST(FrameCamera, BadInputIsRefused) {
   const Projected p = project(c, kWidth, kHeight, Vec3f(3, 4, -5));
   EXPECT_NEAR(p.x, 0.5 * kWidth, kPixel);
   EXPECT_NEAR(p.y, 0.5 * kHeight, kPixel);
+}
+
+// ---------------------------------------------------------------------------------------
+// Which way the pictures look: the 3-D cameras against the report's 2-D mode plots
+// (render/mode_shape.h): nose to the right, wind from the right.
+
+// The direction from the tail to the nose of the hull outline of a 2-D mode plot, unit: the
+// outline's first point is the nose (station 0), its points kHullTail and kHullTail + 1 the
+// tail's edge (the half-profile and its reflection).
+Eigen::Vector2d plot_axis(ModeAxis axis, double trim_rad, const std::array<double, 3>& q) {
+  for (const OutlinePolyline& l : balloon_outline_at(axis, trim_rad, q))
+    if (l.part == OutlinePart::hull) {
+      const Eigen::Vector2d nose(l.points.at(0).x, l.points.at(0).y);
+      const PlotPoint& a = l.points.at(kHullTail);
+      const PlotPoint& b = l.points.at(kHullTail + 1);
+      const Eigen::Vector2d tail(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+      return (nose - tail).normalized();
+    }
+  ADD_FAILURE() << "no hull outline";
+  return Eigen::Vector2d::Zero();
+}
+
+// The direction from the tail to the nose on the image of `kind` framing the balloon posed
+// at (cm, q), unit, x to the right and y UP (the image's rows run down).
+Eigen::Vector2d image_axis(CameraKind kind, const BalloonGeometry& g, const Vec3& cm,
+                           const Eigen::Quaterniond& q) {
+  Bounds b;
+  extend_by_balloon(b, g, cm, q);
+  const Camera c = frame_camera(kind, b, kWidth, kHeight, 0.0, 0.0, cm);
+  const Projected nose = project(c, kWidth, kHeight, (cm + q * g.nose_B).cast<float>());
+  const Projected tail = project(c, kWidth, kHeight, (cm + q * g.tail_B).cast<float>());
+  return Eigen::Vector2d(nose.x - tail.x, tail.y - nose.y).normalized();
+}
+
+// Angles between unit directions on the image and on the plot: the side camera looks along
+// y at the balloon's plane of symmetry, which is parallel to the image, so the perspective
+// is a uniform scaling there and the directions agree to float rounding (1e-6 rad); the
+// plan looks along z at a balloon whose axis is tilted out of the image plane only by the
+// trim, 0 here. 1e-4 rad (0.006 deg) leaves room for the float eye and target.
+constexpr double kSameDirection = 1e-4;
+
+TEST(ViewOrientation, SideViewHasTheNoseRightAsTheLongitudinalModePlot) {
+  const BalloonGeometry g = BalloonGeometry::from(models::BalloonParameters{});
+  const Vec3 cm(40.0, 0.0, -45.0);
+  for (double pitch_deg : {0.0, 8.0, -12.0, 30.0}) {
+    const double pitch = pitch_deg * kPi / 180.0;
+    const Eigen::Vector2d image = image_axis(CameraKind::side, g, cm, sim::balloon_attitude_for(pitch));
+    const Eigen::Vector2d plot = plot_axis(ModeAxis::longitudinal, pitch, {0.0, 0.0, 0.0});
+    EXPECT_GT(image.x(), 0.8) << pitch_deg;  // the nose to the right (cos 30 deg = 0.87)
+    EXPECT_NEAR((image - plot).norm(), 0.0, kSameDirection) << pitch_deg;
+    // A nose-up pitch lifts the nose on both.
+    if (pitch_deg > 0) {
+      EXPECT_GT(image.y(), 0.0) << pitch_deg;
+    }
+  }
+  // The wind, +x, blows from the right: downwind is to the left of the image.
+  Bounds b;
+  extend_by_balloon(b, g, cm, sim::balloon_attitude_for(0.0));
+  const Camera side = frame_camera(CameraKind::side, b, kWidth, kHeight, 0.0, 0.0, cm);
+  EXPECT_LT(project(side, kWidth, kHeight, (cm + Vec3::UnitX()).cast<float>()).x,
+            project(side, kWidth, kHeight, cm.cast<float>()).x);
+}
+
+TEST(ViewOrientation, PlanHasTheNoseRightAndStarboardDownTheLateralPlotSeenFromAbove) {
+  const BalloonGeometry g = BalloonGeometry::from(models::BalloonParameters{});
+  const Vec3 cm(40.0, 3.0, -45.0);
+  for (double yaw_deg : {0.0, 10.0, -25.0}) {
+    const double yaw = yaw_deg * kPi / 180.0;
+    const Eigen::Quaterniond q = sim::balloon_attitude_for(0.0, 0.0, yaw);
+    const Eigen::Vector2d image = image_axis(CameraKind::plan, g, cm, q);
+    const Eigen::Vector2d plot = plot_axis(ModeAxis::lateral, 0.0, {0.0, 0.0, yaw});
+    EXPECT_GT(image.x(), 0.8) << yaw_deg;  // the nose to the right
+    // The report's lateral plot looks from below with starboard up; the plan looks from
+    // above with starboard down: the same picture mirrored top to bottom.
+    EXPECT_NEAR((image - Eigen::Vector2d(plot.x(), -plot.y())).norm(), 0.0, kSameDirection)
+        << yaw_deg;
+    // Starboard (body +y) is down on the image, below the c.m.
+    Bounds b;
+    extend_by_balloon(b, g, cm, q);
+    const Camera plan = frame_camera(CameraKind::plan, b, kWidth, kHeight, 0.0, 0.0, cm);
+    const Projected centre = project(plan, kWidth, kHeight, cm.cast<float>());
+    const Projected starboard =
+        project(plan, kWidth, kHeight, (cm + q * Vec3(0.0, 1.0, 0.0)).cast<float>());
+    EXPECT_GT(starboard.y, centre.y + 10.0) << yaw_deg;  // rows run down; a metre is > 10 px
+  }
+}
+
+TEST(ViewOrientation, EveryLevelCameraShowsTheNoseRightOrTowardTheCamera) {
+  const BalloonGeometry g = BalloonGeometry::from(models::BalloonParameters{});
+  const Vec3 cm(40.0, 0.0, -45.0);
+  const Eigen::Quaterniond q = sim::balloon_attitude_for(0.05);
+  // side, plan, chase and orbit at t = 0 put the nose right of the tail; front looks at the
+  // nose, which is nearer the camera than the tail.
+  for (CameraKind kind : {CameraKind::side, CameraKind::plan, CameraKind::chase, CameraKind::orbit})
+    EXPECT_GT(image_axis(kind, g, cm, q).x(), 0.3) << camera_name(kind);
+  Bounds b;
+  extend_by_balloon(b, g, cm, q);
+  const Camera front = frame_camera(CameraKind::front, b, kWidth, kHeight, 0.0, 0.0, cm);
+  EXPECT_LT(project(front, kWidth, kHeight, (cm + q * g.nose_B).cast<float>()).depth,
+            project(front, kWidth, kHeight, (cm + q * g.tail_B).cast<float>()).depth);
+}
+
+// ---------------------------------------------------------------------------------------
+// The inset beside a close-up.
+
+TEST(InsetViewport, BottomRightInsideTheImageForWideAndTallImages) {
+  for (const auto& [w, h] : {std::pair{1280, 720}, std::pair{480, 640}, std::pair{160, 96},
+                             std::pair{16, 16}, std::pair{8192, 256}}) {
+    const Viewport v = inset_viewport(w, h);
+    const std::string what = std::to_string(w) + "x" + std::to_string(h);
+    EXPECT_GT(v.width, 0) << what;
+    EXPECT_GT(v.height, 0) << what;
+    EXPECT_GE(v.x, 0) << what;
+    EXPECT_GE(v.y, 0) << what;
+    EXPECT_LE(v.x + v.width, w) << what;
+    EXPECT_LE(v.y + v.height, h) << what;
+    EXPECT_GE(v.x, w / 2) << what;  // in the right half ...
+    EXPECT_GE(v.y, h / 2) << what;  // ... and the bottom half: clear of the heads-up display
+  }
+  EXPECT_THROW(inset_viewport(0, 720), std::invalid_argument);
+  EXPECT_EQ(inset_camera_kind(CameraKind::side), CameraKind::side);
+  EXPECT_EQ(inset_camera_kind(CameraKind::orbit), CameraKind::side);
+  EXPECT_EQ(inset_camera_kind(CameraKind::chase), CameraKind::side);
+  EXPECT_EQ(inset_camera_kind(CameraKind::plan), CameraKind::plan);
+  EXPECT_EQ(inset_camera_kind(CameraKind::front), CameraKind::front);
+}
+
+// ---------------------------------------------------------------------------------------
+// The ground reaches the horizon in every camera: the plane's corners, seen from any camera
+// that frames a tethered balloon's motion, lie outside the image or behind the eye, and the
+// plane's edge is less than a tenth of a pixel below the true horizon.
+
+TEST(GroundToTheHorizon, NoEdgeOfThePlaneInAnyCamera) {
+  const Bounds motion = swinging_motion();
+  Frame3d f;
+  add_ground_grid(f, motion);
+  const Mesh& ground = f.meshes.at(0);
+  for (std::string_view name : camera_names())
+    for (double t : {0.0, 4.0, 9.0, 13.0}) {
+      const CameraKind kind = *parse_camera(name);
+      const Camera c = frame_camera(kind, motion, kWidth, kHeight, t, 20.0, motion.centre());
+      EXPECT_GT(c.far_m, 2.0 * kGroundHalfSize) << name;  // the whole plane drawn
+      for (const Vec3f& corner : ground.positions) {
+        const Projected p = project(c, kWidth, kHeight, corner);
+        const bool outside = p.depth <= 0 || p.x < 0 || p.x > kWidth || p.y < 0 || p.y > kHeight;
+        EXPECT_TRUE(outside) << name << " t " << t << ": a ground corner at (" << p.x << ", "
+                             << p.y << ")";
+      }
+      // The nearest point of the plane's edge straight ahead, against the horizon there.
+      const Vec3 eye = d(c.eye);
+      Vec3 ahead = d(c.target) - eye;
+      ahead.z() = 0.0;
+      if (ahead.norm() < 1e-6) continue;  // plan looks straight down: no horizon in view
+      ahead.normalize();
+      const double reach = kGroundHalfSize / std::max(std::abs(ahead.x()), std::abs(ahead.y()));
+      const Vec3 edge = Vec3(eye.x(), eye.y(), 0.0) + reach * ahead;
+      const Vec3 horizon = eye + reach * ahead;
+      const double gap = project(c, kWidth, kHeight, edge.cast<float>()).y -
+                         project(c, kWidth, kHeight, horizon.cast<float>()).y;
+      EXPECT_GE(gap, -1e-3) << name;  // below (or on) the horizon ...
+      EXPECT_LT(gap, 0.1) << name;    // ... by less than a tenth of a pixel
+    }
 }
 
 // ---------------------------------------------------------------------------------------
