@@ -395,7 +395,16 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--periods", render.periods,
                          "periods of an oscillatory mode (default 2; instead of --frames)");
   render_cmd->add_option("--camera", render.movie.camera,
-                         "side (default), front, plan, chase or orbit");
+                         "side (default), front, plan, chase or orbit; every view has the\n"
+                         "nose to the right as the report's mode plots (docs/render.md)");
+  render_cmd->add_option("--framing", render.movie.framing,
+                         "balloon (default: the camera frames the balloon's own motion, an\n"
+                         "inset shows the whole system) or system (tether and winch in view)");
+  bool no_inset = false;
+  render_cmd->add_flag("--no-inset", no_inset, "no inset of the whole system in a close-up");
+  render_cmd->add_option("--orbit-speed", render.movie.orbit_deg_per_s,
+                         "turn rate of the orbit camera, deg/s (default 10: 36 s a turn,\n"
+                         "whatever the movie's length; negative turns the other way)");
   render_cmd->add_option("--amplitude", render.amplitude_deg,
                          "theta or psi of the mode at t = 0, deg (default 5, less if it grows)");
   render_cmd->add_flag("--steady", render.steady,
@@ -569,6 +578,7 @@ int main(int argc, char** argv) {
     if (*dyn_cmd) kytoon::app::run_dynalist_command(dynalist, std::cout);
     if (*render_cmd) {
       render.movie.trace = !no_trace;
+      render.movie.inset = !no_inset;
       // --case chooses a case of --sweep or --trajectory; alone it names a case folder.
       if (render_case && (render.sweep_dir || render.trajectory)) render.case_choice = render_case;
       else if (render_case) render.case_dir = render_case;

@@ -81,6 +81,11 @@ void validate(const MovieSettings& s) {
                                 fmt::join(render::camera_names(), ", ")));
   if (s.antialias < 1 || s.antialias > 4)
     bad("--antialias", fmt::format("expected 1 .. 4, got {}", s.antialias));
+  if (!std::isfinite(s.orbit_deg_per_s) || std::abs(s.orbit_deg_per_s) > 360.0)
+    bad("--orbit-speed",
+        fmt::format("expected a turn rate of -360 .. 360 deg/s, got {}", s.orbit_deg_per_s));
+  if (s.framing != "balloon" && s.framing != "system")
+    bad("--framing", fmt::format("expected balloon or system, got '{}'", s.framing));
   // The supersampled frame is width x height x antialias^2 pixels of 4 bytes.
   if (static_cast<double>(s.width) * s.height * s.antialias * s.antialias > 64.0 * 1024 * 1024)
     bad("--antialias",
@@ -90,65 +95,175 @@ void validate(const MovieSettings& s) {
                     static_cast<double>(s.width) * s.height * s.antialias * s.antialias / 1048576));
 }
 
-std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
-                        const Motion& solid, const Motion* ghost, const MovieSettings& s,
-                        const std::vector<std::string>& hud_extra, bool show_progress) {
+namespace {
+
+// Where the close-up's wind arrow lies: inside the box of the balloon's motion, in its
+// lower downwind corner (the bridle and the tether leave the balloon below its nose and run
+// upwind, so that corner stays clear of them; the heads-up display covers the top of the
+// image). None in the front view, where it would point at the camera, nor in plan, where
+// every part of the box is under the balloon at some time: there the heads-up line says
+// where the wind comes from.
+struct ArrowPlace {
+  Vector3d at;         // the point passed to add_wind_arrow (its c.m. argument)
+  double clearance_m;  // tip this far upwind of `at`
+  double length_m;
+};
+constexpr double kCloseArrowLength = 3.0;  // m: about 40 % of the hull's length
+constexpr double kCloseArrowInset = 0.4;   // m from the box's faces to the arrow's axis
+
+std::optional<ArrowPlace> close_up_arrow(render::CameraKind camera, const render::Bounds& b) {
+  if (camera == render::CameraKind::front || camera == render::CameraKind::plan)
+    return std::nullopt;
+  const double length = std::min(kCloseArrowLength, 0.4 * b.size().x());
+  const Vector3d tip(b.hi.x() - kCloseArrowInset, b.centre().y(), b.hi.z() - kCloseArrowInset);
+  return ArrowPlace{tip, 0.0, length};
+}
+
+// The pixel size (m) at the distance of p from the camera's eye, for a frame `height` px high.
+double pixel_size(const render::Camera& c, const Vector3d& p, int height) {
+  const double d = (p - c.eye.cast<double>()).norm();
+  return 2.0 * std::tan(0.5 * c.fov_y_deg * std::numbers::pi / 180.0) * d / height;
+}
+
+constexpr double kTetherPixels = 2.5;  // least drawn tether width, px: a line that reads
+constexpr double kHudRoom = 0.12;      // share of the close-up's box height added above it
+
+}  // namespace
+
+MovieScene::MovieScene(const models::BalloonParameters& p, const Motion& solid_motion,
+                       const Motion* ghost_motion, const MovieSettings& s)
+    : solid(solid_motion), ghost(ghost_motion), settings(s) {
   validate(s);
   if (solid.frames.empty()) throw std::invalid_argument("write_movie: no frames");
   if (ghost && ghost->frames.size() != solid.frames.size())
     throw std::invalid_argument("write_movie: the ghost has another number of frames");
-  const render::CameraKind camera = *render::parse_camera(s.camera);
-  const auto geometry = render::BalloonGeometry::from(p);
-  // The ghost 2 % larger about the c.m., so that where it coincides with the balloon it shows
-  // as a thin shell instead of interleaving with the surface in the depth test.
-  render::BalloonGeometry ghost_geometry = geometry;
-  for (render::Mesh* m : {&ghost_geometry.hull, &ghost_geometry.fins, &ghost_geometry.load_band})
+  camera = *render::parse_camera(s.camera);
+  close_up = s.framing == "balloon";
+  geometry = render::BalloonGeometry::from(p);
+  tether_diameter = p.CDIAM;
+  // The ghost 2 % larger about the c.m. and drawn with a depth bias toward the camera
+  // (render::Mesh::depth_bias), so that where it coincides with the balloon it shows as a
+  // thin shell over it instead of interleaving with the surface in the depth test.
+  ghost_geometry = geometry;
+  for (render::Mesh* m : {&ghost_geometry.hull, &ghost_geometry.fins, &ghost_geometry.load_band}) {
     for (auto& v : m->positions) v *= 1.02f;
+    m->depth_bias = 2.0f;
+  }
   for (auto& l : ghost_geometry.bridle)
     for (auto& v : l.points) v *= 1.02f;
-  const double tether_diameter = p.CDIAM;
 
-  // Everything that moves, over the whole movie: the frame of the cameras; the chase camera
-  // follows the balloon close up, framed on the bounds of its own motion only.
-  render::Bounds balloon_bounds;
   for (const PoseFrame& f : solid.frames)
     render::extend_by_balloon(balloon_bounds, geometry, f.cm_E, f.attitude);
-  render::Bounds bounds = balloon_bounds;
-  for (const PoseFrame& f : solid.frames) bounds.extend(f.tether);
   if (ghost)
-    for (const PoseFrame& f : ghost->frames) {
-      render::extend_by_balloon(bounds, geometry, f.cm_E, f.attitude);
-      bounds.extend(f.tether);
+    for (const PoseFrame& f : ghost->frames)
+      render::extend_by_balloon(balloon_bounds, geometry, f.cm_E, f.attitude);
+  system_bounds = balloon_bounds;
+  for (const PoseFrame& f : solid.frames) system_bounds.extend(f.tether);
+  if (ghost)
+    for (const PoseFrame& f : ghost->frames) system_bounds.extend(f.tether);
+  system_bounds.extend(Vector3d::Zero());  // the winch
+  // The chase camera always follows the balloon close up.
+  framed = close_up || camera == render::CameraKind::chase ? balloon_bounds : system_bounds;
+  // Room for the heads-up display, whose lines cover the top 12-15 % of the frame: the
+  // close-up's box grown upward on the image by kHudRoom of its height, so that the balloon
+  // sits below the text (the chase camera keeps the c.m. on the image centre instead).
+  if (close_up && camera != render::CameraKind::chase) {
+    if (camera == render::CameraKind::plan) framed.hi.y() += kHudRoom * framed.size().y();
+    else framed.lo.z() -= kHudRoom * framed.size().z();
+  }
+  if (close_up && s.inset) {
+    inset = render::inset_viewport(s.width, s.height);
+    inset_label = fmt::format("whole system, {} view",
+                              render::camera_name(render::inset_camera_kind(camera)));
+  }
+}
+
+render::Frame3d MovieScene::frame(std::size_t k) const {
+  const PoseFrame& f = solid.frames.at(k);
+  render::Frame3d out;
+  out.camera =
+      render::frame_camera(camera, framed, settings.width, settings.height, f.t,
+                           settings.orbit_deg_per_s, f.cm_E);
+  render::add_ground_grid(out, system_bounds);
+  render::add_winch(out);
+  render::add_tether(out, f.tether, tether_diameter,
+                     kTetherPixels * pixel_size(out.camera, f.cm_E, settings.height));
+  render::add_balloon(out, geometry, f.cm_E, f.attitude);
+  if (ghost) {
+    const PoseFrame& g = ghost->frames[k];
+    render::add_balloon(out, ghost_geometry, g.cm_E, g.attitude, 0.35f,
+                        render::Rgb{0.2f, 0.45f, 0.95f});
+  }
+  if (close_up) {
+    if (const auto arrow = close_up_arrow(camera, balloon_bounds))
+      render::add_wind_arrow(out, arrow->at, arrow->length_m, arrow->clearance_m);
+  } else if (camera != render::CameraKind::front) {
+    render::add_wind_arrow(out, f.cm_E);
+  }
+  if (settings.axes) render::add_body_axes(out, f.cm_E, f.attitude);
+  if (settings.trace) {
+    std::vector<Vector3d> track;
+    for (std::size_t i = 0; i <= k; ++i) track.push_back(solid.frames[i].cm_E);
+    render::add_trace(out, track);
+  }
+  if (inset) {
+    // The whole system small: ground, winch, the tether as a line, the balloon (and ghost).
+    render::Inset view;
+    view.viewport = *inset;
+    render::Frame3d& in = view.frame;
+    in.background = out.background;
+    in.light = out.light;
+    in.camera = render::frame_camera(render::inset_camera_kind(camera), system_bounds,
+                                     inset->width, inset->height, f.t, settings.orbit_deg_per_s,
+                                     f.cm_E);
+    render::add_ground_grid(in, system_bounds);
+    render::add_winch(in);
+    render::Polyline tether;
+    for (const Vector3d& n : f.tether) tether.points.push_back(n.cast<float>());
+    tether.colour = {0.25f, 0.22f, 0.20f};
+    tether.width_px = 1.5f;
+    in.lines.push_back(std::move(tether));
+    render::add_balloon(in, geometry, f.cm_E, f.attitude);
+    if (ghost) {
+      const PoseFrame& g = ghost->frames[k];
+      render::add_balloon(in, ghost_geometry, g.cm_E, g.attitude, 0.35f,
+                          render::Rgb{0.2f, 0.45f, 0.95f});
     }
-  bounds.extend(Vector3d::Zero());  // the winch
-  const render::Bounds& framed = camera == render::CameraKind::chase ? balloon_bounds : bounds;
+    out.insets.push_back(std::move(view));
+  }
+  return out;
+}
+
+std::string MovieScene::view_line() const {
+  std::string view;
+  switch (camera) {
+    case render::CameraKind::side: view = "side view from starboard: nose right, wind from the right"; break;
+    case render::CameraKind::front: view = "front view from upwind: starboard on the left"; break;
+    case render::CameraKind::plan: view = "plan from above: nose right, starboard down, wind from the right"; break;
+    case render::CameraKind::chase: view = "chase from behind, above and starboard"; break;
+    case render::CameraKind::orbit:
+      view = fmt::format("orbit at {:g} deg/s from starboard", settings.orbit_deg_per_s);
+      break;
+  }
+  const bool chase = camera == render::CameraKind::chase;
+  return view + (close_up || chase ? inset ? "; close-up, inset: whole system" : "; close-up"
+                                   : "; whole system");
+}
+
+std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
+                        const Motion& solid, const Motion* ghost, const MovieSettings& s,
+                        const std::vector<std::string>& hud_extra, bool show_progress) {
+  const MovieScene scene(p, solid, ghost, s);
   const std::size_t n = solid.frames.size();
-  const double length = n > 1 ? solid.frames.back().t - solid.frames.front().t : 1.0;
-  const double period = s.orbit_period > 0.0 ? s.orbit_period : std::max(length, 1e-3);
 
   render::OffscreenRenderer renderer(s.width, s.height, s.antialias);
   render::FrameWriter writer;
   nlohmann::json frames = nlohmann::json::array();
-  std::vector<Vector3d> track;
+  std::vector<std::string> reading;  // the heads-up lines after the time, as on frame 0
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < n; ++k) {
     const PoseFrame& f = solid.frames[k];
-    render::Frame3d frame;
-    render::add_ground_grid(frame, bounds);
-    render::add_winch(frame);
-    render::add_tether(frame, f.tether, tether_diameter, 0.18);  // visible at ~90 m
-    render::add_balloon(frame, geometry, f.cm_E, f.attitude);
-    if (ghost) {
-      const PoseFrame& g = ghost->frames[k];
-      render::add_balloon(frame, ghost_geometry, g.cm_E, g.attitude, 0.35f,
-                          render::Rgb{0.2f, 0.45f, 0.95f});
-    }
-    if (camera != render::CameraKind::front) render::add_wind_arrow(frame, f.cm_E);
-    if (s.axes) render::add_body_axes(frame, f.cm_E, f.attitude);
-    track.push_back(f.cm_E);
-    if (s.trace) render::add_trace(frame, track);
-    frame.camera = render::frame_camera(camera, framed, s.width, s.height, f.t, period, f.cm_E);
-
+    const render::Frame3d frame = scene.frame(k);
     std::vector<std::string> hud = {
         fmt::format("t = {:7.3f} s    V = {:g} m/s    {} camera", f.t, solid.V, s.camera)};
     const auto describe = [](const Motion& m) {
@@ -159,8 +274,11 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
     hud.push_back(describe(solid));
     if (ghost) hud.push_back("ghost: " + describe(*ghost));
     hud.insert(hud.end(), hud_extra.begin(), hud_extra.end());
+    hud.push_back(scene.view_line());
+    if (k == 0) reading.assign(hud.begin() + 1, hud.end());
     render::Image image = renderer.render(frame);
     render::draw_hud(image, hud);
+    if (scene.inset) render::draw_inset_frame(image, *scene.inset, scene.inset_label);
     const std::string file = fmt::format("frame_{:05d}.png", k);
     writer.submit(dir / file, std::move(image));
     nlohmann::json row = {{"frame", k}, {"file", file}, {"t", f.t}, {"camera", s.camera},
@@ -192,17 +310,26 @@ std::string write_movie(const fs::path& dir, const models::BalloonParameters& p,
   }
   std::vector<std::string> notes = solid.notes;
   if (ghost) notes.insert(notes.end(), ghost->notes.begin(), ghost->notes.end());
-  notes.insert(notes.end(), geometry.notes.begin(), geometry.notes.end());
+  notes.insert(notes.end(), scene.geometry.notes.begin(), scene.geometry.notes.end());
   const nlohmann::json manifest = {{"width", s.width},
                                    {"height", s.height},
                                    {"fps", s.fps},
                                    {"camera", s.camera},
+                                   {"framing", s.framing},
+                                   {"orbit_deg_per_s", s.orbit_deg_per_s},
+                                   {"inset", scene.inset ? nlohmann::json{{"x", scene.inset->x},
+                                                                          {"y", scene.inset->y},
+                                                                          {"width", scene.inset->width},
+                                                                          {"height", scene.inset->height},
+                                                                          {"label", scene.inset_label}}
+                                                         : nlohmann::json(nullptr)},
                                    {"antialias", s.antialias},
                                    {"renderer", renderer.renderer_info()},
                                    {"source", solid.source},
                                    {"mode", solid.mode},
                                    {"V", solid.V},
                                    {"mp4", mp4},
+                                   {"hud", reading},
                                    {"notes", notes},
                                    {"frames", frames}};
   write_text_file(dir / "manifest.json", manifest.dump(2) + "\n");
@@ -219,6 +346,7 @@ struct RenderJob {
   models::BalloonParameters p;
   Motion motion;
   std::string stem;  // of the default result folder
+  std::vector<std::string> hud;  // lines of the heads-up display a user needs to read the movie
 };
 
 // A linear mode of the case folder `case_dir` of a sweep result.
@@ -249,6 +377,11 @@ RenderJob linear_job(const RenderRequest& r, const fs::path& case_dir) {
     extra.push_back(fmt::format("amplitude reduced to {:.3g} deg so that the growing mode stays "
                                 "under 20 deg", amplitude));
   }
+  // The size is a choice: a linear mode has none of its own.
+  job.hud.push_back(fmt::format(
+      "amplitude {} = {:.3g} deg at t = 0 (--amplitude; a linear mode has no size of its own){}",
+      m.longitudinal ? "theta" : "psi", amplitude,
+      r.steady ? "; growth removed (--steady)" : ""));
   job.motion = linear_mode_motion(job.p, m, name, amplitude, r.steady, times);
   job.motion.notes.insert(job.motion.notes.end(), extra.begin(), extra.end());
   job.stem = fmt::format("render-{}-V{:g}", name, m.V);
@@ -264,6 +397,7 @@ RenderJob trajectory_job(const RenderRequest& r, const fs::path& dir, const fs::
     throw InputError("command line", 0, "--periods",
                      "a trajectory has no period: give --duration or --frames");
   job.motion = trajectory_motion(dir, frame_times(frames_for(r, T), r.movie.fps), job.p);
+  job.hud.push_back("motion at true scale (nonlinear simulation)");
   job.stem = "render-" + shown.lexically_normal().filename().string();
   if (job.stem == "render-") job.stem += shown.lexically_normal().parent_path().filename().string();
   return job;
@@ -319,7 +453,8 @@ void run_render_command(const RenderRequest& r, std::ostream& out, bool show_pro
                                    : job.label.folder;
     fs::create_directories(staged.path() / rel);
     const std::string what =
-        write_movie(staged.path() / rel, job.p, job.motion, nullptr, r.movie, {}, show_progress);
+        write_movie(staged.path() / rel, job.p, job.motion, nullptr, r.movie, job.hud,
+                    show_progress);
     const Motion& motion = job.motion;
     if (labels.size() > 1)
       printed += fmt::format("case {} '{}' of {}\n", job.number, job.label.title, root.string());

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/render_motion.h"
+#include "render/balloon_scene.h"
 
 namespace kytoon::app {
 
@@ -25,7 +26,11 @@ struct MovieSettings {
   bool axes = false;               // body axes at the c.m.
   bool trace = true;               // the c.m.'s track so far
   bool mp4 = false;                // also movie.mp4 (ffmpeg, libx264, yuv420p)
-  double orbit_period = 0.0;       // s per revolution of the orbit camera; 0: the movie's length
+  double orbit_deg_per_s = render::kDefaultOrbitDegPerS;  // orbit camera's turn rate, |.| <= 360
+  // balloon: the camera frames the balloon's own motion (a close-up) and an inset shows the
+  // whole system; system: the camera frames everything that moves and the winch, no inset.
+  std::string framing = "balloon";
+  bool inset = true;               // with framing balloon: the inset of the whole system
 };
 
 struct RenderRequest {
@@ -63,6 +68,32 @@ void run_render_command(const RenderRequest& request, std::ostream& out, bool sh
 std::string write_movie(const std::filesystem::path& dir, const models::BalloonParameters& p,
                         const Motion& solid, const Motion* ghost, const MovieSettings& settings,
                         const std::vector<std::string>& hud_extra, bool show_progress);
+
+// The scene of each frame of a movie, set up once for the whole movie: what the camera
+// frames (the balloon's own motion or the whole system), the inset, the ghost's geometry.
+struct MovieScene {
+  MovieScene(const models::BalloonParameters& p, const Motion& solid, const Motion* ghost,
+             const MovieSettings& settings);
+  // Frame k of the movie (k < solid.frames.size()): the 3-D scene, its camera and inset;
+  // the heads-up text is the caller's.
+  render::Frame3d frame(std::size_t k) const;
+  // A line for the heads-up display saying how the picture looks ("side view from
+  // starboard: nose right, wind from the right; close-up, inset: whole system").
+  std::string view_line() const;
+
+  const Motion& solid;
+  const Motion* ghost;
+  MovieSettings settings;
+  render::CameraKind camera = render::CameraKind::side;
+  bool close_up = true;  // framing balloon
+  render::BalloonGeometry geometry, ghost_geometry;
+  double tether_diameter = 0.0;   // m, the parameters' CDIAM
+  render::Bounds balloon_bounds;  // every pose of the balloon (and the ghost's), m
+  render::Bounds system_bounds;   // and the tethers and the winch, m
+  render::Bounds framed;          // what the camera frames
+  std::optional<render::Viewport> inset;  // the whole system's view, when drawn
+  std::string inset_label;
+};
 
 // InputError (exit 2) for sizes, fps, camera or antialiasing out of range.
 void validate(const MovieSettings& s);
