@@ -395,7 +395,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--periods", render.periods,
                          "periods of an oscillatory mode (default 2; instead of --frames)");
   render_cmd->add_option("--camera", render.movie.camera,
-                         "side (default), front, plan, chase or orbit; every view has the\n"
+                         "side (default), front, plan, chase or orbit; side and plan show the\n"
                          "nose to the right as the report's mode plots (docs/render.md)");
   render_cmd->add_option("--framing", render.movie.framing,
                          "balloon (default: the camera frames the balloon's own motion, an\n"
