@@ -9,10 +9,14 @@ namespace kytoon::render {
 
 namespace {
 
-// Draws `lines` in a block whose top-left corner is (ox, oy) of `image`, `size` px text.
+// Draws `lines` in a block whose top-left corner is (ox, oy) of `image`, `size` px text. A
+// block wider than the image is drawn with a smaller font that fits it (the text scales
+// with the font, monospace), down to kLeastFont; a block that would cross the image's right
+// edge moves left until it ends at the edge.
+constexpr double kLeastFont = 6.0;  // px
+
 void text_block(Image& image, int ox, int oy, const std::vector<std::string>& lines, double size) {
   if (lines.empty() || ox >= image.width || oy >= image.height || ox < 0 || oy < 0) return;
-  const double pad = 0.6 * size, step = 1.35 * size;
   // Measure the text on a scratch surface, then draw it on a transparent ARGB surface of the
   // backdrop's size only and blend that corner over the image (the frame's hot path: the
   // rest of the image is left alone).
@@ -24,13 +28,27 @@ void text_block(Image& image, int ox, int oy, const std::vector<std::string>& li
     cairo_select_font_face(c, "DejaVu Sans Mono", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(c, size);
   };
-  set_font(measure.get());
-  double width = 0.0;
-  for (const auto& l : lines) {
-    cairo_text_extents_t e;
-    cairo_text_extents(measure.get(), l.c_str(), &e);
-    width = std::max(width, e.x_advance);
+  const auto text_width = [&] {
+    set_font(measure.get());
+    double widest = 0.0;
+    for (const auto& l : lines) {
+      cairo_text_extents_t e;
+      cairo_text_extents(measure.get(), l.c_str(), &e);
+      widest = std::max(widest, e.x_advance);
+    }
+    return widest;
+  };
+  double width = text_width();
+  // The block is width + 3 pad wide, pad = 0.6 size; both scale with the font.
+  const double room = image.width - 2.0;
+  // Hinting rounds the glyphs' advances to whole pixels, so the width is not quite linear in
+  // the size: shrink again until it fits (a few steps at most).
+  for (int i = 0; i < 8 && width + 1.8 * size > room && size > kLeastFont; ++i) {
+    size = std::max(kLeastFont, size * std::min(0.97, room / (width + 1.8 * size)));
+    width = text_width();
   }
+  const double pad = 0.6 * size, step = 1.35 * size;
+  ox = std::max(0, std::min(ox, image.width - static_cast<int>(std::ceil(width + 3.0 * pad)) - 1));
   const int w = std::min(image.width - ox, static_cast<int>(std::ceil(width + 3.0 * pad)) + 1);
   const int h = std::min(image.height - oy,
                          static_cast<int>(std::ceil(step * static_cast<double>(lines.size()) + 1.5 * pad)) + 1);

@@ -18,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "render/hud.h"
 #include "render/png_writer.h"
 #include "render/scene.h"
 #include "support/temp_dir.h"
@@ -441,6 +442,57 @@ TEST_P(GlRendererAa, DepthBiasShowsACoincidentTranslucentCopyOverTheSurface) {
       EXPECT_LT(shown, total);  // the fault the bias removes
     }
   }
+}
+
+// The heads-up display and an inset's frame (render/hud.h), on plain black images.
+Image black_image(int w, int h) {
+  Image im;
+  im.width = w;
+  im.height = h;
+  im.rgba.assign(static_cast<std::size_t>(w) * h * 4, 0);
+  for (std::size_t i = 3; i < im.rgba.size(); i += 4) im.rgba[i] = 255;
+  return im;
+}
+
+bool untouched(const Image& im, int x, int y) {
+  const std::uint8_t* p = im.pixel(x, y);
+  return p[0] == 0 && p[1] == 0 && p[2] == 0;
+}
+
+// A line too long for the image is drawn smaller, whole: the backdrop ends before the
+// image's right edge (the last column is untouched) yet covers most of the width.
+TEST(HeadsUpDisplay, ALineTooLongForTheImageShrinksToFit) {
+  Image im = black_image(240, 320);
+  // 50 characters: 480 px at the 16 px font of 720 px; fits 240 px at 7.5 px, above the
+  // 6 px least font.
+  const std::string line(50, 'x');
+  draw_hud(im, {"t = 1.000 s", line});
+  for (int y = 0; y < 40; ++y) EXPECT_TRUE(untouched(im, 239, y)) << "row " << y;
+  int drawn = 0;
+  for (int x = 0; x < 240; ++x) drawn += !untouched(im, x, 10);
+  EXPECT_GT(drawn, 200);  // the backdrop spans the width (less its margins)
+}
+
+// The inset's border lies just inside its rectangle, the caption above it, moved left where
+// it would cross the image's right edge; the inside of the rectangle is left as it was.
+TEST(HeadsUpDisplay, InsetFrameBorderInsideAndCaptionAbove) {
+  Image im = black_image(320, 180);
+  const Viewport v{220, 110, 90, 60};
+  draw_inset_frame(im, v, "whole system, side view");
+  // The border: the rectangle's edge pixels dark grey, the pixel inside the 1 px border
+  // (2 px at 720 px high, rounded to 1 at 180) untouched, the inside untouched.
+  EXPECT_FALSE(untouched(im, 220, 140));
+  EXPECT_FALSE(untouched(im, 309, 140));
+  EXPECT_FALSE(untouched(im, 265, 110));
+  EXPECT_FALSE(untouched(im, 265, 169));
+  EXPECT_TRUE(untouched(im, 265, 140));
+  EXPECT_TRUE(untouched(im, 222, 112));
+  // The caption: drawn above the rectangle, within the image.
+  int above = 0;
+  for (int y = 90; y < 110; ++y)
+    for (int x = 0; x < 320; ++x) above += !untouched(im, x, y);
+  EXPECT_GT(above, 100);
+  for (int y = 90; y < 110; ++y) EXPECT_TRUE(untouched(im, 319, y)) << "row " << y;
 }
 
 TEST(GlRenderer, TwoThreadsAtOnce) {
