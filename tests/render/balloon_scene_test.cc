@@ -564,7 +564,8 @@ TEST(Bounds, PosedBalloonBoundsAreTight) {
 // Cameras.
 
 constexpr int kWidth = 1280, kHeight = 720;
-constexpr double kPeriod = 20.0;
+constexpr double kOrbitSpeed = 20.0;          // deg/s
+constexpr double kTurn = 360.0 / kOrbitSpeed;  // s a turn
 
 struct Share {
   double x = 0.0, y = 0.0;  // share of the image width / height the box's projection spans
@@ -607,13 +608,13 @@ TEST(FrameCamera, EveryCornerInsideForEveryKindAndTheBoxFillsTheImage) {
         const std::array<Vec3, 3> cms{box.centre(), Vec3(box.hi.x(), box.hi.y(), box.lo.z()),
                                       Vec3(box.lo.x() - 5.0, 0.0, box.lo.z())};
         for (std::size_t i = 0; i < cms.size(); ++i)
-          for (double t : {0.0, 0.3 * kPeriod, 0.77 * kPeriod, 3.1 * kPeriod}) {
+          for (double t : {0.0, 0.3 * kTurn, 0.77 * kTurn, 3.1 * kTurn}) {
             const Vec3& cm = cms[i];
             const bool cm_in_box = i < 2;
             const std::string what = std::string(kind_name) + " " + name + " " +
                                      std::to_string(w) + "x" + std::to_string(h) + " c.m. " +
                                      std::to_string(i) + " t " + std::to_string(t);
-            const Camera c = frame_camera(kind, box, w, h, t, kPeriod, cm);
+            const Camera c = frame_camera(kind, box, w, h, t, kOrbitSpeed, cm);
             const Share share = expect_framed(c, box, w, h, what);
             const double best = std::max(share.x, share.y);
             if (kind == CameraKind::side || kind == CameraKind::front || kind == CameraKind::plan)
@@ -641,17 +642,17 @@ TEST(FrameCamera, ViewDirectionsAsDocumented) {
   const Vec3 c = box.centre();
   auto at = [&](const Camera& cam, const Vec3& p) { return project(cam, kWidth, kHeight, p.cast<float>()); };
   // side: from -y, the wind (+x) blowing right to left, altitude up.
-  const Camera side = frame_camera(CameraKind::side, box, kWidth, kHeight, 0, kPeriod, c);
+  const Camera side = frame_camera(CameraKind::side, box, kWidth, kHeight, 0, kOrbitSpeed, c);
   EXPECT_LT(side.eye.y(), box.lo.y());
   EXPECT_LT(at(side, c + Vec3::UnitX()).x, at(side, c).x);
   EXPECT_LT(at(side, c - Vec3::UnitZ()).y, at(side, c).y);
   // front: from upwind, +y to the right, altitude up.
-  const Camera front = frame_camera(CameraKind::front, box, kWidth, kHeight, 0, kPeriod, c);
+  const Camera front = frame_camera(CameraKind::front, box, kWidth, kHeight, 0, kOrbitSpeed, c);
   EXPECT_LT(front.eye.x(), box.lo.x());
   EXPECT_GT(at(front, c + Vec3::UnitY()).x, at(front, c).x);
   EXPECT_LT(at(front, c - Vec3::UnitZ()).y, at(front, c).y);
   // plan: from above, +y up on the image, +x (downwind) to the left.
-  const Camera plan = frame_camera(CameraKind::plan, box, kWidth, kHeight, 0, kPeriod, c);
+  const Camera plan = frame_camera(CameraKind::plan, box, kWidth, kHeight, 0, kOrbitSpeed, c);
   EXPECT_LT(plan.eye.z(), box.lo.z());
   EXPECT_LT(at(plan, c + Vec3::UnitY()).y, at(plan, c).y);
   EXPECT_LT(at(plan, c + Vec3::UnitX()).x, at(plan, c).x);
@@ -661,7 +662,7 @@ TEST(FrameCamera, ChaseFollowsTheCm) {
   const Bounds box = swinging_motion();
   Vec3 first_direction = Vec3::Zero();
   for (const Vec3& cm : {Vec3(35, 0, -48), Vec3(38, 4, -49.5), Vec3(32, -4, -46.5)}) {
-    const Camera c = frame_camera(CameraKind::chase, box, kWidth, kHeight, 0, kPeriod, cm);
+    const Camera c = frame_camera(CameraKind::chase, box, kWidth, kHeight, 0, kOrbitSpeed, cm);
     EXPECT_NEAR((d(c.target) - cm).norm(), 0.0, kFloatWorld);
     const Projected p = project(c, kWidth, kHeight, cm.cast<float>());
     EXPECT_NEAR(p.x, 0.5 * kWidth, kPixel);
@@ -731,18 +732,18 @@ TEST(FrameCamera, OrbitAzimuthAdvancesBySpeedTimesDtIndependentOfTheFrameCount) 
 TEST(FrameCamera, BadInputIsRefused) {
   const Bounds box = swinging_motion();
   const Vec3 cm = box.centre();
-  EXPECT_THROW(frame_camera(CameraKind::side, Bounds{}, kWidth, kHeight, 0, kPeriod, cm), std::invalid_argument);
-  EXPECT_THROW(frame_camera(CameraKind::side, box, 0, kHeight, 0, kPeriod, cm), std::invalid_argument);
+  EXPECT_THROW(frame_camera(CameraKind::side, Bounds{}, kWidth, kHeight, 0, kOrbitSpeed, cm), std::invalid_argument);
+  EXPECT_THROW(frame_camera(CameraKind::side, box, 0, kHeight, 0, kOrbitSpeed, cm), std::invalid_argument);
   EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0, NAN, cm), std::invalid_argument);
   EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, 0, INFINITY, cm),
                std::invalid_argument);
-  EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, NAN, kPeriod, cm), std::invalid_argument);
-  EXPECT_THROW(frame_camera(CameraKind::chase, box, kWidth, kHeight, 0, kPeriod, Vec3(NAN, 0, 0)),
+  EXPECT_THROW(frame_camera(CameraKind::orbit, box, kWidth, kHeight, NAN, kOrbitSpeed, cm), std::invalid_argument);
+  EXPECT_THROW(frame_camera(CameraKind::chase, box, kWidth, kHeight, 0, kOrbitSpeed, Vec3(NAN, 0, 0)),
                std::invalid_argument);
   // A box of one point is framed as a metre across.
   Bounds point;
   point.extend(Vec3(3, 4, -5));
-  const Camera c = frame_camera(CameraKind::front, point, kWidth, kHeight, 0, kPeriod, cm);
+  const Camera c = frame_camera(CameraKind::front, point, kWidth, kHeight, 0, kOrbitSpeed, cm);
   const Projected p = project(c, kWidth, kHeight, Vec3f(3, 4, -5));
   EXPECT_NEAR(p.x, 0.5 * kWidth, kPixel);
   EXPECT_NEAR(p.y, 0.5 * kHeight, kPixel);
