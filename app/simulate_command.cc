@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/case_selection.h"
+#include "app/hull_input.h"
 #include "app/output_files.h"
 #include "app/parameter_use.h"
 #include "app/scenario_file.h"
@@ -483,6 +484,7 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
       {"kytoon", {{"version", kVersion}}},
       {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
       {"parameters", parameters_json(c)},
+      {"inputs", {{"hull", hull_json(c.hull)}}},
       {"simulation",
        {{"wind_speed", config.wind_speed},
         {"duration", config.duration},

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "app/classic_listing.h"
+#include "app/hull_input.h"
 #include "app/json_writer.h"
 #include "app/output_files.h"
 #include "app/version.h"
@@ -385,6 +386,7 @@ nlohmann::json summary_without_margins(const CaseRun& run, const Axis* axis) {
   j["inputs"] = {
       {"parameters", params},
       {"aero_about_reference_point", aero},
+      {"hull", hull_json(c.hull)},
       {"speeds", run.speeds},
       {"options", options_json(c.options)}};
   j["model"] = run.model;

@@ -535,37 +535,75 @@ void place_labels(cairo_t* cr, const Panel& panel, Layout& L, PanelLayout& pl) {
     const TextMetrics m = measure(cr, lab.text, font);
     const double hp = lab.halo ? 2 * L.s : 0;  // halo padding, part of the box
     const double w = m.width + 2 * hp, h = m.height() + 2 * hp;
-    std::vector<Box> candidates;
+    // Candidates in rings around each anchor: beside it at the label's gap first; a label
+    // that must show also one to four text heights further out, so that a crowded spot
+    // pushes it a little away from its point rather than onto another label or off the plot
+    // (an optional label that finds no place beside its point is left out instead).
+    constexpr int kMaxRings = 5;
+    const int kRings = lab.optional ? 1 : kMaxRings;
+    std::array<std::vector<Box>, kMaxRings> rings;
     for (const auto& a : lab.at) {
       if (!pl.t.drawable(a.x, a.y)) continue;
       const Point p{pl.t.px(a.x), pl.t.py(a.y)};
       if (lab.around) {
-        for (const auto& b : around(p, w, h, lab.gap * L.s)) candidates.push_back(b);
+        for (int k = 0; k < kRings; ++k)
+          for (const auto& b : around(p, w, h, lab.gap * L.s + k * h)) rings[k].push_back(b);
       } else {
-        candidates.push_back({p.x - w / 2, p.y - h / 2, p.x + w / 2, p.y + h / 2});
+        rings[0].push_back({p.x - w / 2, p.y - h / 2, p.x + w / 2, p.y + h / 2});
       }
     }
-    if (candidates.empty()) continue;
+    if (rings[0].empty()) continue;
+    // The overlap with the labels placed so far and the legend, px^2 (0: free).
+    const auto crowding = [&](const Box& b) {
+      const auto common = [&](const Box& o) {
+        const double margin = 2 * L.s;
+        const double dx = std::min(b.x1, o.x1 + margin) - std::max(b.x0, o.x0 - margin);
+        const double dy = std::min(b.y1, o.y1 + margin) - std::max(b.y0, o.y0 - margin);
+        return dx > 0 && dy > 0 ? dx * dy : 0.0;
+      };
+      double sum = L.legend_box ? common(*L.legend_box) : 0.0;
+      for (const auto& other : pl.labels) sum += common(other.box);
+      return sum;
+    };
+    const auto free = [&](const Box& b) {
+      if (L.legend_box && overlaps(b, *L.legend_box, 2 * L.s)) return false;
+      for (const auto& other : pl.labels)
+        if (overlaps(b, other.box, 2 * L.s)) return false;
+      return true;
+    };
+    // The free place covering the fewest lines and points, the nearest ring on a tie.
     std::optional<Box> best;
     int best_cost = std::numeric_limits<int>::max();
-    for (const auto& b : candidates) {
-      if (!inside(b, area)) continue;
-      bool free = !(L.legend_box && overlaps(b, *L.legend_box, 2 * L.s));
-      for (const auto& other : pl.labels) free = free && !overlaps(b, other.box, 2 * L.s);
-      if (!free) continue;
-      const int cost = covered(pl, b);
-      if (cost < best_cost) {
-        best_cost = cost;
-        best = b;
+    for (int k = 0; k < kRings && best_cost > 0; ++k)
+      for (const auto& b : rings[k]) {
+        if (!inside(b, area) || !free(b)) continue;
+        const int cost = covered(pl, b);
+        if (cost < best_cost) {
+          best_cost = cost;
+          best = b;
+        }
+        if (cost == 0) break;
       }
-      if (cost == 0) break;
-    }
     if (!best) {
       if (lab.optional) {
         ++L.labels_skipped;
         continue;
       }
-      best = candidates.front();
+      // A label that must show: inside the plot, where it covers the least of the others;
+      // with no candidate inside, the first one moved into the plot.
+      double least = std::numeric_limits<double>::infinity();
+      for (const auto& ring : rings)
+        for (const auto& b : ring)
+          if (inside(b, area) && crowding(b) < least) {
+            least = crowding(b);
+            best = b;
+          }
+      if (!best) {
+        Box b = rings[0].front();
+        const double dx = b.x1 > area.x1 ? area.x1 - b.x1 : b.x0 < area.x0 ? area.x0 - b.x0 : 0.0;
+        const double dy = b.y1 > area.y1 ? area.y1 - b.y1 : b.y0 < area.y0 ? area.y0 - b.y0 : 0.0;
+        best = Box{b.x0 + dx, b.y0 + dy, b.x1 + dx, b.y1 + dy};
+      }
     }
     pl.labels.push_back({lab.text, *best, font, lab.colour, m.ascent + hp, lab.halo});
   }

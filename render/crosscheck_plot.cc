@@ -182,9 +182,9 @@ Figure single_speed_figure(const std::vector<CrosscheckPlotRow>& rows,
     const Range rr = span_of(values_of(mine, kRe), {-1, 0});
     const Range ir = span_of(values_of(mine, kIm), {0, 1});
     Panel p;
-    p.x = {"decay rate Re(\u03bb) (1/s)", rr, 10, true};
-    p.y = {axis.empty() ? std::string("frequency Im(\u03bb) (rad/s)")
-                        : fmt::format("{}: frequency Im(\u03bb) (rad/s)", axis),
+    p.x = {"Re(\u03bb) (1/s): > 0 grows", rr, 10, true};
+    p.y = {axis.empty() ? std::string("Im(\u03bb) (rad/s)")
+                        : fmt::format("{}: Im(\u03bb) (rad/s)", axis),
            ir, 7, true};
     p.off_scale = {"root", "roots", true};
     p.shades.push_back({{0, rr.hi}, ir, kUnstableTint, 0.07});

@@ -313,9 +313,11 @@ TEST_F(OutputSafety, KilledSimulationLeavesNoStagingFolder) {
 }
 
 TEST_F(OutputSafety, KilledSweepLeavesNoStagingFolder) {
+  // The largest sweep (10 000 speeds) with listings and plots: seconds of work, so that the
+  // signal comes while it is still writing.
   kill_while_running(
       *this, dir_,
-      {"sweep", kReference, "--set", "NVEL=1000", "--set", "DELV=0.05", "--classic", "--plots",
+      {"sweep", kReference, "--set", "NVEL=10000", "--set", "DELV=0.005", "--classic", "--plots",
        "--out", (dir_ / "big").string()},
       "big", [&](const std::vector<std::string>& a) { return start(a); },
       [&](int st) { return finish(st); });
