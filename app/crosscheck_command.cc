@@ -25,6 +25,7 @@
 #include "linear/mode_tracking.h"
 #include "linear/sweep.h"
 #include "models/errors.h"
+#include "models/parallel.h"
 #include "render/crosscheck_plot.h"
 #include "render/crosscheck_response_plot.h"
 
@@ -429,6 +430,15 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
   json rows = json::array();
   std::string table, weak_lines;
   int responses = 0;
+  // Each mode's response table and plot, written after the loop, in parallel: row index,
+  // mode, axis, physical name, the plot's note.
+  struct ResponseJob {
+    std::size_t row;
+    const sim::CrosscheckMode* mode;
+    Axis axis;
+    std::string name, note;
+  };
+  std::vector<ResponseJob> response_jobs;
   const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
   for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
@@ -482,15 +492,10 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"level1", l1},
                   {"level2", l2}};
       if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
-      const json response = write_response(
-          m, axis, name,
-          fmt::format("{:g} deg perturbation of {}, {} tether; {}", m.amplitude_deg,
-                      m.normalising, request.tether, c.title),
-          folder);
-      if (!response.is_null()) {
-        row["response"] = response;
-        ++responses;
-      }
+      response_jobs.push_back({rows.size(), &m, axis, name,
+                               fmt::format("{:g} deg perturbation of {}, {} tether; {}",
+                                           m.amplitude_deg, m.normalising, request.tether,
+                                           c.title)});
       rows.push_back(row);
       table += fmt::format("  {:5g}  {:24s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
                            linear::describe_mode(name, m.mode), z(m.report), z(m.consistent), z(m.linearized), m.mac,
@@ -504,6 +509,22 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
             root_text(m.linearized), root_text(m.report));
     }
   csv.write();
+  {
+    // Independent files: one task each over the machine's cores; the first failure in row
+    // order is the one reported.
+    std::vector<json> written(response_jobs.size());
+    models::parallel_for(response_jobs.size(), static_cast<unsigned>(request.threads),
+                         [&](std::size_t i) {
+                           const ResponseJob& job = response_jobs[i];
+                           written[i] =
+                               write_response(*job.mode, job.axis, job.name, job.note, folder);
+                         });
+    for (std::size_t i = 0; i < response_jobs.size(); ++i)
+      if (!written[i].is_null()) {
+        rows[response_jobs[i].row]["response"] = written[i];
+        ++responses;
+      }
+  }
   std::vector<render::CrosscheckPlotRow> plot_rows;
   for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {

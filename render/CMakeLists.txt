@@ -19,6 +19,12 @@ endfunction()
 pkg_check_modules(CAIRO REQUIRED cairo)
 set(KYTOON_CAIRO_SONAME libcairo.so.2)
 kytoon_runtime_library(CAIRO ${KYTOON_CAIRO_SONAME})
+# libpng too is loaded on first use (png_library.cc): small, but only drawing needs it.
+pkg_check_modules(LIBPNG REQUIRED libpng16)
+set(KYTOON_PNG_SONAME libpng16.so.16)
+kytoon_runtime_library(LIBPNG ${KYTOON_PNG_SONAME})
+find_package(ZLIB REQUIRED)  # zlib.h: png_writer.cc's compression strategies (constants only)
+find_package(Threads REQUIRED)
 
 add_library(kytoon_render
   chart.cc
@@ -34,35 +40,31 @@ add_library(kytoon_render
   balloon_scene.cc
   hud.cc
   lazy_library.cc
-  cairo_library.cc)
+  cairo_library.cc
+  png_writer.cc
+  png_library.cc)
 add_library(kytoon::render ALIAS kytoon_render)
 target_include_directories(kytoon_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(kytoon_render SYSTEM PRIVATE ${CAIRO_INCLUDE_DIRS})
-target_compile_options(kytoon_render PRIVATE ${CAIRO_CFLAGS_OTHER})
+target_include_directories(kytoon_render SYSTEM PRIVATE
+  ${CAIRO_INCLUDE_DIRS} ${LIBPNG_INCLUDE_DIRS} ${ZLIB_INCLUDE_DIRS})
+target_compile_options(kytoon_render PRIVATE ${CAIRO_CFLAGS_OTHER} ${LIBPNG_CFLAGS_OTHER})
 set_source_files_properties(cairo_library.cc PROPERTIES
   COMPILE_DEFINITIONS KYTOON_CAIRO_SONAME="${KYTOON_CAIRO_SONAME}")
-target_link_libraries(kytoon_render PUBLIC fmt::fmt Eigen3::Eigen
+set_source_files_properties(png_library.cc PROPERTIES
+  COMPILE_DEFINITIONS KYTOON_PNG_SONAME="${KYTOON_PNG_SONAME}")
+target_link_libraries(kytoon_render PUBLIC fmt::fmt Eigen3::Eigen Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} kytoon_warnings)
 
-# The OSMesa backend and the PNG frame writer. Never link (or load) libGL as well (STYLE.md):
+# The OSMesa backend. Never link (or load) libGL as well (STYLE.md):
 # with both, glGetString returns NULL and nothing draws.
 pkg_check_modules(OSMESA REQUIRED osmesa)
 set(KYTOON_OSMESA_SONAME libOSMesa.so.8)
 kytoon_runtime_library(OSMESA ${KYTOON_OSMESA_SONAME})
-# libpng too is loaded on first use (png_library.cc): small, but only rendering needs it.
-pkg_check_modules(LIBPNG REQUIRED libpng16)
-set(KYTOON_PNG_SONAME libpng16.so.16)
-kytoon_runtime_library(LIBPNG ${KYTOON_PNG_SONAME})
-find_package(ZLIB REQUIRED)  # zlib.h: png_writer.cc's compression strategies (constants only)
-find_package(Threads REQUIRED)
-add_library(kytoon_render_gl gl_renderer.cc png_writer.cc osmesa_library.cc png_library.cc)
+add_library(kytoon_render_gl gl_renderer.cc osmesa_library.cc)
 add_library(kytoon::render_gl ALIAS kytoon_render_gl)
-target_include_directories(kytoon_render_gl SYSTEM PRIVATE
-  ${OSMESA_INCLUDE_DIRS} ${LIBPNG_INCLUDE_DIRS} ${ZLIB_INCLUDE_DIRS})
-target_compile_options(kytoon_render_gl PRIVATE ${OSMESA_CFLAGS_OTHER} ${LIBPNG_CFLAGS_OTHER})
+target_include_directories(kytoon_render_gl SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
+target_compile_options(kytoon_render_gl PRIVATE ${OSMESA_CFLAGS_OTHER})
 set_source_files_properties(osmesa_library.cc PROPERTIES
   COMPILE_DEFINITIONS KYTOON_OSMESA_SONAME="${KYTOON_OSMESA_SONAME}")
-set_source_files_properties(png_library.cc PROPERTIES
-  COMPILE_DEFINITIONS KYTOON_PNG_SONAME="${KYTOON_PNG_SONAME}")
 target_link_libraries(kytoon_render_gl PUBLIC kytoon::render Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} kytoon_warnings)

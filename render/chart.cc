@@ -2,7 +2,9 @@
 // places), computed once with a measuring context, then the same drawing code run on an
 // image surface (PNG) and an SVG surface, so the two files show the same picture.
 #include "render/chart.h"
+
 #include "render/drawing_error.h"
+#include "render/png_writer.h"
 
 #include <cairo-svg.h>
 #include <cairo.h>
@@ -1390,9 +1392,33 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
     cairo_set_font_options(cr.get(), fonts.p);
     draw(cr.get(), figure, L, &report.texts, &report.text_boxes);
     check(cairo_status(cr.get()), "drawing", png);
-    const fs::path tmp = with_suffix(png, ".partial");
-    check(cairo_surface_write_to_png(surface.get(), tmp.c_str()), "cairo_surface_write_to_png", png);
-    commit_file(tmp, png);
+    // Encoded by render/png_writer at level 2 (SUB filter, zlib level 2): on the cross-check's
+    // charts 30 % larger files than libpng's defaults (level 6, adaptive filters), which
+    // took 40 % of a one-speed cross-check's time; level 1 (Z_RLE) doubles the size, since
+    // antialiased text breaks the runs.
+    cairo_surface_flush(surface.get());
+    const unsigned char* data = cairo_image_surface_get_data(surface.get());
+    const int stride = cairo_image_surface_get_stride(surface.get());
+    Image image;
+    image.width = figure.width;
+    image.height = figure.height;
+    image.rgba.resize(4 * static_cast<std::size_t>(figure.width) * static_cast<std::size_t>(figure.height));
+    for (int y = 0; y < figure.height; ++y) {
+      // RGB24: one native-endian 32-bit word per pixel, 0xXXRRGGBB.
+      const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      for (int x = 0; x < figure.width; ++x) {
+        std::uint8_t* px = image.pixel(x, y);
+        px[0] = static_cast<std::uint8_t>(row[x] >> 16);
+        px[1] = static_cast<std::uint8_t>(row[x] >> 8);
+        px[2] = static_cast<std::uint8_t>(row[x]);
+        px[3] = 255;
+      }
+    }
+    try {
+      write_png(png, image, 2);
+    } catch (const std::runtime_error&) {
+      throw InputError(png.string(), 0, "", "cannot write the figure");
+    }
   }
   {  // SVG, into memory first, so a title can be added and the file written whole.
     std::string doc;
