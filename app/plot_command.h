@@ -44,7 +44,9 @@ inline constexpr double kMaxPlotRange = 1e6;
 // into the plot folder (above); every plot is staged and the folder written only when all
 // succeeded. Prints what it wrote to `out`. Throws kytoon::InputError if DIR holds no sweep
 // result, a table is malformed, a range is not finite with lo < hi within kMaxPlotRange, or
-// the plot folder holds something else than earlier plots.
+// the plot folder holds something else than earlier plots. A `kytoon simulate` result (or
+// one case folder of it) goes to app/simulation_plot.h instead: its time histories. A folder
+// that is neither is refused, naming both kinds.
 void run_plot_command(const PlotRequest& request, std::ostream& out);
 
 // The plots of one axis folder into that folder (used by `kytoon sweep --plots` on its
