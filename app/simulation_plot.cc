@@ -53,18 +53,27 @@ fs::path simulation_root(const fs::path& dir) {
   return shown;
 }
 
-// A number of summary.json at `key` (a path of object keys), or nothing if absent; InputError
-// if it is there but not a number.
-std::optional<double> number_at(const nlohmann::json& j, std::initializer_list<const char*> key,
-                                const fs::path& file) {
+// The value of summary.json at `key` (a path of object keys) and the key's dotted name, or
+// null if it is absent or null.
+const nlohmann::json* value_at(const nlohmann::json& j, std::initializer_list<const char*> key,
+                               std::string& name) {
   const nlohmann::json* at = &j;
-  std::string name;
   for (const char* k : key) {
     if (!name.empty()) name += '.';
     name += k;
-    if (!at->is_object() || !at->contains(k) || (*at)[k].is_null()) return std::nullopt;
+    if (!at->is_object() || !at->contains(k) || (*at)[k].is_null()) return nullptr;
     at = &(*at)[k];
   }
+  return at;
+}
+
+// A number of summary.json at `key`, or nothing if absent; InputError if it is there but not
+// a finite number.
+std::optional<double> number_at(const nlohmann::json& j, std::initializer_list<const char*> key,
+                                const fs::path& file) {
+  std::string name;
+  const nlohmann::json* at = value_at(j, key, name);
+  if (!at) return std::nullopt;
   if (!at->is_number() || !std::isfinite(at->get<double>()))
     throw InputError(file.string(), 0, name, "expected a finite number");
   return at->get<double>();
@@ -72,14 +81,9 @@ std::optional<double> number_at(const nlohmann::json& j, std::initializer_list<c
 
 std::optional<std::string> text_at(const nlohmann::json& j, std::initializer_list<const char*> key,
                                    const fs::path& file) {
-  const nlohmann::json* at = &j;
   std::string name;
-  for (const char* k : key) {
-    if (!name.empty()) name += '.';
-    name += k;
-    if (!at->is_object() || !at->contains(k) || (*at)[k].is_null()) return std::nullopt;
-    at = &(*at)[k];
-  }
+  const nlohmann::json* at = value_at(j, key, name);
+  if (!at) return std::nullopt;
   if (!at->is_string()) throw InputError(file.string(), 0, name, "expected a text");
   return at->get<std::string>();
 }
