@@ -97,25 +97,33 @@ void validate(const MovieSettings& s) {
 
 namespace {
 
-// Where the close-up's wind arrow lies: inside the box of the balloon's motion, in its
-// lower downwind corner (the bridle and the tether leave the balloon below its nose and run
-// upwind, so that corner stays clear of them; the heads-up display covers the top of the
-// image). None in the front view, where it would point at the camera, nor in plan, where
-// every part of the box is under the balloon at some time: there the heads-up line says
-// where the wind comes from.
+// Where the close-up's wind arrow lies: in a strip added below the box of the balloon's
+// motion (arrow_room), at its downwind end, where it is clear of the hull, the fins (which
+// fill the box's lower downwind corner on a large or tightly framed balloon), the bridle and
+// the tether, which leave the balloon below its nose and run upwind; the heads-up display
+// covers the top of the image. None in the front view, where it would point at the camera,
+// nor in plan, where every part of the box is under the balloon at some time: there the
+// heads-up line says where the wind comes from.
 struct ArrowPlace {
   Vector3d at;         // the point passed to add_wind_arrow (its c.m. argument)
   double clearance_m;  // tip this far upwind of `at`
   double length_m;
 };
-constexpr double kCloseArrowLength = 3.0;  // m: about 40 % of the hull's length
-constexpr double kCloseArrowInset = 0.4;   // m from the box's faces to the arrow's axis
+constexpr double kCloseArrowLength = 3.0;  // m: about 40 % of the LRC hull's length
+constexpr double kCloseArrowInset = 0.4;   // m from the box's downwind face to the tip
+
+// The height of the strip below the balloon's box that holds the close-up's arrow, m: an
+// eighth of the box's height, at least 0.8 m (twice the arrow head's radius and room).
+double arrow_room(const render::Bounds& b) { return std::max(0.125 * b.size().z(), 0.8); }
+
+bool has_close_up_arrow(render::CameraKind camera) {
+  return camera != render::CameraKind::front && camera != render::CameraKind::plan;
+}
 
 std::optional<ArrowPlace> close_up_arrow(render::CameraKind camera, const render::Bounds& b) {
-  if (camera == render::CameraKind::front || camera == render::CameraKind::plan)
-    return std::nullopt;
+  if (!has_close_up_arrow(camera)) return std::nullopt;
   const double length = std::min(kCloseArrowLength, 0.4 * b.size().x());
-  const Vector3d tip(b.hi.x() - kCloseArrowInset, b.centre().y(), b.hi.z() - kCloseArrowInset);
+  const Vector3d tip(b.hi.x() - kCloseArrowInset, b.centre().y(), b.hi.z() + 0.5 * arrow_room(b));
   return ArrowPlace{tip, 0.0, length};
 }
 
@@ -165,6 +173,8 @@ MovieScene::MovieScene(const models::BalloonParameters& p, const Motion& solid_m
   system_bounds.extend(Vector3d::Zero());  // the winch
   // The chase camera always follows the balloon close up.
   framed = close_up || camera == render::CameraKind::chase ? balloon_bounds : system_bounds;
+  // The strip below the balloon's box that holds the close-up's wind arrow.
+  if (close_up && has_close_up_arrow(camera)) framed.hi.z() += arrow_room(balloon_bounds);
   // Room for the heads-up display, whose lines cover the top 12-15 % of the frame: the
   // close-up's box grown upward on the image by kHudRoom of its height, so that the balloon
   // sits below the text (the chase camera keeps the c.m. on the image centre instead).
