@@ -29,32 +29,35 @@ std::optional<int> decimals(double v) {
 
 }  // namespace
 
-// The speeds VMIN + i DELV as the decimals they stand for: with d the decimals of VMIN and
-// DELV (0.5 and 0.05: d = 2), the integers VMIN 10^d and DELV 10^d are exact, so
-// (VMIN 10^d + i DELV 10^d) / 10^d is one correctly rounded division: the double nearest
+// first + i step, i = 0 .. count-1, as the decimals they stand for: with d the decimals of
+// first and step (0.5 and 0.05: d = 2), the integers first 10^d and step 10^d are exact, so
+// (first 10^d + i step 10^d) / 10^d is one correctly rounded division: the double nearest
 // the decimal speed, the same as reading its text (0.85, not 0.8500000000000001 as
 // 0.5 + 7 * 0.05 gives in binary). Where the inputs have no short decimal form, or the
-// integers would not be exact, VMIN + i DELV in binary as before.
-std::vector<double> case_speeds(const CaseConfig& c) {
-  if (c.speed_list) return *c.speed_list;
-  const auto& p = c.params;
+// integers would not be exact, first + i step in binary.
+std::vector<double> decimal_steps(double first, double step, int count) {
   std::vector<double> v;
-  v.reserve(static_cast<std::size_t>(std::clamp(p.NVEL, 0, models::kMaxSpeeds)));
-  const auto dv = decimals(p.VMIN), dd = decimals(p.DELV);
+  v.reserve(static_cast<std::size_t>(std::clamp(count, 0, models::kMaxSpeeds)));
+  const auto dv = decimals(first), dd = decimals(step);
   if (dv && dd) {
     const int d = std::max(*dv, *dd);
     const double scale = std::pow(10.0, d);  // exact for d <= 22
-    const double a = std::round(p.VMIN * scale), b = std::round(p.DELV * scale);
+    const double a = std::round(first * scale), b = std::round(step * scale);
     constexpr double kExact = 9007199254740992.0;  // 2^53: integers up to it are exact
-    const double last = a + std::max(p.NVEL - 1, 0) * b;
-    if (a / scale == p.VMIN && b / scale == p.DELV && std::abs(a) <= kExact &&
+    const double last = a + std::max(count - 1, 0) * b;
+    if (a / scale == first && b / scale == step && std::abs(a) <= kExact &&
         std::abs(b) <= kExact && std::abs(last) <= kExact) {
-      for (int i = 0; i < p.NVEL; ++i) v.push_back((a + i * b) / scale);
+      for (int i = 0; i < count; ++i) v.push_back((a + i * b) / scale);
       return v;
     }
   }
-  for (int i = 0; i < p.NVEL; ++i) v.push_back(p.VMIN + i * p.DELV);
+  for (int i = 0; i < count; ++i) v.push_back(first + i * step);
   return v;
+}
+
+std::vector<double> case_speeds(const CaseConfig& c) {
+  if (c.speed_list) return *c.speed_list;
+  return decimal_steps(c.params.VMIN, c.params.DELV, c.params.NVEL);
 }
 
 void validate_case(const CaseConfig& c) {

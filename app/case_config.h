@@ -62,8 +62,14 @@ struct CaseConfig {
   HullTable hull;                 // the [hull] table, if any (decks have none)
 };
 
-// The wind speeds of a case: the explicit list if given, else VMIN + i DELV, i < NVEL.
+// The wind speeds of a case: the explicit list if given, else VMIN + i DELV, i < NVEL, as
+// decimal_steps gives them.
 std::vector<double> case_speeds(const CaseConfig& c);
+
+// first + i step for i = 0 .. count-1, each the double nearest its decimal value when first
+// and step have short decimal forms (0.5 and 0.05 give 0.85, not binary's
+// 0.8500000000000001); else the binary sums.
+std::vector<double> decimal_steps(double first, double step, int count);
 
 // Checks what the models cannot run with (throws InputError naming file, line and key):
 // every NAMELIST variable finite and in its range (models::check_parameter_value: NVEL an

@@ -55,7 +55,9 @@ std::vector<double> requested_speeds(const CrosscheckRequest& r) {
       throw InputError("command line", 0, "--speed-range",
                        fmt::format("{} {} {} gives {:.3g} speeds, more than {}", a, b, d,
                                    std::floor((b - a) / d) + 1, kMaxCrosscheckSpeeds));
-    for (int k = 0; a + k * d <= b + 1e-9 * d; ++k) v.push_back(a + k * d);
+    int count = 0;
+    while (a + count * d <= b + 1e-9 * d) ++count;
+    for (double V : decimal_steps(a, d, count)) v.push_back(V);
   }
   if (v.empty())
     throw InputError("command line", 0, "--speed", "the wind speed is missing: give --speed V");
@@ -318,7 +320,7 @@ std::vector<CheckedPoint> check_case(const CrosscheckRequest& request, const Che
 
 // The stem of a mode's response table and plot at its speed: response-<mode>-V<speed>.
 std::string response_stem(const sim::CrosscheckMode& m) {
-  return fmt::format("response-{}-V{:g}", m.mode, m.V);
+  return fmt::format("response-{}-V{}", m.mode, m.V);
 }
 
 // A coordinate's column in response.csv (lengths in m, angles in deg) and its plot label.
@@ -509,22 +511,6 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
             root_text(m.linearized), root_text(m.report));
     }
   csv.write();
-  {
-    // Independent files: one task each over the machine's cores; the first failure in row
-    // order is the one reported.
-    std::vector<json> written(response_jobs.size());
-    models::parallel_for(response_jobs.size(), static_cast<unsigned>(request.threads),
-                         [&](std::size_t i) {
-                           const ResponseJob& job = response_jobs[i];
-                           written[i] =
-                               write_response(*job.mode, job.axis, job.name, job.note, folder);
-                         });
-    for (std::size_t i = 0; i < response_jobs.size(); ++i)
-      if (!written[i].is_null()) {
-        rows[response_jobs[i].row]["response"] = written[i];
-        ++responses;
-      }
-  }
   std::vector<render::CrosscheckPlotRow> plot_rows;
   for (const auto& [axis, pt, physical] : points)
     for (const sim::CrosscheckMode& m : pt.modes) {
@@ -550,6 +536,23 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                             request.tether, settings.segments, request.added_mass,
                             linear::option_name(settings.aero_axes), settings.amplitude_deg);
   render::write_crosscheck_plot(plot_rows, po, folder / "crosscheck");
+  {
+    // Independent files: one task each over the machine's cores, after the chart above has
+    // set up cairo and its fonts on this thread; the first failure in row order is the one
+    // reported.
+    std::vector<json> written(response_jobs.size());
+    models::parallel_for(response_jobs.size(), static_cast<unsigned>(request.threads),
+                         [&](std::size_t i) {
+                           const ResponseJob& job = response_jobs[i];
+                           written[i] =
+                               write_response(*job.mode, job.axis, job.name, job.note, folder);
+                         });
+    for (std::size_t i = 0; i < response_jobs.size(); ++i)
+      if (!written[i].is_null()) {
+        rows[response_jobs[i].row]["response"] = written[i];
+        ++responses;
+      }
+  }
   json axes = json::array();
   for (const Axis a : k.axes) axes.push_back(linear::axis_name(a));
   json j = {
@@ -589,7 +592,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
         std::vector<double> times;
         for (int i = 0; i / request.movie.fps <= T + 1e-9; ++i) times.push_back(i / request.movie.fps);
         const auto [solid, ghost] = crosscheck_motions(m, pt.linearization.equilibrium, times);
-        const fs::path movie = folder / fmt::format("movie-{}-V{:g}", m.mode, m.V);
+        const fs::path movie = folder / fmt::format("movie-{}-V{}", m.mode, m.V);
         fs::create_directories(movie);
         movies += fmt::format("  movie of {} at {:g} m/s: {}\n", m.mode, m.V,
                               write_movie(movie, c.params, solid, &ghost, request.movie, {},

@@ -555,9 +555,10 @@ ModeplotCase read_sweep_mode(const fs::path& case_dir, const std::string& mode, 
     if (speed < speeds.front() || speed > speeds.back())
       throw InputError(modes.path.string(), 0, "--speed",
                        fmt::format("V = {} m/s is outside the sweep's range: mode {} is "
-                                   "tabulated at {}; a speed between two of its rows is "
-                                   "solved there",
-                                   speed, mode, speed_list(speeds)));
+                                   "tabulated at {}; give a speed from {} to {} m/s (one "
+                                   "between two rows is solved there)",
+                                   speed, mode, speed_list(speeds), speeds.front(),
+                                   speeds.back()));
     // The mode's rows just below and just above V.
     std::optional<std::size_t> lo, hi;
     for (std::size_t i = 0; i < modes.rows.size(); ++i) {

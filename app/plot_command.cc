@@ -188,6 +188,19 @@ void write_axis_plots(const fs::path& axis_dir, const fs::path& plot_dir, const 
   check_range(request.re_range, "--re-range");
   check_range(request.im_range, "--im-range");
   const render::RootPlotData data = read_axis_plot_data(axis_dir, &out);
+  if (request.v_range) {
+    // A window holding none of the sweep's speeds would draw empty panels.
+    const std::vector<double> speeds = render::sweep_speeds(data);
+    const auto [lo, hi] = *request.v_range;
+    if (!speeds.empty() && std::none_of(speeds.begin(), speeds.end(),
+                                        [&](double V) { return V >= lo && V <= hi; }))
+      throw InputError("command line", 0, "--v-range",
+                       fmt::format("no speed of the sweep in {} lies in {} .. {} m/s; it covers "
+                                   "{} .. {} m/s",
+                                   axis_dir.string(), lo, hi,
+                                   *std::min_element(speeds.begin(), speeds.end()),
+                                   *std::max_element(speeds.begin(), speeds.end())));
+  }
   render::RootPlotOptions o;
   o.symbol_cycling = request.symbol_cycling;
   o.v_range = request.v_range;
@@ -204,7 +217,7 @@ void write_axis_plots(const fs::path& axis_dir, const fs::path& plot_dir, const 
   out << fmt::format("  wrote {}.{{png,svg}}: {} branches; {}, {}\n",
                      (dir / "speed_plot").string(), data.branches.size(),
                      off_text(speed.off_scale_im, "frequency", "frequencies"),
-                     off_text(speed.off_scale_re, "decay rate", "decay rates"));
+                     off_text(speed.off_scale_re, "growth rate", "growth rates"));
   out << fmt::format("  wrote {}.{{png,svg}}: {}\n", (dir / "root_locus").string(),
                      off_text(locus.off_scale, "root", "roots"));
 }

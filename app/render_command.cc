@@ -397,7 +397,7 @@ RenderJob linear_job(const RenderRequest& r, const fs::path& case_dir) {
       r.steady ? "; growth removed (--steady)" : ""));
   job.motion = linear_mode_motion(job.p, m, name, amplitude, r.steady, times);
   job.motion.notes.insert(job.motion.notes.end(), extra.begin(), extra.end());
-  job.stem = fmt::format("render-{}-V{:g}", name, m.V);
+  job.stem = fmt::format("render-{}-V{}", name, m.V);
   return job;
 }
 

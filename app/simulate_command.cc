@@ -332,6 +332,7 @@ std::pair<nlohmann::json, std::string> response_summary(const std::vector<sim::S
   const Row rows[] = {
       {"pitch_deg", "pitch", "deg", 3, [](const sim::Sample& s) { return s.euler_deg.y(); }},
       {"yaw_deg", "yaw", "deg", 3, [](const sim::Sample& s) { return s.euler_deg.z(); }},
+      {"roll_deg", "roll", "deg", 3, [](const sim::Sample& s) { return s.euler_deg.x(); }},
       {"tension_winch", "tension at the winch", "N", 2,
        [](const sim::Sample& s) { return s.tension_winch; }},
       {"tension_top", "tension at the balloon", "N", 2,

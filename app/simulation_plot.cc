@@ -291,7 +291,14 @@ void run_simulation_plot_command(const PlotRequest& request,
   const bool elsewhere = request.out && !same_folder(*request.out, root);
   const fs::path target = elsewhere ? fs::path(*request.out) : root;
   const ResultKind kind = elsewhere ? ResultKind::plot : ResultKind::simulate;
-  check_output_folder(target, kind, elsewhere && request.force, elsewhere ? "--out" : "DIR");
+  try {
+    check_output_folder(target, kind, elsewhere && request.force, elsewhere ? "--out" : "DIR");
+  } catch (const InputError& e) {
+    if (elsewhere) throw;
+    // The simulation folder itself cannot take the figures: say where else they can go.
+    throw InputError(e.file(), e.line(), e.key(),
+                     e.detail() + ", or give --out OTHER to write the figures elsewhere");
+  }
   StagedDirectory staged(target, kind, elsewhere && request.force, WriteMode::merge);
   std::string printed;
   for (const std::size_t i : chosen) {

@@ -1416,8 +1416,12 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
     }
     try {
       write_png(png, image, 2);
-    } catch (const std::runtime_error&) {
-      throw InputError(png.string(), 0, "", "cannot write the figure");
+    } catch (const std::runtime_error& e) {
+      // write_png's message, "write_png: <file>: <why>", without the part this one names.
+      std::string why = e.what();
+      const std::string prefix = "write_png: " + png.string() + ": ";
+      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+      throw InputError(png.string(), 0, "", fmt::format("cannot write the figure: {}", why));
     }
   }
   {  // SVG, into memory first, so a title can be added and the file written whole.
@@ -1440,7 +1444,7 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
     const auto close = open == std::string::npos ? open : doc.find('>', open);
     if (close != std::string::npos && !figure.title.empty())
       doc.insert(close + 1, "\n<title>" + xml_escape(figure.title) + "</title>");
-    const fs::path tmp = with_suffix(svg, ".partial");
+    const fs::path tmp = temporary_name(svg);
     {
       std::ofstream f(tmp, std::ios::binary);
       f << doc;

@@ -146,7 +146,7 @@ void add_source_key(Figure& fig, bool any_fitted, bool any_spread) {
                           kDarkGrey, 0, {}, Marker::square, kSquareSize, false});
 }
 
-// One speed: each axis's roots in the complex plane, decay rate Re(lambda) across and
+// One speed: each axis's roots in the complex plane, growth rate Re(lambda) across and
 // frequency Im(lambda) up (as the root locus), every mode's three roots at one place,
 // labelled with the mode and the roots; the fitted spread as a cross of bars.
 Figure single_speed_figure(const std::vector<CrosscheckPlotRow>& rows,
@@ -333,7 +333,7 @@ Figure crosscheck_figure(const std::vector<CrosscheckPlotRow>& rows, const Cross
                             kDarkGrey, 0, {}, Marker::square, kSquareSize, false});
   }
   if (fig.legend.empty()) fig.legend_place = LegendPlace::none;  // not the series fallback
-  // The speed plot's order (render/root_plots.h): frequency above, decay rate below.
+  // The speed plot's order (render/root_plots.h): frequency above, growth rate below.
   fig.panels = {std::move(freq), std::move(decay)};
   return fig;
 }

@@ -3,9 +3,9 @@
 // model linearized about its equilibrium, and the root fitted to the nonlinear model's
 // response.
 //  - Several speeds: against wind speed V, two panels on one V axis in the order of the
-//    speed plot (render/root_plots.h): frequency Im(lambda) above, decay rate Re(lambda)
+//    speed plot (render/root_plots.h): frequency Im(lambda) above, growth rate Re(lambda)
 //    below with the unstable side Re > 0 tinted.
-//  - One speed: the roots in the complex plane, decay rate Re(lambda) across and frequency
+//  - One speed: the roots in the complex plane, growth rate Re(lambda) across and frequency
 //    Im(lambda) up (as the root locus), one panel per axis; each mode's symbols labelled
 //    with the mode and its fitted, linearized and report roots.
 //

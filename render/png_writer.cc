@@ -68,10 +68,12 @@ bool encode(std::FILE* file, int width, int height, png_bytepp rows, bool alpha,
   return true;
 }
 
+
+}  // namespace
+
 std::filesystem::path temporary_name(const std::filesystem::path& path) {
   static std::atomic<unsigned long> counter{0};
-  // Hidden, and not ending in .png, so that nothing mistakes it for a finished frame. (Built
-  // with append: GCC 12 gives a false -Wrestrict for "." + std::string.)
+  // (Built with append: GCC 12 gives a false -Wrestrict for "." + std::string.)
   std::string name(1, '.');
   name.append(path.filename().string())
       .append(".tmp")
@@ -82,8 +84,6 @@ std::filesystem::path temporary_name(const std::filesystem::path& path) {
   tmp.replace_filename(name);
   return tmp;
 }
-
-}  // namespace
 
 void write_png(const std::filesystem::path& path, const Image& image, int compression_level,
                PngChannels channels) {

@@ -41,6 +41,11 @@ enum class PngChannels {
 void write_png(const std::filesystem::path& path, const Image& image, int compression_level = 1,
                PngChannels channels = PngChannels::rgb);
 
+// A name for a file being written that will be renamed to `path`: in the same folder, hidden
+// and not ending in path's extension (nothing mistakes it for a finished file), unique to
+// this process and this call (so that no two writers, threads or processes, share it).
+std::filesystem::path temporary_name(const std::filesystem::path& path);
+
 // Reads any PNG (libpng's simplified API), converted to 8-bit RGBA; alpha is 255 where the
 // file has none. For tests and golden-image comparisons. Throws std::runtime_error naming
 // the file.

@@ -385,7 +385,7 @@ SpeedPanels speed_panels(Range vr, Range rr, Range ir) {
   freq.y = {"Im(\u03bb) (rad/s)", ir, 7, false};
   decay.y = {"Re(\u03bb) (1/s): > 0 grows", rr, 7, true};
   freq.off_scale = {"frequency", "frequencies", false};
-  decay.off_scale = {"decay rate", "decay rates", false};
+  decay.off_scale = {"growth rate", "growth rates", false};
 
   if (rr.hi > 0) {
     decay.shades.push_back({vr, {0, rr.hi}, kUnstableTint, 0.07});

@@ -67,7 +67,7 @@ struct RootPlotOptions {
 };
 
 struct PlotReport {
-  // Speed plot: frequencies / decay rates (of points inside the V range) outside the Im / Re
+  // Speed plot: frequencies / growth rates (of points inside the V range) outside the Im / Re
   // range. Root locus: off_scale_re counts points with Re outside its range, off_scale_im
   // those with Re inside and Im outside. off_scale is their sum (the number written).
   int off_scale_im = 0, off_scale_re = 0, off_scale = 0;
@@ -120,7 +120,7 @@ std::string speed_decimal(double v);
 std::vector<double> sweep_speeds(const RootPlotData& data);
 
 // Scene extraction (pure): the figures the writers draw.
-// The two empty panels of a plot against wind speed: frequency Im(lambda) and decay rate
+// The two empty panels of a plot against wind speed: frequency Im(lambda) and growth rate
 // Re(lambda) over V range `v`, with the unstable region (Re > 0) tinted and labelled and the
 // zero rule drawn.
 struct SpeedPanels {

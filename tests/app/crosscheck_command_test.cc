@@ -367,6 +367,29 @@ TEST(CrosscheckCommand, WritesTheResponseAndItsFit) {
   EXPECT_FALSE(read_json(tmp.path() / "cc" / "crosscheck.json")["modes"][0].contains("response"));
 }
 
+// Speeds that agree to six digits are still two speeds: each has its own response files,
+// named by the speed's shortest exact text, also when written on two threads at once.
+TEST(CrosscheckCommand, CloseSpeedsKeepTheirOwnResponses) {
+  testing::TempDir tmp;
+  CrosscheckRequest r;
+  r.input = kScenario;
+  r.axis = "longitudinal";
+  r.speeds = {10.1234561, 10.1234562};
+  r.mode = "long-1";
+  r.threads = 2;
+  r.out = (tmp.path() / "cc").string();
+  std::ostringstream out;
+  run_crosscheck_command(r, out, false);
+  const auto j = read_json(tmp.path() / "cc" / "crosscheck.json");
+  ASSERT_EQ(j["modes"].size(), 2u);
+  EXPECT_EQ(j["modes"][0]["response"]["csv"], "response-long-1-V10.1234561.csv");
+  EXPECT_EQ(j["modes"][1]["response"]["csv"], "response-long-1-V10.1234562.csv");
+  for (const char* stem : {"response-long-1-V10.1234561", "response-long-1-V10.1234562"})
+    for (const char* ext : {".csv", ".png", ".svg"})
+      EXPECT_TRUE(std::filesystem::exists(tmp.path() / "cc" / (std::string(stem) + ext)))
+          << stem << ext;
+}
+
 TEST(LinearizeCommand, MatchesEveryModeOfBothAxes) {
   testing::TempDir tmp;
   CrosscheckRequest r;

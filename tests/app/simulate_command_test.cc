@@ -202,6 +202,7 @@ TEST_F(SimulateCommand, TheResponseSummaryIsThatOfTheTrajectory) {
     double printed_unit;  // the last printed digit: 3 decimals of deg, 2 of N
   };
   for (const Quantity& q : {Quantity{"pitch_deg", "pitch", 1e-3}, Quantity{"yaw_deg", "yaw", 1e-3},
+                            Quantity{"roll_deg", "roll", 1e-3},
                             Quantity{"tension_winch", "tension at the winch", 1e-2},
                             Quantity{"tension_top", "tension at the balloon", 1e-2}}) {
     SCOPED_TRACE(q.column);

@@ -87,7 +87,7 @@ TEST(CrosscheckPlot, TwoPanelsShareAVAxisThatCoversTheSpeeds) {
   const Figure fig = crosscheck_figure(sample_rows(), {"case", "sub", 1400, 1000});
   ASSERT_EQ(fig.panels.size(), 2u);
   EXPECT_TRUE(fig.share_x);
-  // The speed plot's order (render/root_plots.h): frequency above, decay rate below.
+  // The speed plot's order (render/root_plots.h): frequency above, growth rate below.
   EXPECT_NE(fig.panels[0].y.label.find("Im("), std::string::npos);
   EXPECT_NE(fig.panels[1].y.label.find("Re("), std::string::npos);
   for (const auto& p : fig.panels) {

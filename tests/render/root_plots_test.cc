@@ -318,7 +318,7 @@ TEST(RootPlots, ScalesHoldTheBulkAndCountTheFarPointsOffScale) {
     EXPECT_GE(r.im.hi, 6.045) << locus;
     EXPECT_LE(r.im.hi, 12.5) << locus;
     // The off-scale count is exactly the points above the drawn range (none is below it,
-    // and every decay rate is on scale).
+    // and every growth rate is on scale).
     int above = 0;
     for (const auto& b : d.branches)
       for (double im : b.im) above += im > r.im.hi;
@@ -473,7 +473,7 @@ TEST(RootPlots, SpeedPlotCountsFrequenciesOffScaleAsVplot) {
   EXPECT_EQ(r.off_scale_re, 0);
   EXPECT_DOUBLE_EQ(r.im.hi, 7);
   EXPECT_LT(r.im.lo, 0);                  // room for real roots (Im = 0) above the frame
-  EXPECT_LE(r.re.lo, -0.05 * 51);         // all decay rates inside
+  EXPECT_LE(r.re.lo, -0.05 * 51);         // all growth rates inside
   EXPECT_GT(r.re.hi, -0.5 + 0.03 * 51);
   EXPECT_DOUBLE_EQ(r.v.lo, 0);
   EXPECT_DOUBLE_EQ(r.v.hi, 55);
@@ -742,6 +742,14 @@ TEST(PlotCommand, BadInputNamesFileLineAndColumn) {
   fs::remove(tmp.path() / "longitudinal" / "critical.csv");
   EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, std::make_pair(5.0, 1.0), {}, {}, {}}, out),
                InputError);
+  // A speed window holding none of the sweep's speeds (1 and 2 m/s) would draw empty panels.
+  try {
+    app::run_plot_command({tmp.path().string(), false, std::make_pair(5.0, 6.0), {}, {}, {}}, out);
+    ADD_FAILURE() << "an empty --v-range was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "--v-range");
+    EXPECT_NE(e.detail().find("it covers 1 .. 2 m/s"), std::string::npos) << e.what();
+  }
   // Malformed summary.json.
   write_file(tmp.path() / "longitudinal" / "summary.json", "{\"case\": ");
   EXPECT_THROW(app::run_plot_command({tmp.path().string(), false, {}, {}, {}, {}}, out), InputError);
