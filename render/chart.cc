@@ -542,13 +542,13 @@ void place_labels(cairo_t* cr, const Panel& panel, Layout& L, PanelLayout& pl) {
     // pushes it a little away from its point rather than onto another label or off the plot
     // (an optional label that finds no place beside its point is left out instead).
     constexpr int kMaxRings = 5;
-    const int kRings = lab.optional ? 1 : kMaxRings;
+    const int rings_used = lab.optional ? 1 : kMaxRings;
     std::array<std::vector<Box>, kMaxRings> rings;
     for (const auto& a : lab.at) {
       if (!pl.t.drawable(a.x, a.y)) continue;
       const Point p{pl.t.px(a.x), pl.t.py(a.y)};
       if (lab.around) {
-        for (int k = 0; k < kRings; ++k)
+        for (int k = 0; k < rings_used; ++k)
           for (const auto& b : around(p, w, h, lab.gap * L.s + k * h)) rings[k].push_back(b);
       } else {
         rings[0].push_back({p.x - w / 2, p.y - h / 2, p.x + w / 2, p.y + h / 2});
@@ -576,7 +576,7 @@ void place_labels(cairo_t* cr, const Panel& panel, Layout& L, PanelLayout& pl) {
     // The free place covering the fewest lines and points, the nearest ring on a tie.
     std::optional<Box> best;
     int best_cost = std::numeric_limits<int>::max();
-    for (int k = 0; k < kRings && best_cost > 0; ++k)
+    for (int k = 0; k < rings_used && best_cost > 0; ++k)
       for (const auto& b : rings[k]) {
         if (!inside(b, area) || !free(b)) continue;
         const int cost = covered(pl, b);
@@ -1402,10 +1402,12 @@ FigureReport write_figure(const Figure& figure, const fs::path& stem) {
     Image image;
     image.width = figure.width;
     image.height = figure.height;
-    image.rgba.resize(4 * static_cast<std::size_t>(figure.width) * static_cast<std::size_t>(figure.height));
+    image.rgba.resize(4 * static_cast<std::size_t>(figure.width) *
+                      static_cast<std::size_t>(figure.height));
     for (int y = 0; y < figure.height; ++y) {
       // RGB24: one native-endian 32-bit word per pixel, 0xXXRRGGBB.
-      const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      const auto* row = reinterpret_cast<const std::uint32_t*>(
+          data + static_cast<std::ptrdiff_t>(y) * stride);
       for (int x = 0; x < figure.width; ++x) {
         std::uint8_t* px = image.pixel(x, y);
         px[0] = static_cast<std::uint8_t>(row[x] >> 16);

@@ -542,7 +542,8 @@ TEST(RootPlots, FilesDecodeAndCarryTitleAxesLegendAndCriticalSpeed) {
     const std::string svg = read_file(tmp.path() / (std::string(stem) + ".svg"));
     EXPECT_EQ(xml_root_if_well_formed(svg), "svg") << stem;
     EXPECT_NE(svg.find("<title>Synthetic balloon: longitudinal</title>"), std::string::npos);
-    EXPECT_FALSE(fs::exists(tmp.path() / (std::string(stem) + ".png.partial")));
+    for (const auto& e : fs::directory_iterator(tmp.path()))  // no temporary file left
+      EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
   }
   for (const auto* r : {&s, &l}) {
     EXPECT_TRUE(has_text(r->figure, "Synthetic balloon: longitudinal"));
