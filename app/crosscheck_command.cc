@@ -338,8 +338,7 @@ std::string response_label(const sim::ResponseHistory& h, std::size_t i) {
 // The poles of a mode's fit, by descending energy: root, energy share, whether it is the
 // selected one, and its terms in each coordinate in response.csv's units (m, deg):
 // exp(re (t - t_ref)) (cos cos(im t) + sin sin(im t)), t in s from the perturbation.
-json poles_json(const sim::CrosscheckMode& m, Axis axis) {
-  const sim::ResponseHistory h = sim::response_history(m, axis);
+json poles_json(const sim::CrosscheckMode& m, const sim::ResponseHistory& h) {
   json poles = json::array();
   for (std::size_t p = 0; p < m.fit.poles.size(); ++p) {
     const sim::FittedPole& f = m.fit.poles[p];
@@ -361,11 +360,9 @@ json poles_json(const sim::CrosscheckMode& m, Axis axis) {
 
 // Writes the mode's response-<mode>-V<speed>.csv and .png/.svg into `folder`: the record of
 // its perturbed simulation, the fitted sum and the selected term's envelope in the window.
-// Returns the files' json entry, or null when the simulation did not run.
-json write_response(const sim::CrosscheckMode& m, Axis axis, const std::string& name,
-                    const std::string& note, const fs::path& folder) {
-  if (m.record_t.empty()) return nullptr;
-  const sim::ResponseHistory h = sim::response_history(m, axis);
+// Returns the files' json entry. `h` is the mode's response_history.
+json write_response(const sim::CrosscheckMode& m, const sim::ResponseHistory& h,
+                    const std::string& name, const std::string& note, const fs::path& folder) {
   const std::string stem = response_stem(m);
   std::vector<std::string> cols = {"t", "in_window"};
   for (std::size_t i = 0; i < 3; ++i)
@@ -433,11 +430,11 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
   std::string table, weak_lines;
   int responses = 0;
   // Each mode's response table and plot, written after the loop, in parallel: row index,
-  // mode, axis, physical name, the plot's note.
+  // mode, its response history, physical name, the plot's note.
   struct ResponseJob {
     std::size_t row;
     const sim::CrosscheckMode* mode;
-    Axis axis;
+    sim::ResponseHistory history;
     std::string name, note;
   };
   std::vector<ResponseJob> response_jobs;
@@ -447,6 +444,10 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
       const bool weak_mac = weak(m.mac);
       const auto found = physical.find(m.mode);
       const std::string name = found == physical.end() ? std::string() : found->second;
+      // The record of the perturbed simulation, when it ran: for the poles' terms and the
+      // response files.
+      std::optional<sim::ResponseHistory> history;
+      if (!m.record_t.empty()) history = sim::response_history(m, axis);
       csv.number(m.V).text(m.mode).text(name).text(linear::axis_name(axis));
       for (Complex r : {m.report, m.consistent, m.linearized}) csv.number(r.real()).number(r.imag());
       json fitted = nullptr;
@@ -465,7 +466,7 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"residual_rms", m.fit.residual_rms},
                   {"samples", m.fit.samples},
                   {"model_order", m.fit.model_order},
-                  {"poles", poles_json(m, axis)}};
+                  {"poles", history ? poles_json(m, *history) : json::array()}};
       } else {
         for (int i = 0; i < 8; ++i) csv.text("");
       }
@@ -494,10 +495,11 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                   {"level1", l1},
                   {"level2", l2}};
       if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
-      response_jobs.push_back({rows.size(), &m, axis, name,
-                               fmt::format("{:g} deg perturbation of {}, {} tether; {}",
-                                           m.amplitude_deg, m.normalising, request.tether,
-                                           c.title)});
+      if (history)
+        response_jobs.push_back({rows.size(), &m, std::move(*history), name,
+                                 fmt::format("{:g} deg perturbation of {}, {} tether; {}",
+                                             m.amplitude_deg, m.normalising, request.tether,
+                                             c.title)});
       rows.push_back(row);
       table += fmt::format("  {:5g}  {:24s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
                            linear::describe_mode(name, m.mode), z(m.report), z(m.consistent), z(m.linearized), m.mac,
@@ -545,13 +547,11 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                          [&](std::size_t i) {
                            const ResponseJob& job = response_jobs[i];
                            written[i] =
-                               write_response(*job.mode, job.axis, job.name, job.note, folder);
+                               write_response(*job.mode, job.history, job.name, job.note, folder);
                          });
     for (std::size_t i = 0; i < response_jobs.size(); ++i)
-      if (!written[i].is_null()) {
-        rows[response_jobs[i].row]["response"] = written[i];
-        ++responses;
-      }
+      rows[response_jobs[i].row]["response"] = written[i];
+    responses = static_cast<int>(response_jobs.size());
   }
   json axes = json::array();
   for (const Axis a : k.axes) axes.push_back(linear::axis_name(a));
