@@ -191,7 +191,7 @@ void write_axis_plots(const fs::path& axis_dir, const fs::path& plot_dir, const 
   if (request.v_range) {
     // A window holding none of the sweep's speeds would draw empty panels.
     const std::vector<double> speeds = render::sweep_speeds(data);
-    const auto [lo, hi] = *request.v_range;
+    const double lo = request.v_range->first, hi = request.v_range->second;
     if (!speeds.empty() && std::none_of(speeds.begin(), speeds.end(),
                                         [&](double V) { return V >= lo && V <= hi; }))
       throw InputError("command line", 0, "--v-range",

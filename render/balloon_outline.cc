@@ -352,7 +352,8 @@ BalloonDrawing balloon_drawing(const models::BalloonParameters& p,
   // The load band: where the plane at the scaled depth meets the table's hull.
   const double depth = d.plan.load_band.front().z;
   if (const auto ends = stations_at(d.profile, depth)) {
-    const auto [s0, s1] = *ends;
+    // (Named, not a structured binding: the lambda below captures them.)
+    const double s0 = ends->first, s1 = ends->second;
     d.side.load_band = {{s0, -depth}, {s1, -depth}};
     const std::size_t n = kXLBAND.size();
     d.plan.load_band = reflected<BodyPoint>(n, [&](std::size_t i, double sign) {
