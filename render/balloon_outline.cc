@@ -146,25 +146,6 @@ double radius_at(std::span<const HullStation> prof, double s) {
   return a.r + (b.r - a.r) * (s - a.s) / (b.s - a.s);
 }
 
-// The first and the last station where the profile reaches radius h (nullopt if never), the
-// tail's station for a tail wider than h.
-std::optional<std::pair<double, double>> stations_at(std::span<const HullStation> prof, double h) {
-  std::optional<double> first, last;
-  for (std::size_t k = 0; k + 1 < prof.size(); ++k) {
-    const HullStation& a = prof[k];
-    const HullStation& b = prof[k + 1];
-    if ((a.r - h) * (b.r - h) > 0.0 || a.r == b.r) continue;
-    const double s = a.s + (h - a.r) / (b.r - a.r) * (b.s - a.s);
-    if (!first) first = s;
-    last = s;
-  }
-  if (!first) return std::nullopt;
-  // A tail wider than h: the plane meets the tail's disc, the band ends at the tail.
-  if (prof.back().r > h) last = prof.back().s;
-  if (!(*last > *first)) return std::nullopt;
-  return std::pair{*first, *last};
-}
-
 void fill_sizes(BalloonDrawing& d) {
   d.length_m = d.profile.back().s - d.profile.front().s;
   d.max_radius_m = 0.0;
@@ -229,6 +210,23 @@ void place_parameters_points(BalloonDrawing& d, const models::BalloonParameters&
 std::string number(double v) { return fmt::format("{:.4g}", v); }
 
 }  // namespace
+
+std::optional<std::pair<double, double>> stations_at(std::span<const HullStation> prof, double h) {
+  std::optional<double> first, last;
+  for (std::size_t k = 0; k + 1 < prof.size(); ++k) {
+    const HullStation& a = prof[k];
+    const HullStation& b = prof[k + 1];
+    if ((a.r - h) * (b.r - h) > 0.0 || a.r == b.r) continue;
+    const double s = a.s + (h - a.r) / (b.r - a.r) * (b.s - a.s);
+    if (!first) first = s;
+    last = s;
+  }
+  if (!first) return std::nullopt;
+  // A tail wider than h: the plane meets the tail's disc, the band ends at the tail.
+  if (prof.back().r > h) last = prof.back().s;
+  if (!(*last > *first)) return std::nullopt;
+  return std::pair{*first, *last};
+}
 
 std::optional<std::string> hull_table_problem(std::span<const HullStation> t,
                                               std::optional<std::size_t>* index) {

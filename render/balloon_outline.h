@@ -31,6 +31,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "models/balloon_parameters.h"
@@ -114,6 +115,10 @@ struct HullStation {
   double s = 0.0;  // distance aft of the nose along the axis, m
   double r = 0.0;  // radius, m
 };
+
+// The first and the last station where the piecewise linear profile `prof` reaches radius h
+// (nullopt if it never does), the tail's station for a tail wider than h.
+std::optional<std::pair<double, double>> stations_at(std::span<const HullStation> prof, double h);
 
 inline constexpr std::size_t kMinHullStations = 4;  // fewest stations of a hull table
 

@@ -150,18 +150,11 @@ Eigen::Matrix3d rotation(const Eigen::Quaterniond& q_EB, const char* who) {
 // ---------------------------------------------------------------------------------------
 // The drawing.
 
-struct ProfilePoint {
-  double s = 0.0;  // station aft of the nose, m
-  double r = 0.0;  // radius, m
-};
+using ProfilePoint = HullStation;  // station aft of the nose and radius, m
 
 // The drawing's half-profile, nose to tail, m (for the reference drawing the 23 points of
 // XBAL/YBAL).
-std::vector<ProfilePoint> data_profile(const BalloonDrawing& d) {
-  std::vector<ProfilePoint> v;
-  for (const HullStation& q : d.profile) v.push_back({q.s, q.r});
-  return v;
-}
+std::vector<ProfilePoint> data_profile(const BalloonDrawing& d) { return d.profile; }
 
 // Radius and slope dr/ds of the piecewise linear profile at station s (inside its range).
 std::pair<double, double> radius_at(const std::vector<ProfilePoint>& prof, double s) {
@@ -176,21 +169,9 @@ std::pair<double, double> radius_at(const std::vector<ProfilePoint>& prof, doubl
 // Where the piecewise linear profile first and last reaches radius h (the tail's station
 // for a tail wider than h).
 std::pair<double, double> stations_at_radius(const std::vector<ProfilePoint>& prof, double h) {
-  double first = 0.0, last = 0.0;
-  bool found = false;
-  for (std::size_t k = 0; k + 1 < prof.size(); ++k) {
-    const ProfilePoint& a = prof[k];
-    const ProfilePoint& b = prof[k + 1];
-    if ((a.r - h) * (b.r - h) > 0.0 || a.r == b.r) continue;
-    const double s = a.s + (h - a.r) / (b.r - a.r) * (b.s - a.s);
-    if (!found) first = s;
-    last = s;
-    found = true;
-  }
-  // A tail wider than h: the plane meets the tail's disc, the band ends at the tail.
-  if (found && prof.back().r > h) last = prof.back().s;
-  if (!found || !(last > first)) bad("the load band's plane does not cut the hull");
-  return {first, last};
+  const auto ends = stations_at(prof, h);
+  if (!ends) bad("the load band's plane does not cut the hull");
+  return *ends;
 }
 
 // Volume and centroid station of the profile's surface of revolution (sum of frustums).
