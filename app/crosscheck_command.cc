@@ -174,21 +174,30 @@ struct CheckCases {
 // the linear module and the nonlinear model of that axis alone (the two axes are uncoupled
 // at the symmetric equilibrium); linearize writes the nonlinear model's eigenvalues of both
 // axes (`nonlinear_both`). The case's speeds name the modes (the tracked sweep).
+CheckCase with_overrides(const CrosscheckRequest& r, CaseConfig c) {
+  CheckCase k{std::move(c), {}};
+  for (const auto& s : r.sets) apply_parameter_override(s, k.c);
+  k.axes = run_axes(k.c, r.axis);
+  return k;
+}
+
+// The variables a case's run reads (for the check of the --set overrides).
+ParameterUse parameter_use(const CrosscheckRequest& r, const CheckCase& k, bool nonlinear_both) {
+  const sim::AddedMass added_mass =
+      r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
+  const std::vector<Axis> nonlinear =
+      nonlinear_both ? std::vector<Axis>{Axis::longitudinal, Axis::lateral} : k.axes;
+  return ParameterUse{k.axes, nonlinear, added_mass, true};
+}
+
 CheckCases load_cases(const CrosscheckRequest& r, bool nonlinear_both) {
   const std::vector<CaseConfig> all = load_input(r.input);
   CheckCases out;
   out.choice = choose_cases(case_labels(all), r.case_choice, r.input);
-  const sim::AddedMass added_mass =
-      r.added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
   ParameterUse use;
   for (const std::size_t i : out.choice.indices) {
-    CheckCase k{all[i], {}};
-    for (const auto& s : r.sets) apply_parameter_override(s, k.c);
-    k.axes = run_axes(k.c, r.axis);
-    const std::vector<Axis> nonlinear =
-        nonlinear_both ? std::vector<Axis>{Axis::longitudinal, Axis::lateral} : k.axes;
-    add_use(use, ParameterUse{k.axes, nonlinear, added_mass, true});
-    out.cases.push_back(std::move(k));
+    out.cases.push_back(with_overrides(r, all[i]));
+    add_use(use, parameter_use(r, out.cases.back(), nonlinear_both));
   }
   check_overrides_used(r.sets, use, r.input);
   for (const CheckCase& k : out.cases) validate_case(k.c);
@@ -358,10 +367,23 @@ json poles_json(const sim::CrosscheckMode& m, const sim::ResponseHistory& h) {
   return poles;
 }
 
+// The json entry of a mode's response files (crosscheck.json's "response"): their names, the
+// samples and the fit window. `h` is the mode's response_history.
+json response_entry(const sim::CrosscheckMode& m, const sim::ResponseHistory& h) {
+  const std::string stem = response_stem(m);
+  json j = {{"csv", stem + ".csv"},
+            {"plot", stem + ".png"},
+            {"samples", h.t.size()},
+            {"dt", h.t.size() > 1 ? h.t[1] - h.t[0] : 0.0},
+            {"window_samples", h.window}};
+  if (h.window > 0) j["window"] = {h.t.front(), h.t[h.window - 1]};
+  return j;
+}
+
 // Writes the mode's response-<mode>-V<speed>.csv and .png/.svg into `folder`: the record of
 // its perturbed simulation, the fitted sum and the selected term's envelope in the window.
-// Returns the files' json entry. `h` is the mode's response_history.
-json write_response(const sim::CrosscheckMode& m, const sim::ResponseHistory& h,
+// `h` is the mode's response_history.
+void write_response(const sim::CrosscheckMode& m, const sim::ResponseHistory& h,
                     const std::string& name, const std::string& note, const fs::path& folder) {
   const std::string stem = response_stem(m);
   std::vector<std::string> cols = {"t", "in_window"};
@@ -404,12 +426,93 @@ json write_response(const sim::CrosscheckMode& m, const sim::ResponseHistory& h,
   }
   d.note = note;
   render::write_response_plot(d, {}, folder / stem);
-  json j = {{"csv", stem + ".csv"},
-            {"plot", stem + ".png"},
-            {"samples", h.t.size()},
-            {"dt", h.t.size() > 1 ? h.t[1] - h.t[0] : 0.0},
-            {"window_samples", h.window}};
-  if (h.window > 0) j["window"] = {h.t.front(), h.t[h.window - 1]};
+}
+
+// The response history of each mode whose simulation ran, in the order of `points` and
+// their modes (computed once: for the poles' terms and the response files).
+std::vector<std::optional<sim::ResponseHistory>> response_histories(
+    const std::vector<CheckedPoint>& points) {
+  std::vector<std::optional<sim::ResponseHistory>> out;
+  for (const auto& [axis, pt, physical] : points)
+    for (const sim::CrosscheckMode& m : pt.modes) {
+      out.emplace_back();
+      if (!m.record_t.empty()) out.back() = sim::response_history(m, axis);
+    }
+  return out;
+}
+
+// One case's crosscheck.json document; `histories` from response_histories(points).
+json check_json(const CrosscheckRequest& request, const CheckCase& k,
+                const std::vector<CheckedPoint>& points, const sim::CrosscheckSettings& settings,
+                const std::vector<std::optional<sim::ResponseHistory>>& histories) {
+  const CaseConfig& c = k.c;
+  json rows = json::array();
+  std::size_t next = 0;
+  for (const auto& [axis, pt, physical] : points)
+    for (const sim::CrosscheckMode& m : pt.modes) {
+      const std::optional<sim::ResponseHistory>& history = histories[next++];
+      const bool weak_mac = weak(m.mac);
+      const auto found = physical.find(m.mode);
+      const std::string name = found == physical.end() ? std::string() : found->second;
+      json fitted = nullptr;
+      if (m.fitted_ok)
+        fitted = {{"re", m.fit.root.real()},
+                  {"im", m.fit.root.imag()},
+                  {"spread", {{"re", m.fit.uncertainty_re}, {"im", m.fit.uncertainty_im}}},
+                  {"window", {m.window_begin, m.window_end}},
+                  {"amplitude_deg", m.amplitude_deg},
+                  {"peak_amplitude_deg", m.peak_amplitude_deg},
+                  {"normalising_coordinate", m.normalising},
+                  {"residual_rms", m.fit.residual_rms},
+                  {"samples", m.fit.samples},
+                  {"model_order", m.fit.model_order},
+                  {"poles", history ? poles_json(m, *history) : json::array()}};
+      json row = {{"V", m.V},
+                  {"mode", m.mode},
+                  {"name", name},
+                  {"axis", linear::axis_name(axis)},
+                  {"report", complex_json(m.report)},
+                  {"consistent", complex_json(m.consistent)},
+                  {"linearized", complex_json(m.linearized)},
+                  {"fitted", fitted},
+                  {"mac", m.mac},
+                  {"weak_mac", weak_mac},
+                  {"relative_difference",
+                   {{"linearized_vs_consistent", m.rel_linearized_consistent},
+                    {"linearized_vs_report", m.rel_linearized_report},
+                    {"fitted_vs_linearized", m.fitted_ok ? json(m.rel_fitted_linearized) : json()}}},
+                  {"level1", verdict(m.level1_applicable, m.level1_pass)},
+                  {"level2", verdict(m.fitted_ok, m.level2_pass)}};
+      if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
+      if (history) row["response"] = response_entry(m, *history);
+      rows.push_back(row);
+    }
+  json axes = json::array();
+  for (const Axis a : k.axes) axes.push_back(linear::axis_name(a));
+  json j = {
+      {"kytoon", {{"version", kVersion}}},
+      {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
+      {"axes", axes},
+      {"options", options_json(c.options)},
+      {"model",
+       {{"tether", request.tether},
+        {"segments", settings.segments},
+        {"added_mass", request.added_mass},
+        {"aero_axes", linear::option_name(settings.aero_axes)},
+        {"amplitude_deg", settings.amplitude_deg},
+        {"max_amplitude_deg", settings.max_amplitude_deg},
+        {"decay_floor", settings.decay_floor},
+        {"periods", settings.periods},
+        {"relative_tolerance", settings.relative_tolerance},
+        {"absolute_tolerance", settings.absolute_tolerance}}},
+      {"tolerances",
+       {{"level1", sim::kLevel1Tolerance},
+        {"level2", sim::kLevel2Tolerance},
+        {"weak_mac", sim::kWeakMac},
+        {"meaning", "relative to |lambda|: level 1 linearized vs consistent (quasi-static "
+                    "tether, report added mass only), level 2 fitted vs linearized; a match "
+                    "with a MAC below weak_mac is flagged weak_mac"}}},
+      {"modes", rows}};
   return j;
 }
 
@@ -426,17 +529,17 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
                 "fitted_im_spread", "window_begin", "window_end", "amplitude_deg",
                 "peak_amplitude_deg", "mac", "weak_mac", "rel_linearized_consistent",
                 "rel_linearized_report", "rel_fitted_linearized", "level1", "level2"});
-  json rows = json::array();
   std::string table, weak_lines;
   int responses = 0;
-  // Each mode's response table and plot, written after the loop, in parallel: row index,
-  // mode, its response history, physical name, the plot's note.
+  // Each mode's response table and plot, written after the loop, in parallel: mode, its
+  // response history, physical name, the plot's note.
   struct ResponseJob {
-    std::size_t row;
     const sim::CrosscheckMode* mode;
-    sim::ResponseHistory history;
+    const sim::ResponseHistory* history;
     std::string name, note;
   };
+  const std::vector<std::optional<sim::ResponseHistory>> histories = response_histories(points);
+  std::size_t next = 0;
   std::vector<ResponseJob> response_jobs;
   const auto z = [](Complex r) { return fmt::format("{:9.5f}{:+9.5f}i", r.real(), r.imag()); };
   for (const auto& [axis, pt, physical] : points)
@@ -444,29 +547,15 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
       const bool weak_mac = weak(m.mac);
       const auto found = physical.find(m.mode);
       const std::string name = found == physical.end() ? std::string() : found->second;
-      // The record of the perturbed simulation, when it ran: for the poles' terms and the
-      // response files.
-      std::optional<sim::ResponseHistory> history;
-      if (!m.record_t.empty()) history = sim::response_history(m, axis);
+      // The record of the perturbed simulation, when it ran: for the response files.
+      const std::optional<sim::ResponseHistory>& history = histories[next++];
       csv.number(m.V).text(m.mode).text(name).text(linear::axis_name(axis));
       for (Complex r : {m.report, m.consistent, m.linearized}) csv.number(r.real()).number(r.imag());
-      json fitted = nullptr;
       if (m.fitted_ok) {
         csv.number(m.fit.root.real()).number(m.fit.root.imag());
         csv.number(m.fit.uncertainty_re).number(m.fit.uncertainty_im);
         csv.number(m.window_begin).number(m.window_end);
         csv.number(m.amplitude_deg).number(m.peak_amplitude_deg);
-        fitted = {{"re", m.fit.root.real()},
-                  {"im", m.fit.root.imag()},
-                  {"spread", {{"re", m.fit.uncertainty_re}, {"im", m.fit.uncertainty_im}}},
-                  {"window", {m.window_begin, m.window_end}},
-                  {"amplitude_deg", m.amplitude_deg},
-                  {"peak_amplitude_deg", m.peak_amplitude_deg},
-                  {"normalising_coordinate", m.normalising},
-                  {"residual_rms", m.fit.residual_rms},
-                  {"samples", m.fit.samples},
-                  {"model_order", m.fit.model_order},
-                  {"poles", history ? poles_json(m, *history) : json::array()}};
       } else {
         for (int i = 0; i < 8; ++i) csv.text("");
       }
@@ -478,29 +567,11 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
       const std::string l2 = verdict(m.fitted_ok, m.level2_pass);
       csv.text(l1).text(l2);
       csv.end_row();
-      json row = {{"V", m.V},
-                  {"mode", m.mode},
-                  {"name", name},
-                  {"axis", linear::axis_name(axis)},
-                  {"report", complex_json(m.report)},
-                  {"consistent", complex_json(m.consistent)},
-                  {"linearized", complex_json(m.linearized)},
-                  {"fitted", fitted},
-                  {"mac", m.mac},
-                  {"weak_mac", weak_mac},
-                  {"relative_difference",
-                   {{"linearized_vs_consistent", m.rel_linearized_consistent},
-                    {"linearized_vs_report", m.rel_linearized_report},
-                    {"fitted_vs_linearized", m.fitted_ok ? json(m.rel_fitted_linearized) : json()}}},
-                  {"level1", l1},
-                  {"level2", l2}};
-      if (!m.fitted_ok && settings.fit) row["fit_failure"] = m.fit_failure;
       if (history)
-        response_jobs.push_back({rows.size(), &m, std::move(*history), name,
+        response_jobs.push_back({&m, &*history, name,
                                  fmt::format("{:g} deg perturbation of {}, {} tether; {}",
                                              m.amplitude_deg, m.normalising, request.tether,
                                              c.title)});
-      rows.push_back(row);
       table += fmt::format("  {:5g}  {:24s} {}  {}  {}  {:6.4f}{}  {}   {:>4s} {:>4s}\n", m.V,
                            linear::describe_mode(name, m.mode), z(m.report), z(m.consistent), z(m.linearized), m.mac,
                            weak_mac ? "!" : " ",
@@ -542,43 +613,14 @@ std::string write_check(const CrosscheckRequest& request, const CheckCase& k,
     // Independent files: one task each over the machine's cores, after the chart above has
     // set up cairo and its fonts on this thread; the first failure in row order is the one
     // reported.
-    std::vector<json> written(response_jobs.size());
     models::parallel_for(response_jobs.size(), static_cast<unsigned>(request.threads),
                          [&](std::size_t i) {
                            const ResponseJob& job = response_jobs[i];
-                           written[i] =
-                               write_response(*job.mode, job.history, job.name, job.note, folder);
+                           write_response(*job.mode, *job.history, job.name, job.note, folder);
                          });
-    for (std::size_t i = 0; i < response_jobs.size(); ++i)
-      rows[response_jobs[i].row]["response"] = written[i];
     responses = static_cast<int>(response_jobs.size());
   }
-  json axes = json::array();
-  for (const Axis a : k.axes) axes.push_back(linear::axis_name(a));
-  json j = {
-      {"kytoon", {{"version", kVersion}}},
-      {"case", {{"title", c.title}, {"source", c.source}, {"line", c.line}}},
-      {"axes", axes},
-      {"options", options_json(c.options)},
-      {"model",
-       {{"tether", request.tether},
-        {"segments", settings.segments},
-        {"added_mass", request.added_mass},
-        {"aero_axes", linear::option_name(settings.aero_axes)},
-        {"amplitude_deg", settings.amplitude_deg},
-        {"max_amplitude_deg", settings.max_amplitude_deg},
-        {"decay_floor", settings.decay_floor},
-        {"periods", settings.periods},
-        {"relative_tolerance", settings.relative_tolerance},
-        {"absolute_tolerance", settings.absolute_tolerance}}},
-      {"tolerances",
-       {{"level1", sim::kLevel1Tolerance},
-        {"level2", sim::kLevel2Tolerance},
-        {"weak_mac", sim::kWeakMac},
-        {"meaning", "relative to |lambda|: level 1 linearized vs consistent (quasi-static "
-                    "tether, report added mass only), level 2 fitted vs linearized; a match "
-                    "with a MAC below weak_mac is flagged weak_mac"}}},
-      {"modes", rows}};
+  const json j = check_json(request, k, points, settings, histories);
   write_text_file(folder / "crosscheck.json", j.dump(2) + "\n");
   std::string movies;
   if (request.render)
@@ -636,6 +678,17 @@ json case_entry(const CheckCases& cases, std::size_t k) {
 }
 
 }  // namespace
+
+json crosscheck_case(const CrosscheckRequest& request, CaseConfig c) {
+  const CheckCase k = with_overrides(request, std::move(c));
+  check_overrides_used(request.sets, parameter_use(request, k, false), request.input);
+  validate_case(k.c);
+  const std::vector<double> speeds = requested_speeds(request);
+  sim::CrosscheckSettings settings = settings_of(request);
+  settings.aero_axes = nonlinear_aero_axes(request, k.c);
+  const std::vector<CheckedPoint> points = check_case(request, k, speeds, settings, false);
+  return check_json(request, k, points, settings, response_histories(points));
+}
 
 void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                             bool show_progress) {

@@ -4,11 +4,13 @@
 // mode names come from a tracked linear sweep over the scenario's speeds and the checked ones.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "app/case_config.h"
 #include "app/render_command.h"
 #include "sim/crosscheck.h"
 
@@ -57,6 +59,13 @@ inline constexpr int kMaxCrosscheckThreads = 4096;  // --threads
 // Throws InputError (exit 2) or NumericalError (exit 1).
 void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
                             bool show_progress);
+
+// One case of `kytoon crosscheck` computed in memory (no files, no progress, no movie):
+// the crosscheck.json document the command writes for it. `c` is a case as load_input reads
+// it, before the request's --set; request.input names the input in messages, and
+// request.out, force, render, movie and case_choice are not used. Throws InputError or
+// NumericalError as the command does.
+nlohmann::json crosscheck_case(const CrosscheckRequest& request, CaseConfig c);
 
 // `kytoon linearize`: state matrix, eigenvalues and eigenvectors in report coordinates,
 // matched to the linear module's modes of the run's axes (the input's, or --axis), into

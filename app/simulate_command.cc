@@ -395,16 +395,15 @@ render::TimeHistory time_history(const std::vector<sim::Sample>& samples) {
   return h;
 }
 
-// Runs one case into `folder` (existing), shown to the user as `shown`; returns what to
-// print once the result is in place.
-std::string run_case(const SimulateRequest& request, const SimulateCase& run, const fs::path& folder,
-                     const fs::path& shown, bool show_progress) {
+// The run of one prepared case: the simulator's result and the summary.json document,
+// its response included. Progress goes to the terminal with `show_progress`.
+SimulationRun run_simulation(const SimulateRequest& request, const SimulateCase& run,
+                             bool show_progress) {
   const CaseConfig& c = run.c;
   const sim::SimulationConfig& config = run.config;
   const SimulationSettings& ss = c.simulation;
   const std::string& tether = run.tether;
   const std::string& added_mass = run.added_mass;
-  const double tether_interval = run.tether_interval;
   const auto given = [&](const std::string& option) { return request.given.count(option) > 0; };
   const auto bad = [&](const std::string& option, const char* key, const std::string& what) {
     bad_setting(request, c, option, key, what);
@@ -427,31 +426,6 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
     throw InputError(c.source, it == c.set_at.end() ? c.line : it->second, e.key(), e.detail());
   }
   if (show_progress) std::cerr << "\n";
-  CsvTable traj(folder / "trajectory.csv",
-                {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "p", "q", "r",
-                 "airspeed", "alpha_deg", "beta_deg", "tension_top", "tension_winch",
-                 "contact_force", "u", "v", "w"});
-  CsvTable nodes(folder / "tether.csv", {"t", "node", "x", "y", "z"});
-  double next_tether = 0.0;
-  for (const auto& s : r.samples) {
-    traj.number(s.t).number(s.cm_E.x()).number(s.cm_E.y()).number(s.cm_E.z());
-    traj.number(s.euler_deg.x()).number(s.euler_deg.y()).number(s.euler_deg.z());
-    traj.number(s.rates_B.x()).number(s.rates_B.y()).number(s.rates_B.z());
-    traj.number(s.airspeed).number(s.alpha_deg).number(s.beta_deg);
-    traj.number(s.tension_top).number(s.tension_winch).number(s.contact_force);
-    traj.number(s.wind_uvw.x()).number(s.wind_uvw.y()).number(s.wind_uvw.z());
-    traj.end_row();
-    if (s.t + 1e-9 >= next_tether) {
-      for (std::size_t k = 0; k < s.nodes.size(); ++k) {
-        nodes.number(s.t).number(static_cast<double>(k));
-        nodes.number(s.nodes[k].x()).number(s.nodes[k].y()).number(s.nodes[k].z());
-        nodes.end_row();
-      }
-      next_tether += tether_interval;
-    }
-  }
-  traj.write();
-  nodes.write();
   const auto& st = r.stats;
   nlohmann::json wind = {
       {"profile",
@@ -521,9 +495,49 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
         {"nonlinear_iterations", st.nonlinear_iterations},
         {"error_test_failures", st.error_test_failures},
         {"last_step", st.last_step}}}};
-  auto [response, response_text] = response_summary(r.samples);
-  j["response"] = std::move(response);
+  j["response"] = response_summary(r.samples).first;
+  return SimulationRun{c, std::move(r), std::move(j)};
+}
+
+// Runs one case into `folder` (existing), shown to the user as `shown`; returns what to
+// print once the result is in place.
+std::string run_case(const SimulateRequest& request, const SimulateCase& run, const fs::path& folder,
+                     const fs::path& shown, bool show_progress) {
+  const SimulationRun sr = run_simulation(request, run, show_progress);
+  const CaseConfig& c = sr.config;
+  const sim::SimulationConfig& config = run.config;
+  const std::string& tether = run.tether;
+  const std::string& added_mass = run.added_mass;
+  const double tether_interval = run.tether_interval;
+  const sim::SimulationResult& r = sr.result;
+  const nlohmann::json& j = sr.summary;
+  const auto& st = r.stats;
+  CsvTable traj(folder / "trajectory.csv",
+                {"t", "x", "y", "z", "roll_deg", "pitch_deg", "yaw_deg", "p", "q", "r",
+                 "airspeed", "alpha_deg", "beta_deg", "tension_top", "tension_winch",
+                 "contact_force", "u", "v", "w"});
+  CsvTable nodes(folder / "tether.csv", {"t", "node", "x", "y", "z"});
+  for (const auto& s : r.samples) {
+    traj.number(s.t).number(s.cm_E.x()).number(s.cm_E.y()).number(s.cm_E.z());
+    traj.number(s.euler_deg.x()).number(s.euler_deg.y()).number(s.euler_deg.z());
+    traj.number(s.rates_B.x()).number(s.rates_B.y()).number(s.rates_B.z());
+    traj.number(s.airspeed).number(s.alpha_deg).number(s.beta_deg);
+    traj.number(s.tension_top).number(s.tension_winch).number(s.contact_force);
+    traj.number(s.wind_uvw.x()).number(s.wind_uvw.y()).number(s.wind_uvw.z());
+    traj.end_row();
+  }
+  for (const std::size_t i : tether_sample_indices(r.samples, tether_interval)) {
+    const sim::Sample& s = r.samples[i];
+    for (std::size_t k = 0; k < s.nodes.size(); ++k) {
+      nodes.number(s.t).number(static_cast<double>(k));
+      nodes.number(s.nodes[k].x()).number(s.nodes[k].y()).number(s.nodes[k].z());
+      nodes.end_row();
+    }
+  }
+  traj.write();
+  nodes.write();
   write_text_file(folder / "summary.json", j.dump(2) + "\n");
+  const std::string response_text = response_summary(r.samples).second;
   std::string plot_line;
   if (request.plots) {
     try {
@@ -559,6 +573,27 @@ std::string run_case(const SimulateRequest& request, const SimulateCase& run, co
 }
 
 }  // namespace
+
+std::vector<std::size_t> tether_sample_indices(const std::vector<sim::Sample>& samples,
+                                               double interval) {
+  std::vector<std::size_t> rows;
+  double next = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    if (samples[i].t + 1e-9 >= next) {
+      rows.push_back(i);
+      next += interval;
+    }
+  return rows;
+}
+
+double tether_interval_of(const SimulateRequest& request, const CaseConfig& c) {
+  if (request.given.count("--tether-interval") > 0) return request.tether_output_interval;
+  return c.simulation.tether_interval.value_or(1.0);
+}
+
+SimulationRun simulate_case(const SimulateRequest& request, CaseConfig c) {
+  return run_simulation(request, prepare_case(request, std::move(c)), false);
+}
 
 void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress) {
   const std::vector<CaseConfig> cases = load_input(request.input);

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "app/case_config.h"
 #include "sim/simulation.h"
 
 namespace kytoon::app {
@@ -73,5 +75,28 @@ inline constexpr int kMaxTetherSegments = 200;
 // over all samples of trajectory.csv, and the final state; summary.json holds the same numbers
 // under `response` (docs/simulation.md, "Response summary").
 void run_simulate_command(const SimulateRequest& request, std::ostream& out, bool show_progress);
+
+// One case of `kytoon simulate` computed in memory (no files, no progress): the case as
+// prepared from the request (--set, [simulation] table, command-line settings, checked as
+// the command checks them), the simulator's result, and the summary.json document the
+// command writes for it (its "response" block included). `c` is a case as load_input reads
+// it, before the request's --set; request.input names the input in messages, and
+// request.out, force, plots and case_choice are not used. Throws InputError or
+// NumericalError as the command does.
+struct SimulationRun {
+  CaseConfig config;
+  sim::SimulationResult result;
+  nlohmann::json summary;
+};
+SimulationRun simulate_case(const SimulateRequest& request, CaseConfig c);
+
+// The samples whose tether nodes tether.csv holds, by index: those at t = 0, I, 2 I, ... (the
+// first sample at or after each), I the tether interval in s.
+std::vector<std::size_t> tether_sample_indices(const std::vector<sim::Sample>& samples,
+                                               double interval);
+
+// The tether interval of a run, s: --tether-interval if given, else the scenario's
+// [simulation] tether_interval, else 1 (checked by simulate_case).
+double tether_interval_of(const SimulateRequest& request, const CaseConfig& c);
 
 }  // namespace kytoon::app
