@@ -28,12 +28,34 @@ add_library(kytoon_app
   dynalist_files.cc
   dynalist_command.cc
   gust_command.cc
+  study_file.cc
+  study_plot.cc
+  study_command.cc
+  mpi_transport.cc
   heap_tuning.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app
   PUBLIC kytoon::linear kytoon::render kytoon::render_gl kytoon::sim nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus kytoon_warnings)
+  PRIVATE tomlplusplus::tomlplusplus kytoon_warnings ${CMAKE_DL_LIBS})
 
 add_executable(kytoon main.cc)
 target_link_libraries(kytoon PRIVATE kytoon::app CLI11::CLI11 kytoon_warnings)
+
+# The MPI module of `kytoon study` (app/mpi_module.h), loaded by the executable only when an
+# MPI launcher started it; built beside it when MPI is installed.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C interface, from C++
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_library(kytoon_mpi MODULE mpi_module.cc)
+  target_include_directories(kytoon_mpi PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(kytoon_mpi PRIVATE MPI::MPI_CXX kytoon_warnings)
+  set_target_properties(kytoon_mpi PROPERTIES PREFIX "lib" OUTPUT_NAME kytoon_mpi
+                        CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(kytoon kytoon_mpi)
+  set(KYTOON_MPI ON PARENT_SCOPE)
+  set(KYTOON_MPIEXEC "${MPIEXEC_EXECUTABLE}" PARENT_SCOPE)
+else()
+  message(STATUS "MPI not found: kytoon study runs serially and on threads only")
+  set(KYTOON_MPI OFF PARENT_SCOPE)
+endif()

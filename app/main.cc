@@ -20,6 +20,7 @@
 #include "app/render_command.h"
 #include "app/simulate_command.h"
 #include "app/simulation_plot.h"
+#include "app/study_command.h"
 #include "app/sweep_command.h"
 #include "app/version.h"
 #include "models/errors.h"
@@ -548,6 +549,33 @@ int main(int argc, char** argv) {
       "--monte-carlo record-V<speed>.csv, the first run's time history (docs/gusts.md,\n"
       "docs/outputs.md).");
 
+  kytoon::app::StudyRequest study;
+  bool study_no_plot = false;
+  auto* study_cmd = app.add_subcommand(
+      "study",
+      "A parameter study: a base scenario or card deck and the parameters to vary (lists,\n"
+      "ranges, grids, seeded random draws), each case's critical speeds and least-stable roots,\n"
+      "cross-check at given speeds, or simulation statistics; serially, on threads, or on MPI\n"
+      "ranks (mpirun -n N kytoon study STUDY.toml), with the same rows whatever runs it.");
+  study_cmd->add_option("STUDY", study.file, "study file (.toml; docs/studies.md)")->required();
+  study_cmd->add_option("--out", study.out,
+                        "result folder (default kytoon-results/<study name>); new, empty or an\n"
+                        "earlier kytoon study result");
+  study_cmd->add_flag("--resume", study.resume,
+                      "continue the study in the result folder: its finished cases are kept\n"
+                      "and not run again");
+  study_cmd->add_flag("--force", study.force,
+                      "start again over an unfinished study, or replace a kytoon result of\n"
+                      "another kind (never files kytoon did not write)");
+  study_cmd->add_option("--threads", study.threads,
+                        "cases at a time in each process (default: the machine's cores; one\n"
+                        "per rank under MPI)");
+  study_cmd->add_flag("--no-plot", study_no_plot, "no study.png / study.svg");
+  study_cmd->footer(
+      "Writes journal.csv as cases finish (each row at once: a stopped or killed study keeps\n"
+      "them; --resume continues), then study.csv (case, parameters, status, error, results; in\n"
+      "case order), study.json (the study, versions, timings) and study.png/.svg.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -604,6 +632,10 @@ int main(int argc, char** argv) {
       kytoon::app::run_gust_command(gust, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     if (*dyn_cmd) kytoon::app::run_dynalist_command(dynalist, std::cout);
+    if (*study_cmd) {
+      study.plot = !study_no_plot;
+      kytoon::app::run_study_command(study, std::cout, ::isatty(STDERR_FILENO) != 0);
+    }
     if (*render_cmd) {
       render.movie.trace = !no_trace;
       render.movie.inset = !no_inset;
@@ -613,6 +645,8 @@ int main(int argc, char** argv) {
       kytoon::app::run_render_command(render, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
     return 0;
+  } catch (const kytoon::app::QuietExit& e) {
+    return e.code;  // a rank of an MPI study: rank 0 reports
   } catch (const kytoon::InputError& e) {
     if (e.file().empty())  // a check without a file: name the command instead
       std::cerr << "kytoon: error: " << doing.substr(8) << ": "

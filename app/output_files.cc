@@ -28,11 +28,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::array<ResultKind, 9> kKinds = {ResultKind::sweep,      ResultKind::plot,
-                                              ResultKind::modeplot,   ResultKind::simulate,
-                                              ResultKind::crosscheck, ResultKind::linearize,
-                                              ResultKind::render,     ResultKind::dynalist,
-                                              ResultKind::gust};
+constexpr std::array<ResultKind, 10> kKinds = {ResultKind::sweep,      ResultKind::plot,
+                                               ResultKind::modeplot,   ResultKind::simulate,
+                                               ResultKind::crosscheck, ResultKind::linearize,
+                                               ResultKind::render,     ResultKind::dynalist,
+                                               ResultKind::gust,       ResultKind::study};
 
 std::optional<ResultKind> parse_kind(const std::string& s) {
   for (ResultKind k : kKinds)
@@ -201,8 +201,21 @@ std::string_view kind_name(ResultKind kind) {
     case ResultKind::render: return "render";
     case ResultKind::dynalist: return "dynalist";
     case ResultKind::gust: return "gust";
+    case ResultKind::study: return "study";
   }
   return "?";
+}
+
+void write_result_marker(const fs::path& dir, ResultKind kind, const std::vector<std::string>& files) {
+  const fs::path tmp = dir / fmt::format(".kytoon-result.tmp-{}", ::getpid());
+  write_marker(tmp, kind, files);
+  std::error_code ec;
+  fs::rename(tmp, dir / kResultMarker, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    cannot(dir / kResultMarker, "write", ec);
+  }
 }
 
 std::optional<ResultKind> result_kind(const fs::path& dir) {

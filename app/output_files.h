@@ -27,7 +27,7 @@ namespace kytoon::app {
 
 // The kinds of result folder, one per writing command.
 enum class ResultKind {
-  sweep, plot, modeplot, simulate, crosscheck, linearize, render, dynalist, gust
+  sweep, plot, modeplot, simulate, crosscheck, linearize, render, dynalist, gust, study
 };
 
 // "sweep", "plot", ... (the `kind` of the marker file).
@@ -139,6 +139,12 @@ class CsvTable {
   std::size_t cell_ = 0;
   std::size_t row_start_ = 0, row_key_length_ = 0;  // the row's first cell in body_
 };
+
+// Writes the marker of the result folder `dir` (kytoon's own, of `kind`, holding `files`)
+// in one step (a temporary file renamed over the old marker). For a result that is written in
+// place while it grows (a parameter study): `files` names every file it may hold.
+void write_result_marker(const std::filesystem::path& dir, ResultKind kind,
+                         const std::vector<std::string>& files);
 
 // Writes `content` to `file`, throwing InputError naming the file (and the system's reason)
 // on failure.

@@ -439,14 +439,18 @@ struct Reader {
 
 }  // namespace
 
-std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& file) {
-  toml::table root;
+namespace {
+
+toml::table parse_scenario(std::string_view text, const std::string& file) {
   try {
-    root = toml::parse(text, file);
+    return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw InputError(file, static_cast<int>(e.source().begin.line), "",
                      fmt::format("TOML syntax: {}", e.description()));
   }
+}
+
+std::vector<CaseConfig> read_root(const toml::table& root, const std::string& file) {
   const Reader r{file};
   r.check_keys(root, "",
                {"title", "axes", "parameters", "speeds", "options", "aero", "simulation", "hull",
@@ -480,6 +484,102 @@ std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& 
   }
   if (out.empty()) r.fail(*cases, "case", "the [[case]] array is empty");
   return out;
+}
+
+// The tables a key override may set a value in, and whether a missing one is created.
+bool creatable_table(std::string_view name) {
+  return name == "parameters" || name == "options" || name == "simulation" || name == "speeds";
+}
+
+// Sets `o` in `t` (the chosen case's table, or the top level's; `fallback`, if not null, the
+// top level, where an aero table of a case without its own is found). InputError with no
+// file, naming the key, if the path is not one a scenario has.
+void set_override(toml::table& t, toml::table* fallback, const KeyOverride& o) {
+  const auto fail = [&](const std::string& what) { throw InputError("", 0, o.key, what); };
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = o.key.find('.', start);
+    parts.push_back(o.key.substr(start, dot == std::string::npos ? dot : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  for (const auto& p : parts)
+    if (p.empty()) fail("expected a key path such as parameters.CLC or aero.CD.coefficients[0]");
+  // An element of an array at the end: NAME[k].
+  std::string last = parts.back();
+  std::optional<std::size_t> element;
+  if (const auto open = last.find('['); open != std::string::npos) {
+    std::size_t k = 0, i = open + 1;
+    bool digits = false;
+    for (; i < last.size() && last[i] >= '0' && last[i] <= '9'; ++i, digits = true)
+      k = std::min<std::size_t>(k * 10 + static_cast<std::size_t>(last[i] - '0'), 1u << 30);
+    if (!digits || i + 1 != last.size() || last[i] != ']')
+      fail("expected an array element written NAME[k], k = 0, 1, ...");
+    element = k;
+    last = last.substr(0, open);
+    parts.back() = last;
+  }
+  const std::string& head = parts.front();
+  const bool aero = head == "aero";
+  if (!creatable_table(head) && !aero)
+    fail("expected a key of [parameters], [options], [speeds], [simulation] or [aero.NAME]");
+  if (parts.size() != (aero ? 3u : 2u))
+    fail(aero ? "expected aero.NAME.KEY, e.g. aero.CD.coefficients[0] or aero.CLB.amplitude"
+              : fmt::format("expected {}.KEY", head));
+  toml::table* table = nullptr;
+  if (aero) {
+    // The coefficient's own table, in the case or at the top level: its form must be given.
+    for (toml::table* where : {&t, fallback}) {
+      if (!where || table) continue;
+      if (auto* a = where->get_as<toml::table>("aero")) table = a->get_as<toml::table>(parts[1]);
+    }
+    if (!table)
+      fail(fmt::format("the base scenario gives no [aero.{}] table to vary; give the "
+                       "coefficient's form there, or vary its increment (a DELC... variable)",
+                       parts[1]));
+  } else {
+    if (!t.contains(head)) t.insert(head, toml::table{});
+    table = t.get_as<toml::table>(head);
+    if (!table) fail(fmt::format("the base scenario's {} is not a table", head));
+  }
+  if (element) {
+    auto* arr = table->get_as<toml::array>(last);
+    if (!arr)
+      fail(fmt::format("the base scenario's {} has no array {} to take an element of",
+                       fmt::join(std::vector<std::string>(parts.begin(), parts.end() - 1), "."),
+                       last));
+    if (*element >= arr->size())
+      fail(fmt::format("element {} of an array of {}", *element, arr->size()));
+    const auto at = arr->cbegin() + static_cast<std::ptrdiff_t>(*element);
+    if (const double* x = std::get_if<double>(&o.value)) arr->replace(at, *x);
+    else arr->replace(at, std::get<std::string>(o.value));
+    return;
+  }
+  if (const double* x = std::get_if<double>(&o.value)) table->insert_or_assign(last, *x);
+  else table->insert_or_assign(last, std::get<std::string>(o.value));
+}
+
+}  // namespace
+
+std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& file) {
+  return read_root(parse_scenario(text, file), file);
+}
+
+CaseConfig read_scenario_case(std::string_view text, const std::string& file,
+                              std::size_t case_index, const std::vector<KeyOverride>& overrides) {
+  toml::table root = parse_scenario(text, file);
+  toml::table* target = &root;
+  if (auto* cases = root.get_as<toml::array>("case"); cases && cases->is_array_of_tables()) {
+    if (case_index >= cases->size())
+      throw InputError(file, 0, "case", fmt::format("the scenario has {} cases, not {}",
+                                                    cases->size(), case_index + 1));
+    target = cases->get(case_index)->as_table();
+  } else if (case_index > 0) {
+    throw InputError(file, 0, "case", "the scenario has one case");
+  }
+  for (const auto& o : overrides) set_override(*target, target == &root ? nullptr : &root, o);
+  std::vector<CaseConfig> cases = read_root(root, file);
+  return std::move(cases[std::min(case_index, cases.size() - 1)]);
 }
 
 std::vector<CaseConfig> load_input(const std::string& path) {

@@ -18,11 +18,30 @@
 
 namespace kytoon::models {
 
+// The most threads a loop started on this thread may use (0: no limit). A caller that runs
+// many independent computations side by side (the cases of a parameter study) gives each
+// one thread so: its loops then run in the calling thread (the results are the same bit for
+// bit whatever the number of threads).
+inline thread_local unsigned loop_thread_limit = 0;
+
+// Sets loop_thread_limit for the life of the object.
+class LoopThreadLimit {
+ public:
+  explicit LoopThreadLimit(unsigned limit) : saved_(loop_thread_limit) { loop_thread_limit = limit; }
+  ~LoopThreadLimit() { loop_thread_limit = saved_; }
+  LoopThreadLimit(const LoopThreadLimit&) = delete;
+  LoopThreadLimit& operator=(const LoopThreadLimit&) = delete;
+
+ private:
+  unsigned saved_;
+};
+
 // Threads for `tasks` independent tasks: `requested` (0 = one per core), at most one per
-// task, at least 1.
+// task, at most loop_thread_limit (when set), at least 1.
 inline unsigned thread_count(std::size_t tasks, unsigned requested = 0) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t want = requested > 0 ? requested : cores;
+  std::size_t want = requested > 0 ? requested : cores;
+  if (loop_thread_limit > 0) want = std::min<std::size_t>(want, loop_thread_limit);
   return static_cast<unsigned>(std::max<std::size_t>(1, std::min(want, tasks)));
 }
 

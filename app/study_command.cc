@@ -1,0 +1,719 @@
+#include "app/study_command.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <fcntl.h>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+#include <unistd.h>
+
+#include "app/crosscheck_command.h"
+#include "app/csv_file.h"
+#include "app/input_text.h"
+#include "app/mpi_transport.h"
+#include "app/number_text.h"
+#include "app/output_files.h"
+#include "app/simulate_command.h"
+#include "app/study_plot.h"
+#include "app/sweep_command.h"
+#include "app/version.h"
+#include "models/errors.h"
+#include "models/parallel.h"
+
+namespace kytoon::app {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kJournal = "journal.csv";
+const std::vector<std::string> kFinalFiles = {"study.csv", "study.json", "study.png", "study.svg"};
+
+// Message tags between the ranks.
+enum Tag : int { kReady = 1, kResult = 2, kCase = 3, kStop = 4 };
+
+std::string number_text(double x) {
+  char buf[kNumberTextBytes];
+  return std::string(buf, write_shortest(buf, x));
+}
+
+// A cell as CSV writes it: quoted when it holds a comma, a quote or a line break.
+std::string csv_escape(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char ch : s) {
+    if (ch == '"') q += '"';
+    q += ch == '\n' || ch == '\r' ? ' ' : ch;
+  }
+  return q + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (i) line += ',';
+    line += csv_escape(cells[i]);
+  }
+  return line + "\n";
+}
+
+std::vector<linear::Axis> study_axes(const StudyDefinition& s) {
+  if (!s.compute.axes.empty()) return s.compute.axes;
+  const CaseConfig base = study_case_config(s, study_cases(s).front());
+  return base.axes;
+}
+
+const char* const kSimulationQuantities[] = {"pitch_deg", "yaw_deg", "roll_deg", "tension_winch",
+                                             "tension_top"};
+const char* const kStatistics[] = {"mean", "min", "max", "peak", "rms"};
+const char* const kCriticalColumns[] = {"critical_speed", "critical_mode", "critical_name",
+                                        "critical_im", "unstable_at_lowest", "least_stable_V",
+                                        "least_stable_mode", "least_stable_name",
+                                        "least_stable_re", "least_stable_im"};
+const char* const kCrosscheckColumns[] = {"mode", "name", "report_re", "report_im",
+                                          "linearized_re", "linearized_im", "fitted_re",
+                                          "fitted_im", "mac", "level1", "level2"};
+
+std::vector<std::string> result_columns(const StudyDefinition& s, const std::vector<linear::Axis>& axes) {
+  std::vector<std::string> cols;
+  switch (s.compute.kind) {
+    case StudyCompute::Kind::critical_speeds:
+      for (auto a : axes)
+        for (const char* c : kCriticalColumns)
+          cols.push_back(fmt::format("{}.{}", linear::axis_name(a), c));
+      break;
+    case StudyCompute::Kind::crosscheck:
+      for (auto a : axes)
+        for (double v : s.compute.speeds)
+          for (const char* c : kCrosscheckColumns)
+            cols.push_back(fmt::format("{}.V{}.{}", linear::axis_name(a), number_text(v), c));
+      break;
+    case StudyCompute::Kind::simulation:
+      for (const char* q : kSimulationQuantities)
+        for (const char* st : kStatistics) cols.push_back(fmt::format("{}.{}", q, st));
+      break;
+  }
+  return cols;
+}
+
+// The sweep's critical speed (the lowest crossing where a branch becomes unstable with
+// increasing speed, where the model holds) and least-stable root (over the speeds where the
+// model holds) of each axis.
+std::vector<std::string> critical_cells(const CaseRun& run, const std::vector<linear::Axis>& axes) {
+  std::vector<std::string> cells;
+  for (auto want : axes) {
+    std::size_t a = 0;
+    while (a < run.sweep.axes.size() && run.sweep.axes[a].axis != want) ++a;
+    if (a == run.sweep.axes.size())
+      throw NumericalError(fmt::format("the sweep has no {} axis", linear::axis_name(want)));
+    const auto& st = run.stability[a];
+    const linear::StabilityEvent* first = nullptr;
+    for (const auto& e : st.events)
+      if (e.kind == linear::EventKind::crossing && e.valid && !e.branches.empty() &&
+          e.branches.front().unstable_above && !e.branches.front().unstable_below) {
+        first = &e;
+        break;
+      }
+    if (first) {
+      cells.push_back(number_text(first->V));
+      cells.push_back(first->branches.front().mode);
+      cells.push_back(first->branches.front().name);
+      cells.push_back(number_text(first->root.imag()));
+    } else {
+      cells.insert(cells.end(), 4, "");
+    }
+    bool at_lowest = false;
+    for (const auto& u : st.intervals)
+      at_lowest = at_lowest || (u.lo.kind == linear::EndKind::sweep_end && u.lo.valid &&
+                                u.lo.V == run.speeds.front());
+    cells.push_back(at_lowest ? "yes" : "no");
+    const linear::SpeedMargin* best = nullptr;
+    for (const auto& m : run.margins[a])
+      if (m.least_stable.root >= 0 && m.valid &&
+          (!best || m.least_stable.lambda.real() > best->least_stable.lambda.real()))
+        best = &m;
+    if (best) {
+      cells.push_back(number_text(best->V));
+      cells.push_back(best->least_stable.mode);
+      cells.push_back(best->least_stable.name);
+      cells.push_back(number_text(best->least_stable.lambda.real()));
+      cells.push_back(number_text(best->least_stable.lambda.imag()));
+    } else {
+      cells.insert(cells.end(), 5, "");
+    }
+  }
+  return cells;
+}
+
+std::string json_number_cell(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "";
+  return number_text(j[key].get<double>());
+}
+
+std::vector<std::string> crosscheck_cells(const StudyDefinition& s, const nlohmann::json& doc,
+                                          const std::vector<linear::Axis>& axes) {
+  std::vector<std::string> cells;
+  for (auto a : axes)
+    for (double v : s.compute.speeds) {
+      const nlohmann::json* m = nullptr;
+      for (const auto& x : doc.value("modes", nlohmann::json::array()))
+        if (x.value("axis", "") == linear::axis_name(a) && x.value("V", -1.0) == v) {
+          m = &x;
+          break;
+        }
+      if (!m) {
+        cells.insert(cells.end(), std::size(kCrosscheckColumns), "");
+        continue;
+      }
+      const auto sub = [&](const char* k) { return m->contains(k) ? (*m)[k] : nlohmann::json(); };
+      cells.push_back(m->value("mode", ""));
+      cells.push_back(m->value("name", ""));
+      for (const char* k : {"report", "linearized", "fitted"}) {
+        cells.push_back(json_number_cell(sub(k), "re"));
+        cells.push_back(json_number_cell(sub(k), "im"));
+      }
+      cells.push_back(json_number_cell(*m, "mac"));
+      cells.push_back(m->value("level1", ""));
+      cells.push_back(m->value("level2", ""));
+    }
+  return cells;
+}
+
+std::vector<std::string> simulation_cells(const nlohmann::json& response) {
+  std::vector<std::string> cells;
+  for (const char* q : kSimulationQuantities)
+    for (const char* st : kStatistics) {
+      if (!response.contains(q)) throw NumericalError(fmt::format("the run's response has no {}", q));
+      cells.push_back(json_number_cell(response[q], st));
+    }
+  return cells;
+}
+
+std::vector<std::string> compute_results(const StudyDefinition& s, const StudyCase& sc,
+                                         const std::vector<linear::Axis>& axes) {
+  CaseConfig c = study_case_config(s, sc);
+  const StudyCompute& k = s.compute;
+  switch (k.kind) {
+    case StudyCompute::Kind::critical_speeds: {
+      c.axes = axes;
+      validate_case(c);
+      return critical_cells(sweep_report_case(std::move(c)), axes);
+    }
+    case StudyCompute::Kind::crosscheck: {
+      CrosscheckRequest r;
+      r.input = s.base;
+      r.axis = axes.size() == 2 ? "both" : std::string(linear::axis_name(axes.front()));
+      r.speeds = k.speeds;
+      r.mode = k.mode;
+      r.tether = k.tether;
+      r.added_mass = k.added_mass;
+      if (k.nodes) r.settings.segments = *k.nodes;
+      r.threads = 1;
+      return crosscheck_cells(s, crosscheck_case(r, std::move(c)), axes);
+    }
+    case StudyCompute::Kind::simulation: {
+      SimulateRequest r;
+      r.input = s.base;
+      r.tether = k.tether;
+      r.added_mass = k.added_mass;
+      const auto give = [&](const char* option, const std::optional<double>& v, double& into) {
+        if (!v) return;
+        into = *v;
+        r.given.insert(option);
+      };
+      give("--speed", k.speed, r.config.wind_speed);
+      give("--duration", k.duration, r.config.duration);
+      give("--pitch", k.pitch_deg, r.config.disturbance.pitch_deg);
+      give("--yaw", k.yaw_deg, r.config.disturbance.yaw_deg);
+      give("--roll", k.roll_deg, r.config.disturbance.roll_deg);
+      give("--gust", k.gust, r.config.disturbance.gust);
+      if (k.nodes) {
+        r.config.segments = *k.nodes;
+        r.given.insert("--nodes");
+      }
+      if (k.tether != "quasi-static") r.given.insert("--tether");
+      if (k.added_mass != "report") r.given.insert("--added-mass");
+      if (!k.turbulence.empty()) {
+        r.wind.turbulence = k.turbulence;
+        r.wind.seed = k.seed;
+        r.given.insert("--turbulence");
+        r.given.insert("--seed");
+      }
+      const SimulationRun run = simulate_case(r, std::move(c));
+      return simulation_cells(run.summary.at("response"));
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<std::string> study_columns(const StudyDefinition& study) {
+  std::vector<std::string> cols = {"case"};
+  for (const auto& p : study.parameters) cols.push_back(p.name);
+  cols.push_back("status");
+  cols.push_back("error");
+  for (auto& c : result_columns(study, study_axes(study))) cols.push_back(std::move(c));
+  return cols;
+}
+
+std::vector<std::string> run_study_case(const StudyDefinition& study, std::size_t index,
+                                        const StudyCase& c) {
+  static thread_local std::map<const StudyDefinition*, std::vector<linear::Axis>> axes_of;
+  auto it = axes_of.find(&study);
+  if (it == axes_of.end()) it = axes_of.emplace(&study, study_axes(study)).first;
+  std::vector<std::string> row = {std::to_string(index + 1)};
+  for (const auto& v : c.values) row.push_back(study_value_text(v));
+  const std::size_t results = result_columns(study, it->second).size();
+  const models::LoopThreadLimit one(1);  // the cases run side by side, each on its thread
+  std::string error;
+  try {
+    std::vector<std::string> r = compute_results(study, c, it->second);
+    if (r.size() != results) throw NumericalError("the case gave the wrong number of results");
+    row.push_back("ok");
+    row.push_back("");
+    row.insert(row.end(), r.begin(), r.end());
+    return row;
+  } catch (const InputError& e) {
+    error = e.what();
+  } catch (const NumericalError& e) {
+    error = e.what();
+  } catch (const std::bad_alloc&) {
+    error = "out of memory";
+  } catch (const std::exception& e) {
+    error = fmt::format("internal error: {}", e.what());
+  }
+  row.push_back("failed");
+  row.push_back(error);
+  row.insert(row.end(), results, "");
+  return row;
+}
+
+namespace {
+
+// The finished rows of a study folder (journal.csv, or study.csv of a finished study),
+// checked against the study: same columns, and each row's parameter values those of its case.
+std::map<std::size_t, std::string> finished_rows(const fs::path& dir, const StudyDefinition& study,
+                                                 const std::vector<StudyCase>& cases,
+                                                 const std::vector<std::string>& columns) {
+  std::map<std::size_t, std::string> rows;
+  const bool journal = fs::exists(dir / kJournal);
+  const fs::path file = journal ? dir / kJournal : dir / "study.csv";
+  if (!fs::exists(file)) return rows;
+  std::string text = read_input_file(file.string(), "--resume", "the study's table");
+  // A row cut short when the process was killed while writing it: not a finished case.
+  if (const auto end = text.rfind('\n'); end != std::string::npos) text.resize(end + 1);
+  else text.clear();
+  if (text.empty()) return rows;
+  const CsvFile csv = parse_csv(text, file);
+  std::vector<std::string> expected = columns;
+  if (journal) expected.push_back("seconds");
+  if (csv.header != expected)
+    throw InputError(file.string(), 1, "--resume",
+                     "its columns are not those of this study: the study file changed since the "
+                     "folder was written; start again with --force");
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& cells = csv.rows[r];
+    std::size_t n = 0;
+    bool ok = !cells[0].empty() && cells[0].size() < 10;
+    for (char ch : cells[0]) ok = ok && ch >= '0' && ch <= '9';
+    if (ok) n = std::stoul(cells[0]);
+    if (!ok || n < 1 || n > cases.size())
+      throw InputError(file.string(), csv.lines[r], "case",
+                       fmt::format("expected a case number 1 .. {}", cases.size()));
+    for (std::size_t j = 0; j < study.parameters.size(); ++j)
+      if (cells[1 + j] != study_value_text(cases[n - 1].values[j]))
+        throw InputError(file.string(), csv.lines[r], study.parameters[j].name,
+                         fmt::format("case {} was run with {} = {}, the study file now gives {}: "
+                                     "the study changed; start again with --force",
+                                     n, study.parameters[j].name, cells[1 + j],
+                                     study_value_text(cases[n - 1].values[j])));
+    // The row as study.csv writes it, then (from the journal) the seconds it took.
+    const std::vector<std::string> row(cells.begin(),
+                                       cells.begin() + static_cast<std::ptrdiff_t>(columns.size()));
+    rows[n - 1] = csv_line(row) + (journal ? cells.back() : std::string());
+  }
+  return rows;
+}
+
+// The cases still to run and what has finished, shared by the threads of rank 0 and its
+// MPI loop; each finished case goes to the journal at once (one write of one line).
+class Ledger {
+ public:
+  Ledger(std::deque<std::size_t> todo, int journal_fd, std::size_t total, std::size_t already,
+         bool show_progress)
+      : todo_(std::move(todo)), fd_(journal_fd), total_(total), done_(already),
+        progress_(show_progress), start_(Clock::now()) {}
+
+  std::optional<std::size_t> next() {
+    std::lock_guard lock(mutex_);
+    if (todo_.empty()) return std::nullopt;
+    const std::size_t i = todo_.front();
+    todo_.pop_front();
+    return i;
+  }
+
+  void finish(const std::string& journal_line, bool failed) {
+    std::lock_guard lock(mutex_);
+    std::size_t off = 0;
+    while (off < journal_line.size()) {
+      const ssize_t w = ::write(fd_, journal_line.data() + off, journal_line.size() - off);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        if (!write_error_) write_error_ = std::string(std::strerror(errno));
+        break;
+      }
+      off += static_cast<std::size_t>(w);
+    }
+    ++done_;
+    ++run_;
+    if (failed) ++failed_;
+    show();
+  }
+
+  void show() {
+    if (!progress_) return;
+    const double t = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double left = run_ > 0 ? t / static_cast<double>(run_) * static_cast<double>(total_ - done_) : 0;
+    std::cerr << fmt::format("\r  study: {} / {} cases{}, {:.0f} s{}   ", done_, total_,
+                             failed_ ? fmt::format(" ({} failed)", failed_) : "", t,
+                             run_ > 0 && done_ < total_ ? fmt::format(", about {:.0f} s left", left) : "")
+              << std::flush;
+  }
+
+  void end_progress() {
+    if (progress_) std::cerr << "\n";
+  }
+
+  std::optional<std::string> write_error() {
+    std::lock_guard lock(mutex_);
+    return write_error_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::deque<std::size_t> todo_;
+  int fd_;
+  std::size_t total_, done_, run_ = 0, failed_ = 0;
+  bool progress_;
+  Clock::time_point start_;
+  std::optional<std::string> write_error_;
+};
+
+// One case as a journal line: its row and the seconds it took.
+std::pair<std::string, bool> journal_entry(const StudyDefinition& s, const std::vector<StudyCase>& cases,
+                                           std::size_t i) {
+  const auto t0 = Clock::now();
+  std::vector<std::string> row = run_study_case(s, i, cases[i]);
+  const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
+  const bool failed = row[1 + s.parameters.size()] == "failed";
+  std::string line = csv_line(row);
+  line.pop_back();
+  return {line + "," + fmt::format("{:.6f}", sec) + "\n", failed};
+}
+
+unsigned threads_of(const StudyRequest& r, bool mpi) {
+  if (r.threads < 0 || r.threads > kMaxStudyThreads)
+    throw InputError("command line", 0, "--threads",
+                     fmt::format("expected 0 .. {}, got {}", kMaxStudyThreads, r.threads));
+  if (r.threads > 0) return static_cast<unsigned>(r.threads);
+  return mpi ? 1u : std::max(1u, std::thread::hardware_concurrency());
+}
+
+// A worker rank: asks rank 0 for cases, computes them on its threads and sends each row
+// back as it finishes; a row counts as delivered when rank 0 answers with the next case.
+void serve_rank(MpiTransport& mpi, const StudyDefinition& s, const std::vector<StudyCase>& cases,
+                unsigned threads) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::deque<std::size_t> inbox;
+  std::deque<std::string> outbox;
+  unsigned stops = 0;
+  bool stopped = false;
+  std::vector<std::jthread> pool;
+  for (unsigned t = 0; t < threads; ++t) mpi.send(0, kReady, "");
+  for (unsigned t = 0; t < threads; ++t)
+    pool.emplace_back([&] {
+      for (;;) {
+        std::size_t i = 0;
+        {
+          std::unique_lock lock(m);
+          cv.wait(lock, [&] { return !inbox.empty() || stopped; });
+          if (inbox.empty()) return;
+          i = inbox.front();
+          inbox.pop_front();
+        }
+        auto [line, failed] = journal_entry(s, cases, i);
+        std::lock_guard lock(m);
+        outbox.push_back(fmt::format("{}\n{}", failed ? 1 : 0, line));
+      }
+    });
+  while (stops < threads) {
+    std::deque<std::string> send;
+    {
+      std::lock_guard lock(m);
+      send.swap(outbox);
+    }
+    for (const auto& msg : send) mpi.send(0, kResult, msg);
+    bool got = false;
+    while (auto msg = mpi.poll()) {
+      got = true;
+      std::lock_guard lock(m);
+      if (msg->tag == kCase) inbox.push_back(std::stoul(msg->data));
+      else if (msg->tag == kStop) ++stops;
+    }
+    if (got) cv.notify_all();
+    else if (send.empty()) std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  {
+    std::lock_guard lock(m);
+    stopped = true;
+  }
+  cv.notify_all();
+  pool.clear();
+}
+
+}  // namespace
+
+void run_study_command(const StudyRequest& request, std::ostream& out, bool show_progress) {
+  const auto t_start = Clock::now();
+  std::unique_ptr<MpiTransport> mpi;
+  if (launched_rank()) mpi = MpiTransport::open();
+  const int rank = mpi ? mpi->rank() : 0;
+  const int ranks = mpi ? mpi->size() : 1;
+  StudyDefinition study;
+  std::vector<StudyCase> cases;
+  std::vector<std::string> columns;
+  unsigned threads = 1;
+  try {
+    threads = threads_of(request, mpi != nullptr);
+    study = read_study(request.file);
+    cases = study_cases(study);
+    columns = study_columns(study);  // reads the first case: a bad key shows here
+    // Every value a list or range gives a NAMELIST variable, in its range.
+    for (const auto& p : study.parameters) {
+      const auto* info = p.namelist ? models::find_parameter(p.name) : nullptr;
+      if (!info) continue;
+      for (const auto& v : p.values)
+        if (const double* x = std::get_if<double>(&v))
+          if (const std::string bad = models::check_parameter_value(*info, *x); !bad.empty())
+            throw InputError(study.file, p.line, p.name,
+                             fmt::format("{} = {}: {}", p.name, study_value_text(v), bad));
+    }
+  } catch (const InputError&) {
+    if (rank != 0) throw QuietExit{2};  // every rank read the same file: rank 0 says why
+    throw;
+  }
+
+  if (rank != 0) {
+    // Rank 0 answers every request, with a case or with the end of the study.
+    serve_rank(*mpi, study, cases, threads);
+    throw QuietExit{0};
+  }
+
+  const fs::path dir = request.out ? fs::path(*request.out)
+                                   : fs::path("kytoon-results") / fs::path(request.file).stem();
+  std::map<std::size_t, std::string> done;
+  int fd = -1;
+  // Rank 0's failures before the cases start end every rank: each of the others asks once per
+  // thread and is answered with a stop.
+  const auto stop_others = [&] {
+    if (!mpi) return;
+    for (int answered = 0; answered < (ranks - 1) * static_cast<int>(threads);) {
+      if (auto msg = mpi->poll()) {
+        if (msg->tag != kReady) continue;
+        mpi->send(msg->source, kStop, "");
+        ++answered;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
+  };
+  std::vector<std::string> listed = {kJournal};
+  listed.insert(listed.end(), kFinalFiles.begin(), kFinalFiles.end());
+  try {
+    const FolderContent content = inspect_folder(dir);
+    if (request.resume) {
+      if (content.state != FolderContent::State::kytoon || content.kind != ResultKind::study)
+        throw InputError(dir.string(), 0, "--resume",
+                         fmt::format("expected a `kytoon study` result to continue; the folder holds {}",
+                                     content.state == FolderContent::State::absent ? "nothing" : content.description));
+      done = finished_rows(dir, study, cases, columns);
+    } else {
+      check_output_folder(dir, ResultKind::study, request.force);
+      if (content.state == FolderContent::State::kytoon && content.kind == ResultKind::study &&
+          fs::exists(dir / kJournal) && !request.force)
+        throw InputError(dir.string(), 0, "--out",
+                         "holds an unfinished study: continue it with --resume, or start it again "
+                         "with --force");
+      // A new study: the folder made with its marker and the journal's header, in one step.
+      StagedDirectory staged(dir, ResultKind::study, request.force);
+      std::vector<std::string> header = columns;
+      header.push_back("seconds");
+      write_text_file(staged.path() / kJournal, csv_line(header));
+      staged.commit();
+    }
+    write_result_marker(dir, ResultKind::study, listed);
+    if (!fs::exists(dir / kJournal)) {
+      // Continuing a finished study: its rows go back into a journal.
+      std::vector<std::string> header = columns;
+      header.push_back("seconds");
+      std::string text = csv_line(header);
+      for (const auto& [i, row] : done) text += row.substr(0, row.size() - 1) + ",0\n";
+      write_text_file(dir / kJournal, text);
+    }
+    fd = ::open((dir / kJournal).c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+    if (fd < 0)
+      throw InputError((dir / kJournal).string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
+  } catch (...) {
+    stop_others();
+    throw;
+  }
+
+  std::deque<std::size_t> todo;
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    if (!done.count(i)) todo.push_back(i);
+  const std::size_t to_run = todo.size();
+  out << fmt::format("{}\n  study {}; base {}; {} cases{}, {} to run on {}{} thread{}\n", study.title,
+                     request.file, study.base, cases.size(),
+                     done.empty() ? "" : fmt::format(" ({} finished earlier)", done.size()), to_run,
+                     ranks > 1 ? fmt::format("{} ranks, ", ranks) : "", threads,
+                     threads == 1 ? "" : "s")
+      << std::flush;
+  Ledger ledger(std::move(todo), fd, cases.size(), done.size(), show_progress);
+  ledger.show();
+  {
+    std::vector<std::jthread> pool;
+    // With MPI, rank 0's loop hands out cases; its own threads compute beside it.
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        while (auto i = ledger.next()) {
+          auto [line, failed] = journal_entry(study, cases, *i);
+          ledger.finish(line, failed);
+        }
+      });
+    if (mpi) {
+      // Each rank asks once per thread at the start and once with every result; it stops
+      // when each of its threads has had its stop.
+      std::map<int, unsigned> stops;
+      int finished_ranks = 0;
+      while (finished_ranks < ranks - 1) {
+        auto msg = mpi->poll();
+        if (!msg) {
+          std::this_thread::sleep_for(std::chrono::microseconds(500));
+          continue;
+        }
+        if (msg->tag == kResult) {
+          // "FAILED\nLINE": 1 if the case failed, then its journal line.
+          const auto a = msg->data.find('\n');
+          ledger.finish(msg->data.substr(a + 1), msg->data.substr(0, a) == "1");
+        } else if (msg->tag != kReady) {
+          continue;
+        }
+        if (auto i = ledger.next()) {
+          mpi->send(msg->source, kCase, std::to_string(*i));
+        } else {
+          mpi->send(msg->source, kStop, "");
+          if (++stops[msg->source] == threads) ++finished_ranks;
+        }
+      }
+    }
+  }
+  ledger.end_progress();
+  ::close(fd);
+  if (auto e = ledger.write_error())
+    throw InputError((dir / kJournal).string(), 0, "", fmt::format("cannot write: {}", *e));
+
+  // Every case finished: the table in case order, the summary and the plot.
+  std::map<std::size_t, std::string> rows = finished_rows(dir, study, cases, columns);
+  if (rows.size() != cases.size())
+    throw NumericalError(fmt::format("the study's journal holds {} of its {} cases", rows.size(), cases.size()));
+  std::string table = csv_line(columns);
+  double case_seconds = 0;
+  std::size_t failed = 0;
+  std::vector<double> times;
+  for (const auto& [i, r] : rows) {
+    const auto cut = r.rfind('\n');
+    table += r.substr(0, cut + 1);
+    times.push_back(std::strtod(r.substr(cut + 1).c_str(), nullptr));
+    case_seconds += times.back();
+  }
+  const CsvFile csv = parse_csv(table, dir / "study.csv");
+  const std::size_t status = 1 + study.parameters.size();
+  for (const auto& r : csv.rows) failed += r[status] == "failed";
+  std::sort(times.begin(), times.end());
+  StagedDirectory staged(dir, ResultKind::study, true, WriteMode::merge);
+  write_text_file(staged.path() / "study.csv", table);
+  nlohmann::json params = nlohmann::json::array();
+  for (const auto& p : study.parameters) {
+    nlohmann::json j = {{"name", p.name}, {"key", p.key}, {"line", p.line}};
+    if (p.draw) {
+      const char* kinds[] = {"uniform", "normal", "truncated-normal"};
+      j["draw"] = {{"distribution", kinds[static_cast<int>(p.draw->kind)]}};
+      if (p.draw->kind != StudyDraw::Kind::normal) {
+        j["draw"]["low"] = p.draw->low;
+        j["draw"]["high"] = p.draw->high;
+      }
+      if (p.draw->kind != StudyDraw::Kind::uniform) {
+        j["draw"]["mean"] = p.draw->mean;
+        j["draw"]["sd"] = p.draw->sd;
+      }
+    } else {
+      nlohmann::json values = nlohmann::json::array();
+      for (const auto& v : p.values) {
+        if (const double* x = std::get_if<double>(&v)) values.push_back(*x);
+        else values.push_back(std::get<std::string>(v));
+      }
+      j["values"] = values;
+    }
+    params.push_back(j);
+  }
+  const char* kinds[] = {"critical-speeds", "crosscheck", "simulation"};
+  const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+  nlohmann::json summary = {
+      {"kytoon", {{"version", kVersion}}},
+      {"study", {{"file", study.file}, {"title", study.title}, {"base", study.base},
+                 {"case", study.base_case + 1}, {"combine", study.zip ? "zip" : "grid"},
+                 {"samples", study.samples}, {"seed", study.seed}, {"parameters", params},
+                 {"compute", kinds[static_cast<int>(study.compute.kind)]}}},
+      {"columns", columns},
+      {"cases", cases.size()},
+      {"failed", failed},
+      {"timings",
+       {{"this_run", {{"wall_seconds", wall}, {"cases_run", to_run}, {"ranks", ranks},
+                      {"threads_per_rank", threads}}},
+        {"case_seconds", {{"total", case_seconds},
+                          {"min", times.empty() ? 0.0 : times.front()},
+                          {"median", times.empty() ? 0.0 : times[times.size() / 2]},
+                          {"max", times.empty() ? 0.0 : times.back()}}}}}};
+  std::string plot_note;
+  if (request.plot) plot_note = write_study_plot(study, csv, staged.path() / "study");
+  summary["plot"] = plot_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(plot_note);
+  write_text_file(staged.path() / "study.json", summary.dump(2) + "\n");
+  staged.commit();
+  std::error_code ec;
+  fs::remove(dir / kJournal, ec);
+  std::vector<std::string> final_files;
+  for (const auto& f : kFinalFiles)
+    if (fs::exists(dir / f)) final_files.push_back(f);
+  write_result_marker(dir, ResultKind::study, final_files);
+  out << fmt::format("  {} cases ({} failed) in {:.2f} s; results in {}/: study.csv, study.json{}\n",
+                     cases.size(), failed, wall, dir.string(),
+                     fs::exists(dir / "study.png") ? ", study.png, study.svg" : "");
+  if (!plot_note.empty() && !fs::exists(dir / "study.png")) out << "  plot: " << plot_note << "\n";
+}
+
+}  // namespace kytoon::app
