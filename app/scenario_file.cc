@@ -555,6 +555,8 @@ void set_override(toml::table& t, toml::table* fallback, const KeyOverride& o) {
     else arr->replace(at, std::get<std::string>(o.value));
     return;
   }
+  // VMIN, DELV or NVEL replace an explicit speed list, as --set does.
+  if (head == "speeds" && last != "list") table->erase("list");
   if (const double* x = std::get_if<double>(&o.value)) table->insert_or_assign(last, *x);
   else table->insert_or_assign(last, std::get<std::string>(o.value));
 }

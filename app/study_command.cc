@@ -552,6 +552,14 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
                          fmt::format("expected a `kytoon study` result to continue; the folder holds {}",
                                      content.state == FolderContent::State::absent ? "nothing" : content.description));
       done = finished_rows(dir, study, cases, columns);
+      // A row cut short by a kill is dropped from the journal before rows are added to it.
+      if (fs::exists(dir / kJournal)) {
+        const std::string text =
+            read_input_file((dir / kJournal).string(), "--resume", "the study's journal");
+        const auto end = text.rfind('\n');
+        const std::uintmax_t keep = end == std::string::npos ? 0 : end + 1;
+        if (keep < text.size()) fs::resize_file(dir / kJournal, keep);
+      }
     } else {
       check_output_folder(dir, ResultKind::study, request.force);
       if (content.state == FolderContent::State::kytoon && content.kind == ResultKind::study &&
@@ -704,12 +712,10 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   summary["plot"] = plot_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(plot_note);
   write_text_file(staged.path() / "study.json", summary.dump(2) + "\n");
   staged.commit();
+  // The journal is no longer needed; the marker keeps its name, as of every file a study
+  // folder may hold.
   std::error_code ec;
   fs::remove(dir / kJournal, ec);
-  std::vector<std::string> final_files;
-  for (const auto& f : kFinalFiles)
-    if (fs::exists(dir / f)) final_files.push_back(f);
-  write_result_marker(dir, ResultKind::study, final_files);
   out << fmt::format("  {} cases ({} failed) in {:.2f} s; results in {}/: study.csv, study.json{}\n",
                      cases.size(), failed, wall, dir.string(),
                      fs::exists(dir / "study.png") ? ", study.png, study.svg" : "");

@@ -31,6 +31,17 @@ std::string type_name(const toml::node& n) {
   return os.str();
 }
 
+// The scenario key of a NAMELIST variable: a scenario gives the speeds in [speeds], which
+// its reader applies after [parameters].
+std::string speed_key(const std::string& name, bool scenario) {
+  if (scenario && (name == "VMIN" || name == "DELV" || name == "NVEL")) {
+    std::string k = "speeds.";
+    for (char ch : name) k += static_cast<char>(ch - 'A' + 'a');
+    return k;
+  }
+  return "parameters." + name;
+}
+
 struct StudyReader {
   const std::string& file;
 
@@ -110,7 +121,7 @@ struct StudyReader {
                          "such as options.aero_axes or aero.CD.coefficients[0]",
                          p.name, models::nearest_parameter_name(p.name)));
       p.name = std::string(info->name);
-      p.key = "parameters." + p.name;
+      p.key = speed_key(p.name, scenario);
       p.namelist = true;
       return;
     }
@@ -125,7 +136,7 @@ struct StudyReader {
       if (!info)
         fail(at, key, fmt::format("'{}' is not a NAMELIST variable", p.key.substr(11)));
       p.name = std::string(info->name);
-      p.key = "parameters." + p.name;
+      p.key = speed_key(p.name, scenario);
       p.namelist = true;
     }
   }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <map>
 
+#include "models/balloon_parameters.h"
 #include "models/errors.h"
 #include "render/chart.h"
 
@@ -40,6 +41,21 @@ std::string result_label(const std::string& column) {
   if (column.find("_deg.") != std::string::npos) return s + " (deg)";
   if (column.find("tension") != std::string::npos) return s + " (N)";
   return s;
+}
+
+// A parameter with its unit: "CLC (m)".
+std::string parameter_label(const StudyParameter& p) {
+  if (p.namelist)
+    if (const auto* info = models::find_parameter(p.name); info && info->unit != "-")
+      return fmt::format("{} ({})", p.name, info->unit);
+  return p.name;
+}
+
+// Why a result cell may be empty.
+std::string missing_reason(const std::string& column) {
+  if (column.find("critical") != std::string::npos)
+    return "no branch becomes unstable within the sweep's speeds, or the case failed";
+  return "the case failed, or the quantity has no value there";
 }
 
 }  // namespace
@@ -88,8 +104,10 @@ std::string write_study_plot(const StudyDefinition& study, const CsvFile& t,
   const std::size_t n = t.rows.size();
   if (random) {
     // The distribution of each result over the draws.
-    fig.subtitle = fmt::format("{} cases, {} draws of each grid point (seed {})", n,
-                               study.samples, study.seed);
+    fig.subtitle = n == study.samples
+                       ? fmt::format("{} cases: random draws (seed {})", n, study.seed)
+                       : fmt::format("{} cases: {} random draws at each of {} grid points (seed {})",
+                                     n, study.samples, n / study.samples, study.seed);
     for (std::size_t k = 0; k < cols.size(); ++k) {
       std::vector<double> v;
       for (double x : column_numbers(t, cols[k]))
@@ -97,6 +115,7 @@ std::string write_study_plot(const StudyDefinition& study, const CsvFile& t,
       render::Panel p;
       p.x.label = result_label(results[k]);
       p.y = {"cases", std::nullopt, 6, true};
+      p.y.range = std::nullopt;
       if (v.empty()) {
         p.caption = fmt::format("{}: no case has a value", results[k]);
         p.x.range = render::Range{0, 1};
@@ -174,7 +193,7 @@ std::string write_study_plot(const StudyDefinition& study, const CsvFile& t,
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const std::vector<double> y = column_numbers(t, cols[k]);
       render::Panel p;
-      p.x.label = px.name;
+      p.x.label = parameter_label(px);
       p.y.label = result_label(results[k]);
       for (std::size_t g = 0; g < order.size(); ++g) {
         std::vector<std::pair<double, double>> pts;
@@ -193,11 +212,14 @@ std::string write_study_plot(const StudyDefinition& study, const CsvFile& t,
         }
         p.series.push_back(std::move(s));
       }
-      bool any = false;
-      for (double v : y) any = any || std::isfinite(v);
-      if (!any) {
+      const auto missing = static_cast<std::size_t>(
+          std::count_if(y.begin(), y.end(), [](double v) { return !std::isfinite(v); }));
+      if (missing == n) {
         p.caption = fmt::format("{}: no case has a value", results[k]);
         p.y.range = render::Range{0, 1};
+      } else if (missing > 0) {
+        p.caption = fmt::format("{}: {} of {} cases without a value (a gap: {})", results[k],
+                                missing, n, missing_reason(results[k]));
       }
       fig.panels.push_back(std::move(p));
     }

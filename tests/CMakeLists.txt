@@ -116,3 +116,13 @@ target_link_libraries(sim_sundials_kernels_test PRIVATE SUNDIALS::cvode SUNDIALS
 include(${PROJECT_SOURCE_DIR}/fuzz/replay.cmake)
 set(KYTOON_TEST_LIBS kytoon::app)
 kytoon_test(app_result_text_test app/result_text_test.cc)
+kytoon_test(app_study_command_test app/study_command_test.cc)
+target_compile_definitions(app_study_command_test PRIVATE KYTOON_EXECUTABLE="$<TARGET_FILE:kytoon>")
+add_dependencies(app_study_command_test kytoon)
+# A study on 2 MPI ranks, killed and resumed (OpenMPI's mpirun; the module is built with MPI).
+if(KYTOON_MPI)
+  add_test(NAME app_study_mpi_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/study_mpi_test.sh $<TARGET_FILE:kytoon>
+                   ${KYTOON_MPIEXEC} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(app_study_mpi_test PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+endif()
