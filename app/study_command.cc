@@ -166,10 +166,11 @@ std::string json_number_cell(const nlohmann::json& j, const char* key) {
 std::vector<std::string> crosscheck_cells(const StudyDefinition& s, const nlohmann::json& doc,
                                           const std::vector<linear::Axis>& axes) {
   std::vector<std::string> cells;
+  const nlohmann::json& modes = doc.at("modes");
   for (auto a : axes)
     for (double v : s.compute.speeds) {
       const nlohmann::json* m = nullptr;
-      for (const auto& x : doc.value("modes", nlohmann::json::array()))
+      for (const auto& x : modes)
         if (x.value("axis", "") == linear::axis_name(a) && x.value("V", -1.0) == v) {
           m = &x;
           break;
@@ -595,8 +596,9 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   for (std::size_t i = 0; i < cases.size(); ++i)
     if (!done.count(i)) todo.push_back(i);
   const std::size_t to_run = todo.size();
-  out << fmt::format("{}\n  study {}; base {}; {} cases{}, {} to run on {}{} thread{}\n", study.title,
-                     request.file, study.base, cases.size(),
+  if (!mpi) threads = static_cast<unsigned>(std::clamp<std::size_t>(to_run, 1, threads));
+  out << fmt::format("{}\n  study {}; base {}; {} case{}{}, {} to run on {}{} thread{}\n", study.title,
+                     request.file, study.base, cases.size(), cases.size() == 1 ? "" : "s",
                      done.empty() ? "" : fmt::format(" ({} finished earlier)", done.size()), to_run,
                      ranks > 1 ? fmt::format("{} ranks, ", ranks) : "", threads,
                      threads == 1 ? "" : "s")
@@ -613,7 +615,7 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
           ledger.finish(line, failed);
         }
       });
-    if (mpi) {
+    if (mpi) try {
       // Each rank asks once per thread at the start and once with every result; it stops
       // when each of its threads has had its stop.
       std::map<int, unsigned> stops;
@@ -638,6 +640,11 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
           if (++stops[msg->source] == threads) ++finished_ranks;
         }
       }
+    } catch (const std::exception& e) {
+      // The other ranks wait for this one's answers: the failure ends them all.
+      std::cerr << "\nkytoon: numerical failure: the study's MPI exchange on rank 0: " << e.what()
+                << "\n";
+      mpi->abort(1);
     }
   }
   ledger.end_progress();
@@ -716,8 +723,8 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   // folder may hold.
   std::error_code ec;
   fs::remove(dir / kJournal, ec);
-  out << fmt::format("  {} cases ({} failed) in {:.2f} s; results in {}/: study.csv, study.json{}\n",
-                     cases.size(), failed, wall, dir.string(),
+  out << fmt::format("  {} case{} ({} failed) in {:.2f} s; results in {}/: study.csv, study.json{}\n",
+                     cases.size(), cases.size() == 1 ? "" : "s", failed, wall, dir.string(),
                      fs::exists(dir / "study.png") ? ", study.png, study.svg" : "");
   if (!plot_note.empty() && !fs::exists(dir / "study.png")) out << "  plot: " << plot_note << "\n";
 }

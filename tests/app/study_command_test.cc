@@ -360,5 +360,31 @@ TEST(StudyCommand, SimulationStatisticsAreSimulatesOwn) {
           << q << "." << st;
 }
 
+TEST(StudyCommand, CrosscheckRootsAreCrosschecksOwn) {
+  TempDir d;
+  CommandRun run(KYTOON_EXECUTABLE, d.path());
+  const fs::path s = study_file(d, "[[parameter]]\nname = \"SHR\"\nvalues = [0.38]\n"
+                                   "[compute]\nkind = \"crosscheck\"\naxes = \"longitudinal\"\n"
+                                   "speeds = [30]\n");
+  ASSERT_EQ(run.status("study " + s.string() + " --out " + (d.path() / "st").string()), 0) << run.err();
+  ASSERT_EQ(run.status("crosscheck " + kScenarios + "/lrc-reference.toml --axis longitudinal "
+                       "--speed 30 --mode least-stable --out " + (d.path() / "cc").string()),
+            0)
+      << run.err();
+  const CsvFile t = read_csv(d.path() / "st" / "study.csv", "", "");
+  std::ifstream in(d.path() / "cc" / "crosscheck.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(t.rows.size(), 1u);
+  ASSERT_EQ(j["modes"].size(), 1u);
+  const auto& m = j["modes"][0];
+  EXPECT_EQ(t.rows[0][t.column("longitudinal.V30.mode")], m["mode"].get<std::string>());
+  for (const char* root : {"report", "linearized", "fitted"})
+    for (const char* part : {"re", "im"})
+      EXPECT_EQ(std::stod(t.rows[0][t.column(std::string("longitudinal.V30.") + root + "_" + part)]),
+                m[root][part].get<double>())
+          << root << " " << part;
+  EXPECT_EQ(t.rows[0][t.column("longitudinal.V30.level2")], m["level2"].get<std::string>());
+}
+
 }  // namespace
 }  // namespace kytoon::app
