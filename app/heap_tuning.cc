@@ -30,4 +30,8 @@ void tune_heap() {
     madvise(reinterpret_cast<void*>(first), (end - first) & ~(kHugePage - 1), MADV_HUGEPAGE);
 }
 
+void allow_thread_heaps(unsigned threads) {
+  if (threads > 1) mallopt(M_ARENA_MAX, static_cast<int>(threads) + 1);
+}
+
 }  // namespace kytoon::app

@@ -14,4 +14,9 @@ namespace kytoon::app {
 // allocator or the kernel declines a setting, the command runs as it would without it.
 void tune_heap();
 
+// For a command whose threads each allocate and free at a high rate for a long time (the
+// cases of a parameter study, each a whole sweep or simulation): up to one heap per thread,
+// so that they do not queue for the one heap's lock. Called before those threads start.
+void allow_thread_heaps(unsigned threads);
+
 }  // namespace kytoon::app

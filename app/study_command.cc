@@ -21,6 +21,7 @@
 
 #include "app/crosscheck_command.h"
 #include "app/csv_file.h"
+#include "app/heap_tuning.h"
 #include "app/input_text.h"
 #include "app/mpi_transport.h"
 #include "app/number_text.h"
@@ -68,12 +69,6 @@ std::string csv_line(const std::vector<std::string>& cells) {
     line += csv_escape(cells[i]);
   }
   return line + "\n";
-}
-
-std::vector<linear::Axis> study_axes(const StudyDefinition& s) {
-  if (!s.compute.axes.empty()) return s.compute.axes;
-  const CaseConfig base = study_case_config(s, study_cases(s).front());
-  return base.axes;
 }
 
 const char* const kSimulationQuantities[] = {"pitch_deg", "yaw_deg", "roll_deg", "tension_winch",
@@ -267,22 +262,19 @@ std::vector<std::string> study_columns(const StudyDefinition& study) {
   for (const auto& p : study.parameters) cols.push_back(p.name);
   cols.push_back("status");
   cols.push_back("error");
-  for (auto& c : result_columns(study, study_axes(study))) cols.push_back(std::move(c));
+  for (auto& c : result_columns(study, study.axes)) cols.push_back(std::move(c));
   return cols;
 }
 
 std::vector<std::string> run_study_case(const StudyDefinition& study, std::size_t index,
                                         const StudyCase& c) {
-  static thread_local std::map<const StudyDefinition*, std::vector<linear::Axis>> axes_of;
-  auto it = axes_of.find(&study);
-  if (it == axes_of.end()) it = axes_of.emplace(&study, study_axes(study)).first;
   std::vector<std::string> row = {std::to_string(index + 1)};
   for (const auto& v : c.values) row.push_back(study_value_text(v));
-  const std::size_t results = result_columns(study, it->second).size();
+  const std::size_t results = result_columns(study, study.axes).size();
   const models::LoopThreadLimit one(1);  // the cases run side by side, each on its thread
   std::string error;
   try {
-    std::vector<std::string> r = compute_results(study, c, it->second);
+    std::vector<std::string> r = compute_results(study, c, study.axes);
     if (r.size() != results) throw NumericalError("the case gave the wrong number of results");
     row.push_back("ok");
     row.push_back("");
@@ -503,7 +495,9 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
     threads = threads_of(request, mpi != nullptr);
     study = read_study(request.file);
     cases = study_cases(study);
-    columns = study_columns(study);  // reads the first case: a bad key shows here
+    columns = study_columns(study);
+    // The first case must read: a key the base does not have shows here.
+    study_case_config(study, cases.front());
     // Every value a list or range gives a NAMELIST variable, in its range.
     for (const auto& p : study.parameters) {
       const auto* info = p.namelist ? models::find_parameter(p.name) : nullptr;
@@ -603,6 +597,7 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
                      ranks > 1 ? fmt::format("{} ranks, ", ranks) : "", threads,
                      threads == 1 ? "" : "s")
       << std::flush;
+  allow_thread_heaps(threads + (mpi ? 1 : 0));
   Ledger ledger(std::move(todo), fd, cases.size(), done.size(), show_progress);
   ledger.show();
   {

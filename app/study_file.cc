@@ -1,6 +1,7 @@
 #include "app/study_file.h"
 
 #include <boost/math/distributions/normal.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -436,6 +437,13 @@ StudyDefinition read_study(const std::string& path) {
   if (s.base_case >= cases.size())
     throw InputError(path, 1, "case", fmt::format("the base {} has {} case{}", s.base,
                                                   cases.size(), cases.size() == 1 ? "" : "s"));
+  s.axes = s.compute.axes.empty() ? cases[s.base_case].axes : s.compute.axes;
+  for (auto a : s.axes) {
+    const auto& base_axes = cases[s.base_case].axes;
+    if (std::find(base_axes.begin(), base_axes.end(), a) == base_axes.end())
+      throw InputError(path, s.compute.line, "compute.axes",
+                       fmt::format("the base {} has no {} data", s.base, linear::axis_name(a)));
+  }
   return s;
 }
 

@@ -72,6 +72,9 @@ struct StudyDefinition {
   std::uint64_t seed = 1;
   StudyCompute compute;
   StudyPlot plot;
+  // The axes the cases compute: compute.axes, else the base case's (no parameter changes
+  // them).
+  std::vector<linear::Axis> axes;
 };
 
 // One case: a value for each parameter, in the study's order.
