@@ -733,10 +733,28 @@ void run_crosscheck_command(const CrosscheckRequest& request, std::ostream& out,
 
 namespace {
 
-// Linearizes one case at V into `folder` (existing), shown as `shown`; returns the text to
-// print once the result is in place.
-std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k, double V,
-                           const fs::path& folder, const fs::path& shown) {
+// A linearized mode matched to one of the linear module's.
+struct Match {
+  std::string mode;
+  std::string name;  // physical
+  Complex report;
+  double mac;
+  Eigen::Vector3cd ratio;
+};
+
+// One case linearized at V: the linearization, each eigenvalue's match (if any), the states'
+// names, the tables' rows and the linearization.json document.
+struct Linearized {
+  sim::Linearization lin;
+  sim::CrosscheckSettings settings;
+  std::vector<std::optional<Match>> match;  // per eigenvalue
+  std::vector<std::string> state_names;
+  std::vector<Eigen::Matrix<Complex, 6, 1>> vectors;  // balloon coordinates, scaled
+  std::vector<std::string> axes;                      // per eigenvalue
+  json document;
+};
+
+Linearized linearize_at(const CrosscheckRequest& request, const CheckCase& k, double V) {
   const CaseConfig& c = k.c;
   sim::CrosscheckSettings settings = settings_of(request);
   settings.aero_axes = nonlinear_aero_axes(request, c);
@@ -753,13 +771,6 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
   const double length = c.params.CBAR / 2.0;
 
   // The linear module's modes of the run's axes, matched.
-  struct Match {
-    std::string mode;
-    std::string name;  // physical
-    Complex report;
-    double mac;
-    Eigen::Vector3cd ratio;
-  };
   std::vector<std::optional<Match>> match(static_cast<std::size_t>(lin.size()));
   for (const Axis axis : k.axes) {
     const SpeedModes modes = mode_names(c, axis, {V}).front();
@@ -774,24 +785,8 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
   std::vector<std::string> state_names = q;
   for (const auto& n : q) state_names.push_back(n + "_dot");
   for (int i = 12; i < lin.size(); ++i) state_names.push_back(fmt::format("tether_{}", i - 12));
-  {
-    std::vector<std::string> cols = {"row"};
-    cols.insert(cols.end(), state_names.begin(), state_names.end());
-    CsvTable m(folder / "state_matrix.csv", cols);
-    for (int i = 0; i < lin.size(); ++i) {
-      m.text(state_names[static_cast<std::size_t>(i)]);
-      for (int j = 0; j < lin.size(); ++j) m.number(lin.state_matrix(i, j));
-      m.end_row();
-    }
-    m.write();
-  }
-  std::vector<std::string> cols = {"index",     "re",        "im",  "axis",    "mode", "name",
-                                   "report_re", "report_im", "mac", "weak_mac"};
-  for (const auto& n : q) {
-    cols.push_back(n + "_re");
-    cols.push_back(n + "_im");
-  }
-  CsvTable ev(folder / "eigenvalues.csv", cols);
+  std::vector<Eigen::Matrix<Complex, 6, 1>> vectors;
+  std::vector<std::string> axes;
   json modes = json::array();
   for (int i = 0; i < lin.size(); ++i) {
     const Complex l = lin.eigenvalues(i);
@@ -804,19 +799,11 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     for (int j = 0; j < 6; ++j) w(j) = std::abs(v(j)) * (j >= 3 ? length : 1.0);
     w.maxCoeff(&big);
     if (std::abs(v(big)) > 0.0) v /= v(big);
-    ev.number(i).number(l.real()).number(l.imag()).text(ax);
+    vectors.push_back(v);
+    axes.push_back(ax);
     const auto& m = match[static_cast<std::size_t>(i)];
-    if (m)
-      ev.text(m->mode).text(m->name).number(m->report.real()).number(m->report.imag()).number(m->mac)
-          .text(weak(m->mac) ? "true" : "false");
-    else
-      ev.text("").text("").text("").text("").text("").text("");
     json vec = json::object();
-    for (int j = 0; j < 6; ++j) {
-      ev.number(v(j).real()).number(v(j).imag());
-      vec[q[static_cast<std::size_t>(j)]] = complex_json(v(j));
-    }
-    ev.end_row();
+    for (int j = 0; j < 6; ++j) vec[q[static_cast<std::size_t>(j)]] = complex_json(v(j));
     json row = {{"index", i}, {"lambda", complex_json(l)}, {"axis", ax}, {"vector", vec}};
     if (m) {
       row["mode"] = m->mode;
@@ -829,7 +816,6 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
     }
     modes.push_back(row);
   }
-  ev.write();
   const auto& eq = lin.equilibrium;
   json matched_axes = json::array();
   for (const Axis a : k.axes) matched_axes.push_back(linear::axis_name(a));
@@ -850,7 +836,54 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
               {"residual_bound", sim::kEquilibriumResidualBound}}},
             {"state", state_names},
             {"eigenvalues", modes}};
-  write_text_file(folder / "linearization.json", j.dump(2) + "\n");
+  return Linearized{std::move(lin_holder).value(), settings, std::move(match), state_names,
+                    std::move(vectors), std::move(axes), std::move(j)};
+}
+
+// Linearizes one case at V into `folder` (existing), shown as `shown`; returns the text to
+// print once the result is in place.
+std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k, double V,
+                           const fs::path& folder, const fs::path& shown) {
+  const CaseConfig& c = k.c;
+  const Linearized run = linearize_at(request, k, V);
+  const sim::Linearization& lin = run.lin;
+  const sim::CrosscheckSettings& settings = run.settings;
+  const std::vector<std::optional<Match>>& match = run.match;
+  const std::vector<std::string>& state_names = run.state_names;
+  const std::vector<std::string> q = {"x", "y", "z", "phi", "theta", "psi"};
+  {
+    std::vector<std::string> cols = {"row"};
+    cols.insert(cols.end(), state_names.begin(), state_names.end());
+    CsvTable m(folder / "state_matrix.csv", cols);
+    for (int i = 0; i < lin.size(); ++i) {
+      m.text(state_names[static_cast<std::size_t>(i)]);
+      for (int j = 0; j < lin.size(); ++j) m.number(lin.state_matrix(i, j));
+      m.end_row();
+    }
+    m.write();
+  }
+  std::vector<std::string> cols = {"index",     "re",        "im",  "axis",    "mode", "name",
+                                   "report_re", "report_im", "mac", "weak_mac"};
+  for (const auto& n : q) {
+    cols.push_back(n + "_re");
+    cols.push_back(n + "_im");
+  }
+  CsvTable ev(folder / "eigenvalues.csv", cols);
+  for (int i = 0; i < lin.size(); ++i) {
+    const Complex l = lin.eigenvalues(i);
+    const auto& m = match[static_cast<std::size_t>(i)];
+    ev.number(i).number(l.real()).number(l.imag()).text(run.axes[static_cast<std::size_t>(i)]);
+    if (m)
+      ev.text(m->mode).text(m->name).number(m->report.real()).number(m->report.imag()).number(m->mac)
+          .text(weak(m->mac) ? "true" : "false");
+    else
+      ev.text("").text("").text("").text("").text("").text("");
+    const auto& v = run.vectors[static_cast<std::size_t>(i)];
+    for (int j = 0; j < 6; ++j) ev.number(v(j).real()).number(v(j).imag());
+    ev.end_row();
+  }
+  ev.write();
+  write_text_file(folder / "linearization.json", run.document.dump(2) + "\n");
   // The matched modes by name (longitudinal first), then the others.
   std::vector<int> order;
   for (int i = 0; i < lin.size(); ++i)
@@ -901,6 +934,17 @@ std::string linearize_case(const CrosscheckRequest& request, const CheckCase& k,
 }
 
 }  // namespace
+
+LinearizationRun linearization_case(const CrosscheckRequest& request, CaseConfig c) {
+  const CheckCase k = with_overrides(request, std::move(c));
+  check_overrides_used(request.sets, parameter_use(request, k, true), request.input);
+  validate_case(k.c);
+  const std::vector<double> speeds = requested_speeds(request);
+  if (speeds.size() != 1)
+    throw InputError("command line", 0, "--speed", "linearize takes one speed");
+  Linearized run = linearize_at(request, k, speeds.front());
+  return LinearizationRun{std::move(run.lin), std::move(run.state_names), std::move(run.document)};
+}
 
 void run_linearize_command(const CrosscheckRequest& request, std::ostream& out) {
   const CheckCases cases = load_cases(request, true);

@@ -73,4 +73,15 @@ nlohmann::json crosscheck_case(const CrosscheckRequest& request, CaseConfig c);
 // flagged. `request.speeds` holds one speed; the fit settings are not used.
 void run_linearize_command(const CrosscheckRequest& request, std::ostream& out);
 
+// One case of `kytoon linearize` computed in memory (no files): the linearization (state
+// matrix, eigenvalues, eigenvectors; sim/linearization.h), the names of its states (the rows
+// of state_matrix.csv) and the linearization.json document the command writes for it. `c` as
+// for crosscheck_case; `request.speeds` holds one speed. Throws as the command does.
+struct LinearizationRun {
+  sim::Linearization linearization;
+  std::vector<std::string> states;
+  nlohmann::json document;
+};
+LinearizationRun linearization_case(const CrosscheckRequest& request, CaseConfig c);
+
 }  // namespace kytoon::app
