@@ -47,11 +47,49 @@ endif()
 set(KYTOON_REFERENCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/reference" CACHE PATH
     "Folder holding the printed tables of the seed documents as CSV")
 
+# The Python module (python/, docs/python.md): on by default when pybind11 and a Python 3
+# with NumPy are found. Debian's interpreter is preferred to another python3 earlier on PATH
+# (-DPython3_EXECUTABLE=... chooses one). The static kytoon libraries go into the extension
+# module, so they are compiled position-independent (below, after they are defined; the
+# programs keep their own flags).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(KYTOON_PYTHON_DEFAULT ON)
+else()
+  set(KYTOON_PYTHON_DEFAULT OFF)
+endif()
+option(KYTOON_PYTHON "Build the Python module kytoon (pybind11, NumPy)" ${KYTOON_PYTHON_DEFAULT})
+if(KYTOON_PYTHON)
+  if(NOT Python3_NumPy_FOUND OR NOT pybind11_FOUND)
+    message(FATAL_ERROR "KYTOON_PYTHON needs pybind11 and Python 3 with NumPy "
+                        "(Debian: pybind11-dev python3-dev python3-numpy)")
+  endif()
+  # Under the install prefix, where the interpreter looks for packages.
+  if(Python3_SITEARCH MATCHES "dist-packages")
+    set(_kytoon_site "dist-packages")
+  else()
+    set(_kytoon_site "site-packages")
+  endif()
+  set(KYTOON_PYTHON_INSTALL_DIR
+      "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_kytoon_site}" CACHE STRING
+      "Folder under CMAKE_INSTALL_PREFIX that receives the Python package kytoon")
+endif()
+
 add_subdirectory(models)
 add_subdirectory(linear)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(app)
+if(KYTOON_PYTHON)
+  set_target_properties(kytoon_models kytoon_linear kytoon_sim kytoon_render kytoon_render_gl
+                        kytoon_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 if(KYTOON_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -60,6 +98,9 @@ include(CTest)
 if(BUILD_TESTING)
   find_package(GTest 1.12 REQUIRED)
   add_subdirectory(tests)
+endif()
+if(KYTOON_PYTHON)
+  add_subdirectory(python)  # after CTest: its pytest run is a test
 endif()
 if(KYTOON_BUILD_BENCHMARKS)
   find_package(benchmark 1.7 REQUIRED)
