@@ -23,6 +23,8 @@ packages=(
   libbenchmark-dev         # Google Benchmark
   ffmpeg                   # MP4 from frame sequences
   clang-14 libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh): clang++-14, libclang_rt.fuzzer
+  pybind11-dev python3-dev python3-numpy   # the Python module (python/, docs/python.md)
+  python3-pytest python3-matplotlib        # its tests and its example
 )
 
 missing=()
