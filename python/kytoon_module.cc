@@ -254,7 +254,7 @@ py::dict sweep_linearized(const Scenario& s, const std::optional<std::string>& a
   app::SweepRequest r;
   r.input = s.input;
   if (!s.text.empty()) {
-    r.input = (scratch.path() / "scenario.toml").string();
+    r.input = (scratch.path() / "dict.toml").string();  // named as in messages
     app::write_text_file(r.input, s.text);
   }
   r.sets = s.sets;
@@ -266,10 +266,14 @@ py::dict sweep_linearized(const Scenario& s, const std::optional<std::string>& a
   r.nodes = nodes;
   r.aero_axes = aero_axes;
   r.out = (scratch.path() / "result").string();
-  {
+  try {
     py::gil_scoped_release release;
     std::ostringstream quiet;
     app::run_sweep_command(r, quiet);
+  } catch (const InputError& e) {
+    // A dict's scenario is named as given, not by the private file the command read.
+    if (s.text.empty() || e.file() != r.input) throw;
+    throw InputError(s.input, e.line(), e.key(), e.detail());
   }
   fs::path dir = scratch.path() / "result";
   if (s.count > 1) dir /= app::case_folder_name(s.number, s.base.title);
@@ -281,7 +285,6 @@ py::dict sweep_linearized(const Scenario& s, const std::optional<std::string>& a
     std::stringstream buffer;
     buffer << in.rdbuf();
     json summary = json::parse(buffer.str());
-    // A dict's scenario is named as given, not by the private file the command read.
     if (!s.text.empty()) summary["case"]["source"] = s.input;
     d["summary"] = to_python(summary);
     out[py::str(name)] = d;
