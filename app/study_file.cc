@@ -327,6 +327,10 @@ std::string resolve_base(const std::string& study_file, const std::string& base)
 
 StudyDefinition read_study(const std::string& path) {
   const std::string text = read_input_file(path, "", "a study file (.toml)");
+  return parse_study(text, path);
+}
+
+StudyDefinition parse_study(std::string_view text, const std::string& path) {
   require_utf8(text, path);
   toml::table root;
   try {

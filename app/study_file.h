@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -87,6 +88,8 @@ struct StudyCase {
 // (or, for a card deck, not a NAMELIST variable), an empty or oversized range, a distribution
 // without its numbers, more than kMaxStudyCases cases, a base that cannot be read.
 StudyDefinition read_study(const std::string& path);
+// The same for the text of a study file; `path` names it in messages and places the base.
+StudyDefinition parse_study(std::string_view text, const std::string& path);
 
 // The cases in their order: the grid of the list parameters (the first varying slowest), or
 // with `zip` the lists side by side; each grid point `samples` times, with the random

@@ -9,6 +9,7 @@ foreach(t IN LISTS KYTOON_FUZZ_TARGETS)
                  ${CMAKE_CURRENT_LIST_DIR}/replay_main.cc)
   target_link_libraries(fuzz_replay_${t} PRIVATE kytoon::app kytoon_warnings)
   target_include_directories(fuzz_replay_${t} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(fuzz_replay_${t} PRIVATE KYTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME fuzz_replay.${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_LIST_DIR}/corpus/${t}
            ${CMAKE_CURRENT_LIST_DIR}/regressions/${t})
 endforeach()

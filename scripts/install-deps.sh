@@ -25,6 +25,7 @@ packages=(
   clang-14 libclang-rt-14-dev   # libFuzzer targets (scripts/fuzz.sh): clang++-14, libclang_rt.fuzzer
   pybind11-dev python3-dev python3-numpy   # the Python module (python/, docs/python.md)
   python3-pytest python3-matplotlib        # its tests and its example
+  libopenmpi-dev openmpi-bin               # parameter studies on MPI ranks (app/mpi_module.cc)
 )
 
 missing=()
