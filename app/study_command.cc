@@ -51,22 +51,21 @@ std::string number_text(double x) {
   return std::string(buf, write_shortest(buf, x));
 }
 
-// A cell as CSV writes it: quoted when it holds a comma, a quote or a line break.
-std::string csv_escape(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char ch : s) {
-    if (ch == '"') q += '"';
-    q += ch == '\n' || ch == '\r' ? ' ' : ch;
-  }
-  return q + "\"";
+// A cell as kytoon's tables write text (their readers split at every comma): a comma
+// becomes ';', a line break a space.
+std::string csv_text(const std::string& s) {
+  std::string out = s;
+  for (char& ch : out)
+    if (ch == ',') ch = ';';
+    else if (ch == '\n' || ch == '\r') ch = ' ';
+  return out;
 }
 
 std::string csv_line(const std::vector<std::string>& cells) {
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) line += ',';
-    line += csv_escape(cells[i]);
+    line += csv_text(cells[i]);
   }
   return line + "\n";
 }
@@ -437,6 +436,7 @@ void serve_rank(MpiTransport& mpi, const StudyDefinition& s, const std::vector<S
   unsigned stops = 0;
   bool stopped = false;
   std::vector<std::jthread> pool;
+  allow_thread_heaps(threads + 1);
   for (unsigned t = 0; t < threads; ++t) mpi.send(0, kReady, "");
   for (unsigned t = 0; t < threads; ++t)
     pool.emplace_back([&] {
