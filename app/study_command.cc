@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -43,8 +44,23 @@ namespace {
 constexpr const char* kJournal = "journal.csv";
 const std::vector<std::string> kFinalFiles = {"study.csv", "study.json", "study.png", "study.svg"};
 
+// 64-bit FNV-1a of a text: the fingerprint of what a rank read.
+std::uint64_t fingerprint(std::string_view text, std::uint64_t h = 1469598103934665603ull) {
+  for (unsigned char ch : text) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
+// What a study folder's rows depend on: the study file's text and its base's.
+nlohmann::json inputs_json(const StudyDefinition& s, const std::string& study_text) {
+  return {{"study_file", s.file}, {"study_text", study_text}, {"base", s.base},
+          {"base_text", s.base_text}};
+}
+
 // Message tags between the ranks.
-enum Tag : int { kReady = 1, kResult = 2, kCase = 3, kStop = 4 };
+// kHello: a rank's study read (or not) and its fingerprint; kGo / kStop: rank 0's answer.
+enum Tag : int { kReady = 1, kResult = 2, kCase = 3, kStop = 4, kHello = 5, kGo = 6 };
+
+constexpr const char* kInputs = "inputs.json";  // the study and base texts of the folder
 
 std::string number_text(double x) {
   char buf[kNumberTextBytes];
@@ -213,8 +229,8 @@ std::vector<std::string> compute_results(const StudyDefinition& s, const StudyCa
       r.axis = axes.size() == 2 ? "both" : std::string(linear::axis_name(axes.front()));
       r.speeds = k.speeds;
       r.mode = k.mode;
-      r.tether = k.tether;
-      r.added_mass = k.added_mass;
+      r.tether = k.tether.value_or("quasi-static");
+      r.added_mass = k.added_mass.value_or("report");
       if (k.nodes) r.settings.segments = *k.nodes;
       r.threads = 1;
       return crosscheck_cells(s, crosscheck_case(r, std::move(c)), axes);
@@ -222,8 +238,8 @@ std::vector<std::string> compute_results(const StudyDefinition& s, const StudyCa
     case StudyCompute::Kind::simulation: {
       SimulateRequest r;
       r.input = s.base;
-      r.tether = k.tether;
-      r.added_mass = k.added_mass;
+      r.tether = k.tether.value_or("quasi-static");
+      r.added_mass = k.added_mass.value_or("report");
       const auto give = [&](const char* option, const std::optional<double>& v, double& into) {
         if (!v) return;
         into = *v;
@@ -239,8 +255,8 @@ std::vector<std::string> compute_results(const StudyDefinition& s, const StudyCa
         r.config.segments = *k.nodes;
         r.given.insert("--nodes");
       }
-      if (k.tether != "quasi-static") r.given.insert("--tether");
-      if (k.added_mass != "report") r.given.insert("--added-mass");
+      if (k.tether) r.given.insert("--tether");
+      if (k.added_mass) r.given.insert("--added-mass");
       if (!k.turbulence.empty()) {
         r.wind.turbulence = k.turbulence;
         r.wind.seed = k.seed;
@@ -417,6 +433,37 @@ std::pair<std::string, bool> journal_entry(const StudyDefinition& s, const std::
   return {line + "," + fmt::format("{:.6f}", sec) + "\n", failed};
 }
 
+// What can be checked before any case runs: the keys every case sets (on a probe case), every
+// listed value (a NAMELIST variable's range; a scenario key's value through the reader), and
+// the plot's columns. Random draws are not checked: one out of range is a failed case.
+void check_before_running(const StudyDefinition& s, const std::vector<std::string>& columns) {
+  const StudyCase probe = probe_case(s);
+  study_case_config(s, probe);
+  for (std::size_t j = 0; j < s.parameters.size(); ++j) {
+    const auto& p = s.parameters[j];
+    const auto* info = p.namelist ? models::find_parameter(p.name) : nullptr;
+    std::set<std::string> seen;
+    for (const auto& v : p.values) {
+      if (!seen.insert(study_value_text(v)).second) continue;
+      if (info) {
+        if (const double* x = std::get_if<double>(&v))
+          if (const std::string bad = models::check_parameter_value(*info, *x); !bad.empty())
+            throw InputError(s.file, p.line, p.where,
+                             fmt::format("{} = {}: {}", p.name, study_value_text(v), bad));
+        continue;
+      }
+      StudyCase c = probe;
+      c.values[j] = v;
+      study_case_config(s, c);
+    }
+  }
+  for (const auto& r : s.plot.results)
+    if (std::find(columns.begin(), columns.end(), r) == columns.end())
+      throw InputError(s.file, s.plot.line, "plot.results",
+                       fmt::format("'{}' is not a column of study.csv (its columns: {})", r,
+                                   fmt::join(columns, ", ")));
+}
+
 unsigned threads_of(const StudyRequest& r, bool mpi) {
   if (r.threads < 0 || r.threads > kMaxStudyThreads)
     throw InputError("command line", 0, "--threads",
@@ -490,62 +537,91 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   StudyDefinition study;
   std::vector<StudyCase> cases;
   std::vector<std::string> columns;
+  std::string study_text;
   unsigned threads = 1;
+  // Every rank reads the study; a failure is reported by rank 0 alone.
+  std::exception_ptr failure;
   try {
     threads = threads_of(request, mpi != nullptr);
-    study = read_study(request.file);
+    study_text = read_input_file(request.file, "", "a study file (.toml)");
+    study = parse_study(study_text, request.file);
     cases = study_cases(study);
     columns = study_columns(study);
-    // The first case must read: a key the base does not have shows here.
-    study_case_config(study, cases.front());
-    // Every value a list or range gives a NAMELIST variable, in its range.
-    for (const auto& p : study.parameters) {
-      const auto* info = p.namelist ? models::find_parameter(p.name) : nullptr;
-      if (!info) continue;
-      for (const auto& v : p.values)
-        if (const double* x = std::get_if<double>(&v))
-          if (const std::string bad = models::check_parameter_value(*info, *x); !bad.empty())
-            throw InputError(study.file, p.line, p.name,
-                             fmt::format("{} = {}: {}", p.name, study_value_text(v), bad));
-    }
+    check_before_running(study, columns);
   } catch (const InputError&) {
-    if (rank != 0) throw QuietExit{2};  // every rank read the same file: rank 0 says why
-    throw;
+    failure = std::current_exception();
   }
+  const std::string print =
+      failure ? "fail" : std::to_string(fingerprint(study.base_text, fingerprint(study_text)));
 
   if (rank != 0) {
-    // Rank 0 answers every request, with a case or with the end of the study.
+    // Tell rank 0 what was read, then wait for its answer: the cases to ask for, or the end.
+    mpi->send(0, kHello, print);
+    for (;;) {
+      if (auto msg = mpi->poll()) {
+        if (msg->tag == kStop) throw QuietExit{0};
+        if (msg->tag == kGo) break;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    }
     serve_rank(*mpi, study, cases, threads);
     throw QuietExit{0};
   }
+
+  const auto stop_all = [&] {
+    for (int r = 1; r < ranks; ++r) mpi->send(r, kStop, "");
+  };
+  if (mpi) {
+    std::string problem;
+    for (int heard = 0; heard < ranks - 1;) {
+      auto msg = mpi->poll();
+      if (!msg) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
+      if (msg->tag != kHello) continue;
+      ++heard;
+      if (!problem.empty() || failure) continue;
+      if (msg->data == "fail")
+        problem = fmt::format("rank {} could not read the study or its base", msg->source);
+      else if (msg->data != print)
+        problem = fmt::format("rank {} read another study file or base than rank 0", msg->source);
+    }
+    if (failure || !problem.empty()) stop_all();
+    if (!problem.empty())
+      throw InputError(request.file, 0, "mpirun",
+                       problem + ": every rank must see the study file and its base at the same "
+                                 "paths, with the same content (a shared folder, or copies)");
+  }
+  if (failure) std::rethrow_exception(failure);
 
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") / fs::path(request.file).stem();
   std::map<std::size_t, std::string> done;
   int fd = -1;
-  // Rank 0's failures before the cases start end every rank: each of the others asks once per
-  // thread and is answered with a stop.
-  const auto stop_others = [&] {
-    if (!mpi) return;
-    for (int answered = 0; answered < (ranks - 1) * static_cast<int>(threads);) {
-      if (auto msg = mpi->poll()) {
-        if (msg->tag != kReady) continue;
-        mpi->send(msg->source, kStop, "");
-        ++answered;
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-    }
-  };
-  std::vector<std::string> listed = {kJournal};
+  std::vector<std::string> listed = {kJournal, kInputs};
   listed.insert(listed.end(), kFinalFiles.begin(), kFinalFiles.end());
+  std::vector<std::string> header = columns;
+  header.push_back("seconds");
   try {
     const FolderContent content = inspect_folder(dir);
+    const bool unfinished = content.state == FolderContent::State::kytoon &&
+                            content.kind == ResultKind::study && fs::exists(dir / kJournal) &&
+                            !fs::exists(dir / "study.csv");
     if (request.resume) {
       if (content.state != FolderContent::State::kytoon || content.kind != ResultKind::study)
         throw InputError(dir.string(), 0, "--resume",
                          fmt::format("expected a `kytoon study` result to continue; the folder holds {}",
                                      content.state == FolderContent::State::absent ? "nothing" : content.description));
+      // The rows depend on the study file and the base as a whole ([compute], the base's
+      // tables), not only on the parameters' values: both must be those the folder ran.
+      const nlohmann::json was = read_result_json(dir / kInputs, "--resume", "the inputs of a kytoon study");
+      if (was.value("study_text", "") != study_text || was.value("base_text", "") != study.base_text)
+        throw InputError(dir.string(), 0, "--resume",
+                         fmt::format("the study file or its base changed since this folder was "
+                                     "written ({} holds what it ran): start again with --force",
+                                     kInputs));
       done = finished_rows(dir, study, cases, columns);
       // A row cut short by a kill is dropped from the journal before rows are added to it.
       if (fs::exists(dir / kJournal)) {
@@ -557,23 +633,20 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
       }
     } else {
       check_output_folder(dir, ResultKind::study, request.force);
-      if (content.state == FolderContent::State::kytoon && content.kind == ResultKind::study &&
-          fs::exists(dir / kJournal) && !request.force)
+      if (unfinished && !request.force)
         throw InputError(dir.string(), 0, "--out",
                          "holds an unfinished study: continue it with --resume, or start it again "
                          "with --force");
-      // A new study: the folder made with its marker and the journal's header, in one step.
+      // A new study: the folder made with its marker, its inputs and the journal's header, in
+      // one step.
       StagedDirectory staged(dir, ResultKind::study, request.force);
-      std::vector<std::string> header = columns;
-      header.push_back("seconds");
       write_text_file(staged.path() / kJournal, csv_line(header));
+      write_text_file(staged.path() / kInputs, inputs_json(study, study_text).dump(1) + "\n");
       staged.commit();
     }
     write_result_marker(dir, ResultKind::study, listed);
     if (!fs::exists(dir / kJournal)) {
-      // Continuing a finished study: its rows go back into a journal.
-      std::vector<std::string> header = columns;
-      header.push_back("seconds");
+      // A finished study without its journal: its rows go back into one.
       std::string text = csv_line(header);
       for (const auto& [i, row] : done) text += row.substr(0, row.size() - 1) + ",0\n";
       write_text_file(dir / kJournal, text);
@@ -582,9 +655,10 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
     if (fd < 0)
       throw InputError((dir / kJournal).string(), 0, "", fmt::format("cannot write: {}", std::strerror(errno)));
   } catch (...) {
-    stop_others();
+    if (mpi) stop_all();
     throw;
   }
+  for (int r = 1; r < ranks; ++r) mpi->send(r, kGo, "");
 
   std::deque<std::size_t> todo;
   for (std::size_t i = 0; i < cases.size(); ++i)
@@ -714,10 +788,6 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   summary["plot"] = plot_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(plot_note);
   write_text_file(staged.path() / "study.json", summary.dump(2) + "\n");
   staged.commit();
-  // The journal is no longer needed; the marker keeps its name, as of every file a study
-  // folder may hold.
-  std::error_code ec;
-  fs::remove(dir / kJournal, ec);
   out << fmt::format("  {} case{} ({} failed) in {:.2f} s; results in {}/: study.csv, study.json{}\n",
                      cases.size(), cases.size() == 1 ? "" : "s", failed, wall, dir.string(),
                      fs::exists(dir / "study.png") ? ", study.png, study.svg" : "");

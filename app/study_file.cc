@@ -9,6 +9,8 @@
 #include <random>
 #include <sstream>
 #include <toml++/toml.h>
+#include <tuple>
+#include <utility>
 
 #include "app/input_text.h"
 #include "app/namelist_deck.h"
@@ -113,7 +115,7 @@ struct StudyReader {
 
   // The parameter's name as a scenario key; InputError if it is none.
   void resolve_name(StudyParameter& p, const toml::node& at, bool scenario) const {
-    const std::string key = "parameter.name";
+    const std::string key = p.where + ".name";
     if (p.name.find('.') == std::string::npos) {
       const auto* info = models::find_parameter(p.name);
       if (!info)
@@ -126,12 +128,12 @@ struct StudyReader {
       p.namelist = true;
       return;
     }
-    if (!scenario)
+    p.key = p.name;
+    if (!scenario && p.key.rfind("parameters.", 0) != 0)
       fail(at, key,
            fmt::format("'{}': a card deck base takes NAMELIST variables only; give a scenario "
                        "(.toml) base to vary its options or aero tables",
                        p.name));
-    p.key = p.name;
     if (p.key.rfind("parameters.", 0) == 0) {
       const auto* info = models::find_parameter(p.key.substr(11));
       if (!info)
@@ -146,6 +148,7 @@ struct StudyReader {
     check_keys(t, where, {"name", "values", "range", "draw"});
     StudyParameter p;
     p.line = line_of(t);
+    p.where = where;
     const auto* name = t.get("name");
     if (!name) throw InputError(file, p.line, where + ".name", "every parameter needs a name");
     p.name = string(*name, where + ".name");
@@ -233,10 +236,12 @@ struct StudyReader {
           if (!(draw.low < draw.high)) fail(*d, k + ".high", "expected high > low");
           // Bounds so far out that no double lies between them are no distribution.
           const boost::math::normal_distribution<double> unit;
-          const double pa = boost::math::cdf(unit, (draw.low - draw.mean) / draw.sd);
-          const double pb = boost::math::cdf(boost::math::complement(unit, (draw.high - draw.mean) / draw.sd));
-          if (!(1.0 - pa - pb > 1e-12))
-            fail(*d, k, "the bounds hold less than 1e-12 of the normal distribution's probability");
+          double a = (draw.low - draw.mean) / draw.sd, b = (draw.high - draw.mean) / draw.sd;
+          if (a > 0) std::tie(a, b) = std::pair{-b, -a};
+          const double mass = boost::math::cdf(unit, b) - boost::math::cdf(unit, a);
+          if (!(mass > 1e-300) || !std::isfinite(mass))
+            fail(*d, k, "the bounds hold no probability of the normal distribution that a "
+                        "double can draw from (more than 37 standard deviations out)");
         }
       } else {
         fail(*dist, k + ".distribution",
@@ -290,30 +295,41 @@ struct StudyReader {
              "a study checks one mode a speed: least-stable or a tracked name (long-1, lat-2, ...)");
     }
     const auto choice = [&](const char* key, std::initializer_list<std::string_view> allowed,
-                            std::string& out) {
+                            std::optional<std::string>& out) {
       const auto* n = t.get(key);
       if (!n) return;
       out = string(*n, w + "." + key);
       for (auto a : allowed)
-        if (a == out) return;
+        if (a == *out) return;
       fail(*n, w + "." + key,
-           fmt::format("expected {}, got \"{}\"", fmt::join(allowed, " or "), out));
+           fmt::format("expected {}, got \"{}\"", fmt::join(allowed, " or "), *out));
     };
     choice("tether", {"quasi-static", "dynamic"}, c.tether);
     choice("added_mass", {"report", "body"}, c.added_mass);
-    choice("turbulence", {"light", "moderate", "severe"}, c.turbulence);
+    std::optional<std::string> turbulence;
+    choice("turbulence", {"light", "moderate", "severe"}, turbulence);
+    c.turbulence = turbulence.value_or("");
     if (const auto* n = t.get("nodes")) c.nodes = static_cast<int>(integer(*n, w + ".nodes", 2, 200));
     if (const auto* n = t.get("seed"))
       c.seed = static_cast<std::uint64_t>(integer(*n, w + ".seed", 0, std::int64_t{1} << 53));
-    const auto num = [&](const char* key, std::optional<double>& out) {
-      if (const auto* n = t.get(key)) out = number(*n, w + "." + key);
+    // In the ranges `kytoon simulate` takes them in (app/simulate_command.cc).
+    const auto num = [&](const char* key, std::optional<double>& out, double lo, double hi,
+                         bool lo_open, const char* unit) {
+      const auto* n = t.get(key);
+      if (!n) return;
+      const double x = number(*n, w + "." + key);
+      if ((lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi))
+        fail(*n, w + "." + key,
+             fmt::format("expected {} {:g} and <= {:g}{}, got {}", lo_open ? ">" : ">=", lo, hi,
+                         unit, x));
+      out = x;
     };
-    num("speed", c.speed);
-    num("duration", c.duration);
-    num("pitch_deg", c.pitch_deg);
-    num("yaw_deg", c.yaw_deg);
-    num("roll_deg", c.roll_deg);
-    num("gust", c.gust);
+    num("speed", c.speed, 0, models::kMaxWindSpeed, true, " m/s");
+    num("duration", c.duration, 0, 1e7, true, " s");
+    num("pitch_deg", c.pitch_deg, -90, 90, false, " deg");
+    num("yaw_deg", c.yaw_deg, -180, 180, false, " deg");
+    num("roll_deg", c.roll_deg, -90, 90, false, " deg");
+    num("gust", c.gust, -1000, 1000, false, " m/s");
   }
 };
 
@@ -377,7 +393,7 @@ StudyDefinition parse_study(std::string_view text, const std::string& path) {
                                    s.base_is_scenario);
     for (const auto& q : s.parameters)
       if (q.key == p.key)
-        throw InputError(path, p.line, "parameter.name",
+        throw InputError(path, p.line, p.where + ".name",
                          fmt::format("{} is varied twice (also at line {})", p.name, q.line));
     s.parameters.push_back(std::move(p));
   }
@@ -390,7 +406,7 @@ StudyDefinition parse_study(std::string_view text, const std::string& path) {
     }
     if (s.zip) {
       if (zipped && p.values.size() != zipped)
-        throw InputError(path, p.line, "parameter.values",
+        throw InputError(path, p.line, p.where + ".values",
                          fmt::format("combine = \"zip\" takes lists of one length: {} has {} "
                                      "values, the first list {}",
                                      p.name, p.values.size(), zipped));
@@ -414,6 +430,7 @@ StudyDefinition parse_study(std::string_view text, const std::string& path) {
   if (const auto* n = root.get("compute")) r.compute(r.table(*n, "compute"), s.compute);
   if (const auto* n = root.get("plot")) {
     const auto& t = r.table(*n, "plot");
+    s.plot.line = line_of(t);
     r.check_keys(t, "plot", {"results", "x", "series"});
     if (const auto* v = t.get("results")) {
       const auto* a = v->as_array();
@@ -488,9 +505,14 @@ std::vector<StudyCase> study_cases(const StudyDefinition& s) {
           case StudyDraw::Kind::uniform: x = d->low + (d->high - d->low) * u; break;
           case StudyDraw::Kind::normal: x = d->mean + d->sd * boost::math::quantile(unit, u); break;
           case StudyDraw::Kind::truncated_normal: {
-            const double pa = boost::math::cdf(unit, (d->low - d->mean) / d->sd);
-            const double pb = boost::math::cdf(unit, (d->high - d->mean) / d->sd);
-            x = d->mean + d->sd * boost::math::quantile(unit, pa + (pb - pa) * u);
+            // In standard deviations; an interval above the mean is drawn as its mirror image
+            // below it, where the distribution function keeps its digits in the far tail.
+            double a = (d->low - d->mean) / d->sd, b = (d->high - d->mean) / d->sd;
+            const bool mirror = a > 0;
+            if (mirror) std::tie(a, b) = std::pair{-b, -a};
+            const double pa = boost::math::cdf(unit, a), pb = boost::math::cdf(unit, b);
+            const double z = boost::math::quantile(unit, pa + (pb - pa) * u);
+            x = d->mean + d->sd * (mirror ? -z : z);
             x = std::clamp(x, d->low, d->high);  // rounding at a bound
             break;
           }
@@ -503,18 +525,31 @@ std::vector<StudyCase> study_cases(const StudyDefinition& s) {
   return out;
 }
 
+StudyCase probe_case(const StudyDefinition& s) {
+  StudyCase c;
+  for (const auto& p : s.parameters) {
+    if (!p.draw) {
+      c.values.push_back(p.values.front());
+      continue;
+    }
+    const StudyDraw& d = *p.draw;
+    c.values.emplace_back(d.kind == StudyDraw::Kind::uniform ? 0.5 * (d.low + d.high)
+                          : d.kind == StudyDraw::Kind::normal ? d.mean
+                                                              : std::clamp(d.mean, d.low, d.high));
+  }
+  return c;
+}
+
 CaseConfig study_case_config(const StudyDefinition& s, const StudyCase& c) {
   const auto named = [&](const InputError& e, std::size_t j) {
     const auto& p = s.parameters[j];
-    return InputError(s.file, p.line, p.name, fmt::format("{} = {}: {}", p.name,
-                                                          study_value_text(c.values[j]), e.detail()));
+    return InputError(s.file, p.line, p.where, fmt::format("{} = {}: {}", p.name,
+                                                           study_value_text(c.values[j]), e.detail()));
   };
   // Which parameter a message of the base's reader is about.
   const auto owner = [&](const InputError& e) {
     for (std::size_t j = 0; j < s.parameters.size(); ++j)
-      if (e.key() == s.parameters[j].key || e.key() == s.parameters[j].name ||
-          e.key().find(s.parameters[j].key) != std::string::npos)
-        return j;
+      if (e.key() == s.parameters[j].key || e.key() == s.parameters[j].name) return j;
     return s.parameters.size();
   };
   if (s.base_is_scenario) {
@@ -535,9 +570,9 @@ CaseConfig study_case_config(const StudyDefinition& s, const StudyCase& c) {
     const auto* info = models::find_parameter(p.name);
     const double* x = std::get_if<double>(&c.values[j]);
     if (!info || !x)
-      throw InputError(s.file, p.line, p.name, "a card deck base takes numbers of NAMELIST variables");
+      throw InputError(s.file, p.line, p.where, "a card deck base takes numbers of NAMELIST variables");
     if (const std::string bad = models::check_parameter_value(*info, *x); !bad.empty())
-      throw InputError(s.file, p.line, p.name, fmt::format("{} = {}: {}", p.name, study_value_text(*x), bad));
+      throw InputError(s.file, p.line, p.where, fmt::format("{} = {}: {}", p.name, study_value_text(*x), bad));
     models::set_parameter(config.params, *info, *x);
     const std::string canonical(info->name);
     if (canonical == "VMIN" || canonical == "DELV" || canonical == "NVEL") config.speed_list.reset();

@@ -33,6 +33,7 @@ struct StudyParameter {
   std::string key;   // the scenario key it sets: "parameters.CLC", ...
   bool namelist = false;         // a NAMELIST variable (the only kind a card deck takes)
   int line = 0;                  // of the study file
+  std::string where;             // its table, "parameter[2]", for messages
   std::vector<StudyValue> values;  // a list or range; empty for a draw
   std::optional<StudyDraw> draw;
 };
@@ -43,8 +44,9 @@ struct StudyCompute {
   std::vector<linear::Axis> axes;   // critical speeds, crosscheck: empty: the base's axes
   std::vector<double> speeds;       // crosscheck: the speeds, m/s
   std::string mode = "least-stable";  // crosscheck: a tracked name or least-stable
-  std::string tether = "quasi-static";  // crosscheck, simulation
-  std::string added_mass = "report";
+  // crosscheck, simulation; unset: quasi-static and report (crosscheck), the base's
+  // [simulation] table, then those (simulation).
+  std::optional<std::string> tether, added_mass;
   std::optional<int> nodes;
   // simulation: settings of `kytoon simulate` (its [simulation] table's names), unset: the
   // base scenario's [simulation] table, then simulate's defaults.
@@ -58,6 +60,7 @@ struct StudyPlot {
   std::vector<std::string> results;  // result columns to draw; empty: the kind's default
   std::string x;                     // parameter along x (default: the first)
   std::string series;                // parameter of the curves (default: the second, if any)
+  int line = 0;                      // of [plot]
 };
 
 struct StudyDefinition {
@@ -96,6 +99,10 @@ StudyDefinition parse_study(std::string_view text, const std::string& path);
 // parameters drawn in order from a 64-bit Mersenne Twister seeded with `seed` (the same
 // values on every machine: uniform u in (0, 1), inverse normal distribution function).
 std::vector<StudyCase> study_cases(const StudyDefinition& study);
+
+// A case that holds each parameter's first listed value, and for a draw the centre of its
+// distribution: what every case has in common (its keys), for checks before any case runs.
+StudyCase probe_case(const StudyDefinition& study);
 
 // The case's balloon: the base with the case's values set. Throws InputError naming the study
 // file, the parameter's line and its name when a value is out of its range.

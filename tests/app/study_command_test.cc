@@ -174,7 +174,7 @@ TEST(StudyFile, BadStudiesNameTheirKey) {
     ADD_FAILURE() << "no error for:\n" << body;
     return InputError("", 0, "", "");
   };
-  EXPECT_EQ(error("[[parameter]]\nname = \"CLX\"\nvalues = [1]\n").key(), "parameter.name");
+  EXPECT_EQ(error("[[parameter]]\nname = \"CLX\"\nvalues = [1]\n").key(), "parameter[1].name");
   EXPECT_EQ(error("sample = 3\n[[parameter]]\nname = \"CLC\"\nvalues = [1]\n").key(), "sample");
   EXPECT_EQ(error("[[parameter]]\nname = \"CLC\"\nrange = { from = 1, to = 2 }\n").key(),
             "parameter[1].range");
@@ -189,11 +189,41 @@ TEST(StudyFile, BadStudiesNameTheirKey) {
   const InputError twice = error("[[parameter]]\nname = \"CLC\"\nvalues = [1]\n"
                                  "[[parameter]]\nname = \"parameters.CLC\"\nvalues = [2]\n");
   EXPECT_EQ(twice.line(), 5);
+  EXPECT_EQ(twice.key(), "parameter[2].name");
+  // An interval of a truncated normal far out in the upper tail still draws (by its mirror
+  // image), and one beyond any double's reach is refused.
+  EXPECT_EQ(error("samples = 2\n[[parameter]]\nname = \"DELCMA\"\ndraw = { distribution = "
+                  "\"truncated-normal\", mean = 0, sd = 0.001, low = 0.05, high = 0.06 }\n")
+                .key(),
+            "parameter[1].draw");
+  EXPECT_EQ(error("[[parameter]]\nname = \"CLC\"\nvalues = [1]\n[compute]\nkind = \"simulation\"\n"
+                  "duration = -2\n")
+                .key(),
+            "compute.duration");
   // More cases than the limit, counted before any is made.
   EXPECT_EQ(error("[[parameter]]\nname = \"CLC\"\nrange = { from = 1, to = 2, count = 1000 }\n"
                   "[[parameter]]\nname = \"SHR\"\nrange = { from = 0, to = 1, count = 1001 }\n")
                 .key(),
             "parameter");
+}
+
+TEST(StudyFile, FarTruncatedNormalsDrawInsideTheirBounds) {
+  TempDir d;
+  // 7 to 1000 standard deviations above the mean: probability 1.3e-12, which Phi(7) - 1 in
+  // double precision could not resolve.
+  const auto s = read_study(study_file(d, "samples = 1000\n[[parameter]]\nname = \"DELCMA\"\n"
+                                          "draw = { distribution = \"truncated-normal\", mean = 0, "
+                                          "sd = 0.001, low = 0.007, high = 1 }\n").string());
+  double lo = 1, hi = 0;
+  for (const auto& c : study_cases(s)) {
+    lo = std::min(lo, number(c.values[0]));
+    hi = std::max(hi, number(c.values[0]));
+  }
+  EXPECT_GE(lo, 0.007);
+  // The tail's scale is sd / 7: nearly all of 1000 draws within 0.007 + 1.5 sd, and not all at
+  // one value.
+  EXPECT_LT(hi, 0.0085);
+  EXPECT_GT(hi, lo);
 }
 
 TEST(StudyFile, AnAeroNumberNeedsTheCoefficientsTable) {
@@ -203,7 +233,8 @@ TEST(StudyFile, AnAeroNumberNeedsTheCoefficientsTable) {
     study_case_config(s, study_cases(s).front());
     FAIL() << "the reference scenario has no [aero.CD] table";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "aero.CD.coefficients[0]");
+    EXPECT_EQ(e.key(), "parameter[1]");  // the study's table, whose line the message names
+    EXPECT_NE(std::string(e.what()).find("aero.CD.coefficients[0] = 0.05"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("DELC"), std::string::npos) << e.what();
   }
 }
@@ -277,10 +308,15 @@ TEST(StudyCommand, BadStudyFilesExitWithCode2AndWriteNothing) {
   const struct {
     std::string body, expect;
   } bad[] = {
-      {"[[parameter]]\nname = \"CLC\"\nvalues = [-5]\n", "s.toml:2: CLC: CLC = -5"},
+      {"[[parameter]]\nname = \"CLC\"\nvalues = [-5]\n", "s.toml:2: parameter[1]: CLC = -5"},
       {"[[parameter]]\nname = \"CLC\"\nvalue = [5]\n", "parameter[1].value: unknown key"},
       {"[[parameter]]\nname = \"CLC\"\nvalues = [5]\n[plot]\nx = \"SHR\"\n", "plot.x"},
       {"[[parameter]]\nname = \"options.aero_axes\"\nvalues = [\"body\"]\n", "options.aero_axes"},
+      // Every listed value is checked before any case runs, not only the first.
+      {"[[parameter]]\nname = \"options.aero_axes\"\nvalues = [\"wind\", \"bogus\"]\n",
+       "options.aero_axes = bogus"},
+      {"[[parameter]]\nname = \"CLC\"\nvalues = [5]\n[plot]\nresults = [\"longitudinal.critical\"]\n",
+       "plot.results: 'longitudinal.critical' is not a column"},
   };
   for (const auto& b : bad) {
     const fs::path s = study_file(d, b.body);
@@ -313,30 +349,38 @@ TEST(StudyCommand, TheFolderRulesHold) {
   ASSERT_EQ(run.status("sweep " + kScenarios + "/lrc-reference.toml --out " + (d.path() / "sw").string()), 0);
   EXPECT_EQ(run.status("study " + s.string() + " --resume --out " + (d.path() / "sw").string()), 2);
   EXPECT_NE(run.err().find("expected a `kytoon study` result"), std::string::npos) << run.err();
-  // An unfinished study (its journal, as a killed run leaves it) is continued, not replaced.
-  std::ifstream in(out / "study.csv");
-  std::string header, row1;
+  // An unfinished study (its journal without study.csv, as a killed run leaves it, the last
+  // row cut short) is continued, not replaced.
+  ASSERT_TRUE(fs::exists(out / "journal.csv"));  // kept, with each case's seconds
+  std::ifstream in(out / "journal.csv");
+  std::string header, row1, row2;
   std::getline(in, header);
   std::getline(in, row1);
+  std::getline(in, row2);
+  in.close();
   std::string journal = header;
-  journal += ",seconds\n";
+  journal += "\n";
   journal += row1;
-  journal += ",0.5\n2,61,ok,,1";  // case 2 cut short
+  journal += "\n";
+  journal += row2.substr(0, row2.size() / 2);  // case 2 cut short
   write_file(out / "journal.csv", journal);
   fs::remove(out / "study.csv");
   EXPECT_EQ(run.status("study " + s.string() + " --out " + out.string()), 2);
   EXPECT_NE(run.err().find("--resume"), std::string::npos) << run.err();
   ASSERT_EQ(run.status("study " + s.string() + " --resume --out " + out.string()), 0) << run.err();
-  // Case 1 was finished; case 2's row was cut short, so it runs again.
+  // The finished case is kept; the one cut short runs again.
   EXPECT_NE(run.out().find("2 cases (1 finished earlier), 1 to run"), std::string::npos) << run.out();
-  EXPECT_FALSE(fs::exists(out / "journal.csv"));
   const CsvFile t = read_csv(out / "study.csv", "", "");
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.rows[1][t.column("status")], "ok");
   // A study file that changed since: its cases are not those of the folder.
   const fs::path changed = study_file(d, "[[parameter]]\nname = \"CLC\"\nvalues = [41, 61]\n", "s2.toml");
   EXPECT_EQ(run.status("study " + changed.string() + " --resume --out " + out.string()), 2);
-  EXPECT_NE(run.err().find("the study changed"), std::string::npos) << run.err();
+  EXPECT_NE(run.err().find("changed since this folder was written"), std::string::npos) << run.err();
+  // So does one whose [compute] changed: the rows depend on it, though no value did.
+  const fs::path computed = study_file(d, "[[parameter]]\nname = \"CLC\"\nvalues = [40, 61]\n"
+                                          "[compute]\naxes = \"longitudinal\"\n", "s3.toml");
+  EXPECT_EQ(run.status("study " + computed.string() + " --resume --out " + out.string()), 2);
 }
 
 TEST(StudyCommand, SimulationStatisticsAreSimulatesOwn) {

@@ -22,6 +22,31 @@ grep -q "on 2 ranks" "$work/ranks.txt" || fail "the 2-rank run did not run on 2 
 cmp "$work/serial/study.csv" "$work/ranks/study.csv" || fail "2 ranks and 1 process differ"
 echo "2 ranks: study.csv identical to the serial run ($(($(wc -l < "$work/serial/study.csv") - 1)) cases)"
 
+# Ranks that cannot read the study, or read another one, are reported by rank 0 and end the
+# run with exit 2 (never a hang), as is a bad study file on 3 ranks.
+sed -e 's/step = 10.0/step = 20.0/' -e "s|^base = .*|base = \"$src/scenarios/lrc-reference.toml\"|" \
+  "$src/scenarios/lrc-clc-shr-study.toml" > "$work/other-study.toml"
+set +e
+timeout 60 "$mpiexec" -n 1 "$kytoon" study "$src/scenarios/lrc-clc-shr-study.toml" --out "$work/mixed" \
+  : -n 1 "$kytoon" study "$work/other-study.toml" --out "$work/mixed" > "$work/mixed.txt" 2>&1
+status=$?
+timeout 60 "$mpiexec" -n 1 "$kytoon" study "$src/scenarios/lrc-clc-shr-study.toml" --out "$work/missing" \
+  : -n 1 "$kytoon" study "$work/no-such-study.toml" --out "$work/missing" > "$work/missing.txt" 2>&1
+status2=$?
+printf 'base = "%s"\ncombine = "zip"\n[[parameter]]\nname = "CLC"\nvalues = [60, 70]\n[[parameter]]\nname = "SHR"\nvalues = [0.3]\n' \
+  "$src/scenarios/lrc-reference.toml" > "$work/bad.toml"
+timeout 60 "$mpiexec" -n 3 --oversubscribe "$kytoon" study "$work/bad.toml" --out "$work/bad" > "$work/bad.txt" 2>&1
+status3=$?
+set -e
+[ $status = 2 ] && grep -q "rank 1 read another study file or base than rank 0" "$work/mixed.txt" \
+  || fail "two studies on two ranks: exit $status, $(cat "$work/mixed.txt")"
+[ $status2 = 2 ] && grep -q "rank 1 could not read the study or its base" "$work/missing.txt" \
+  || fail "a rank without the study: exit $status2, $(cat "$work/missing.txt")"
+[ $status3 = 2 ] && grep -q "bad.toml:.*parameter\[2\].values: combine = \"zip\"" "$work/bad.txt" \
+  || fail "a bad study on 3 ranks: exit $status3, $(cat "$work/bad.txt")"
+[ ! -e "$work/mixed" ] && [ ! -e "$work/missing" ] && [ ! -e "$work/bad" ] || fail "a refused study wrote its folder"
+echo "ranks with another study, without the study, a bad study on 3 ranks: exit 2 with rank 0's message"
+
 # 2. A study long enough to be killed: 2000-speed sweeps of both axes, 60 cases.
 cat > "$work/long.toml" <<TOML
 base = "$src/scenarios/lrc-reference.toml"
