@@ -293,11 +293,13 @@ def _one_of(name, value, choices, optional=False):
     return value
 
 
-def _int(name, value, optional=False):
+def _int(name, value, optional=False, lo=-2**31, hi=2**31 - 1):
     if value is None and optional:
         return None
     if isinstance(value, bool) or not isinstance(value, _numbers.Integral):
         raise TypeError(f"{name}: expected an int, got {type(value).__name__}")
+    if not lo <= int(value) <= hi:
+        raise ValueError(f"{name}: expected a whole number in {lo} .. {hi}, got {value}")
     return int(value)
 
 
@@ -445,10 +447,10 @@ def simulate(scenario, speed=None, duration=None, set=None, **settings):
             options[k] = _real(k, v)
         elif k in _SIM_CHOICES:
             options[k] = _one_of(k, v, _SIM_CHOICES[k])
-        elif k in ("nodes", "seed"):
+        elif k == "nodes":
             options[k] = _int(k, v)
-            if k == "seed" and options[k] < 0:
-                raise ValueError(f"seed: expected a whole number, 0 or more, got {v}")
+        elif k == "seed":
+            options[k] = _int(k, v, lo=0, hi=2**64 - 1)
         elif k == "offset":
             try:
                 offset = [_real("offset", x) for x in v]
