@@ -477,7 +477,7 @@ unsigned threads_of(const StudyRequest& r, bool mpi) {
 void serve_rank(MpiTransport& mpi, const StudyDefinition& s, const std::vector<StudyCase>& cases,
                 unsigned threads) {
   std::mutex m;
-  std::condition_variable cv;
+  std::condition_variable cv, results;  // a case for the threads; a result for the loop
   std::deque<std::size_t> inbox;
   std::deque<std::string> outbox;
   unsigned stops = 0;
@@ -497,26 +497,37 @@ void serve_rank(MpiTransport& mpi, const StudyDefinition& s, const std::vector<S
           inbox.pop_front();
         }
         auto [line, failed] = journal_entry(s, cases, i);
-        std::lock_guard lock(m);
-        outbox.push_back(fmt::format("{}\n{}", failed ? 1 : 0, line));
+        {
+          std::lock_guard lock(m);
+          outbox.push_back(fmt::format("{}\n{}", failed ? 1 : 0, line));
+        }
+        results.notify_one();
       }
     });
+  // Every message to rank 0 is answered once; while no answer is due (every thread
+  // computing) the loop sleeps until a thread has a result, so that polling does not take
+  // the CPU from the cases (OpenMPI binds a rank's threads to one core).
+  unsigned due = threads;  // the READYs
   while (stops < threads) {
     std::deque<std::string> send;
     {
-      std::lock_guard lock(m);
+      std::unique_lock lock(m);
+      if (due == 0) results.wait_for(lock, std::chrono::milliseconds(100), [&] { return !outbox.empty(); });
       send.swap(outbox);
     }
     for (const auto& msg : send) mpi.send(0, kResult, msg);
+    due += static_cast<unsigned>(send.size());
     bool got = false;
     while (auto msg = mpi.poll()) {
       got = true;
       std::lock_guard lock(m);
       if (msg->tag == kCase) inbox.push_back(std::stoul(msg->data));
       else if (msg->tag == kStop) ++stops;
+      else continue;
+      --due;
     }
     if (got) cv.notify_all();
-    else if (send.empty()) std::this_thread::sleep_for(std::chrono::microseconds(500));
+    else if (due > 0 && send.empty()) std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   {
     std::lock_guard lock(m);
@@ -689,12 +700,17 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
       // when each of its threads has had its stop.
       std::map<int, unsigned> stops;
       int finished_ranks = 0;
+      // Polled at 0.25 ms after a message, backing off to 4 ms while none comes (the ranks
+      // ask only when a case finishes), so that the loop leaves the CPU to rank 0's own case.
+      auto pause = std::chrono::microseconds(250);
       while (finished_ranks < ranks - 1) {
         auto msg = mpi->poll();
         if (!msg) {
-          std::this_thread::sleep_for(std::chrono::microseconds(500));
+          std::this_thread::sleep_for(pause);
+          pause = std::min(pause * 2, std::chrono::microseconds(4000));
           continue;
         }
+        pause = std::chrono::microseconds(250);
         if (msg->tag == kResult) {
           // "FAILED\nLINE": 1 if the case failed, then its journal line.
           const auto a = msg->data.find('\n');
