@@ -8,6 +8,7 @@ add_library(kytoon_app
   fortran_text.cc
   namelist_deck.cc
   dynalist_deck.cc
+  toml_reader.cc
   scenario_file.cc
   output_files.cc
   number_text.cc

@@ -5,10 +5,10 @@
 #include <fmt/ranges.h>
 #include <fstream>
 #include <numbers>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "app/input_text.h"
+#include "app/toml_reader.h"
 #include "app/namelist_deck.h"
 #include "models/errors.h"
 #include "app/simulate_command.h"
@@ -22,80 +22,7 @@ constexpr double kRad = std::numbers::pi / 180.0;
 constexpr std::size_t kMaxCases = 1000;  // [[case]] tables of one scenario
 constexpr std::size_t kMaxHullStations = 1000;  // [s, r] pairs of a [hull] profile
 
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
-
-std::string type_name(const toml::node& n) {
-  std::ostringstream os;
-  os << n.type();
-  return os.str();
-}
-
-struct Reader {
-  const std::string& file;
-
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
-    throw InputError(file, line_of(n), key, what);
-  }
-
-  // Every key of `t` must be one of `allowed`.
-  void check_keys(const toml::table& t, const std::string& where,
-                  std::initializer_list<std::string_view> allowed) const {
-    for (auto&& [k, v] : t) {
-      bool ok = false;
-      for (auto a : allowed) ok = ok || a == k.str();
-      if (!ok) {
-        const std::vector<std::string_view> names(allowed);
-        throw InputError(file, static_cast<int>(k.source().begin.line),
-                         where.empty() ? std::string(k.str()) : where + "." + std::string(k.str()),
-                         fmt::format("unknown key; did you mean '{}'? (valid here: {})",
-                                     models::nearest_word(k.str(), names), fmt::join(names, ", ")));
-      }
-    }
-  }
-
-  // A finite number (TOML also allows inf and nan, which no input of kytoon means).
-  double number(const toml::node& n, const std::string& key) const {
-    double x = 0.0;
-    if (auto v = n.value_exact<double>()) x = *v;
-    else if (auto i = n.value_exact<int64_t>()) x = static_cast<double>(*i);
-    else fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
-    if (!std::isfinite(x)) fail(n, key, fmt::format("expected a finite number, got {}", x));
-    return x;
-  }
-
-  // A finite number in [lo, hi] (or (lo, hi] when lo_open), with its unit in messages.
-  double number_in(const toml::node& n, const std::string& key, double lo, double hi,
-                   bool lo_open, std::string_view what) const {
-    const double x = number(n, key);
-    if (x < lo || (lo_open && x == lo) || x > hi)
-      fail(n, key, fmt::format("expected {} in {}{:g}, {:g}], got {:g}", what, lo_open ? "(" : "[",
-                               lo, hi, x));
-    return x;
-  }
-
-  // An array of at most `max_size` finite numbers.
-  std::vector<double> numbers(const toml::node& n, const std::string& key,
-                              std::size_t max_size) const {
-    const auto* a = n.as_array();
-    if (!a) fail(n, key, fmt::format("expected an array of numbers, got {}", type_name(n)));
-    if (a->size() > max_size)
-      fail(n, key, fmt::format("expected at most {} numbers, got {}", max_size, a->size()));
-    std::vector<double> v;
-    for (std::size_t i = 0; i < a->size(); ++i)
-      v.push_back(number(*a->get(i), fmt::format("{}[{}]", key, i)));
-    return v;
-  }
-
-  std::string string(const toml::node& n, const std::string& key) const {
-    if (auto s = n.value_exact<std::string>()) return *s;
-    fail(n, key, fmt::format("expected a string, got {}", type_name(n)));
-  }
-
-  const toml::table& table(const toml::node& n, const std::string& key) const {
-    if (const auto* t = n.as_table()) return *t;
-    fail(n, key, fmt::format("expected a table, got {}", type_name(n)));
-  }
-
+struct Reader : TomlReader {
   void read_parameters(const toml::table& t, const std::string& where, CaseConfig& c) const {
     for (auto&& [k, v] : t) {
       const std::string name(k.str());
@@ -441,17 +368,8 @@ struct Reader {
 
 namespace {
 
-toml::table parse_scenario(std::string_view text, const std::string& file) {
-  try {
-    return toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file, static_cast<int>(e.source().begin.line), "",
-                     fmt::format("TOML syntax: {}", e.description()));
-  }
-}
-
 std::vector<CaseConfig> read_root(const toml::table& root, const std::string& file) {
-  const Reader r{file};
+  const Reader r{{file}};
   r.check_keys(root, "",
                {"title", "axes", "parameters", "speeds", "options", "aero", "simulation", "hull",
                 "case"});
@@ -564,12 +482,12 @@ void set_override(toml::table& t, toml::table* fallback, const KeyOverride& o) {
 }  // namespace
 
 std::vector<CaseConfig> read_scenario(std::string_view text, const std::string& file) {
-  return read_root(parse_scenario(text, file), file);
+  return read_root(parse_toml(text, file), file);
 }
 
 CaseConfig read_scenario_case(std::string_view text, const std::string& file,
                               std::size_t case_index, const std::vector<KeyOverride>& overrides) {
-  toml::table root = parse_scenario(text, file);
+  toml::table root = parse_toml(text, file);
   toml::table* target = &root;
   if (auto* cases = root.get_as<toml::array>("case"); cases && cases->is_array_of_tables()) {
     if (case_index >= cases->size())

@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <random>
-#include <sstream>
 #include <toml++/toml.h>
 #include <tuple>
 #include <utility>
@@ -15,6 +14,7 @@
 #include "app/input_text.h"
 #include "app/namelist_deck.h"
 #include "app/number_text.h"
+#include "app/toml_reader.h"
 #include "models/balloon_parameters.h"
 #include "models/errors.h"
 
@@ -25,14 +25,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::size_t kMaxValues = 100000;  // values of one list or range
-
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
-
-std::string type_name(const toml::node& n) {
-  std::ostringstream os;
-  os << n.type();
-  return os.str();
-}
 
 // The scenario key of a NAMELIST variable: a scenario gives the speeds in [speeds], which
 // its reader applies after [parameters].
@@ -45,47 +37,7 @@ std::string speed_key(const std::string& name, bool scenario) {
   return "parameters." + name;
 }
 
-struct StudyReader {
-  const std::string& file;
-
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
-    throw InputError(file, line_of(n), key, what);
-  }
-
-  void check_keys(const toml::table& t, const std::string& where,
-                  std::initializer_list<std::string_view> allowed) const {
-    for (auto&& [k, v] : t) {
-      bool ok = false;
-      for (auto a : allowed) ok = ok || a == k.str();
-      if (!ok) {
-        const std::vector<std::string_view> names(allowed);
-        throw InputError(file, static_cast<int>(k.source().begin.line),
-                         where.empty() ? std::string(k.str()) : where + "." + std::string(k.str()),
-                         fmt::format("unknown key; did you mean '{}'? (valid here: {})",
-                                     models::nearest_word(k.str(), names), fmt::join(names, ", ")));
-      }
-    }
-  }
-
-  double number(const toml::node& n, const std::string& key) const {
-    double x = 0.0;
-    if (auto v = n.value_exact<double>()) x = *v;
-    else if (auto i = n.value_exact<int64_t>()) x = static_cast<double>(*i);
-    else fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
-    if (!std::isfinite(x)) fail(n, key, fmt::format("expected a finite number, got {}", x));
-    return x;
-  }
-
-  std::string string(const toml::node& n, const std::string& key) const {
-    if (auto s = n.value_exact<std::string>()) return *s;
-    fail(n, key, fmt::format("expected a string, got {}", type_name(n)));
-  }
-
-  const toml::table& table(const toml::node& n, const std::string& key) const {
-    if (const auto* t = n.as_table()) return *t;
-    fail(n, key, fmt::format("expected a table, got {}", type_name(n)));
-  }
-
+struct StudyReader : TomlReader {
   // A whole number in [lo, hi].
   std::int64_t integer(const toml::node& n, const std::string& key, std::int64_t lo,
                        std::int64_t hi) const {
@@ -348,14 +300,8 @@ StudyDefinition read_study(const std::string& path) {
 
 StudyDefinition parse_study(std::string_view text, const std::string& path) {
   require_utf8(text, path);
-  toml::table root;
-  try {
-    root = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(path, static_cast<int>(e.source().begin.line), "",
-                     fmt::format("TOML syntax: {}", e.description()));
-  }
-  const StudyReader r{path};
+  const toml::table root = parse_toml(text, path);
+  const StudyReader r{{path}};
   r.check_keys(root, "", {"title", "base", "case", "combine", "samples", "seed", "parameter",
                           "compute", "plot"});
   StudyDefinition s;
