@@ -1,7 +1,6 @@
 #include "app/study_command.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -54,6 +53,33 @@ std::uint64_t fingerprint(std::string_view text, std::uint64_t h = 1469598103934
 nlohmann::json inputs_json(const StudyDefinition& s, const std::string& study_text) {
   return {{"study_file", s.file}, {"study_text", study_text}, {"base", s.base},
           {"base_text", s.base_text}};
+}
+
+// The [compute] table as the cases ran it (unset settings left out).
+nlohmann::json compute_json(const StudyDefinition& s) {
+  const StudyCompute& k = s.compute;
+  const char* kinds[] = {"critical-speeds", "crosscheck", "simulation"};
+  nlohmann::json axes = nlohmann::json::array();
+  for (auto a : s.axes) axes.push_back(linear::axis_name(a));
+  nlohmann::json j = {{"kind", kinds[static_cast<int>(k.kind)]}, {"axes", axes}};
+  if (k.kind == StudyCompute::Kind::crosscheck) {
+    j["speeds"] = k.speeds;
+    j["mode"] = k.mode;
+  }
+  if (k.kind != StudyCompute::Kind::critical_speeds) {
+    if (k.tether) j["tether"] = *k.tether;
+    if (k.added_mass) j["added_mass"] = *k.added_mass;
+    if (k.nodes) j["nodes"] = *k.nodes;
+  }
+  for (const auto& [key, v] : {std::pair{"speed", k.speed}, std::pair{"duration", k.duration},
+                               std::pair{"pitch_deg", k.pitch_deg}, std::pair{"yaw_deg", k.yaw_deg},
+                               std::pair{"roll_deg", k.roll_deg}, std::pair{"gust", k.gust}})
+    if (v) j[key] = *v;
+  if (!k.turbulence.empty()) {
+    j["turbulence"] = k.turbulence;
+    j["seed"] = k.seed;
+  }
+  return j;
 }
 
 // Message tags between the ranks.
@@ -781,14 +807,13 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
     }
     params.push_back(j);
   }
-  const char* kinds[] = {"critical-speeds", "crosscheck", "simulation"};
   const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
   nlohmann::json summary = {
       {"kytoon", {{"version", kVersion}}},
       {"study", {{"file", study.file}, {"title", study.title}, {"base", study.base},
                  {"case", study.base_case + 1}, {"combine", study.zip ? "zip" : "grid"},
                  {"samples", study.samples}, {"seed", study.seed}, {"parameters", params},
-                 {"compute", kinds[static_cast<int>(study.compute.kind)]}}},
+                 {"compute", compute_json(study)}}},
       {"columns", columns},
       {"cases", cases.size()},
       {"failed", failed},
