@@ -62,11 +62,12 @@ nlohmann::json compute_json(const StudyDefinition& s) {
   nlohmann::json axes = nlohmann::json::array();
   for (auto a : s.axes) axes.push_back(linear::axis_name(a));
   nlohmann::json j = {{"kind", kinds[static_cast<int>(k.kind)]}, {"axes", axes}};
+  if (k.kind == StudyCompute::Kind::critical_speeds) j["model"] = k.model;
   if (k.kind == StudyCompute::Kind::crosscheck) {
     j["speeds"] = k.speeds;
     j["mode"] = k.mode;
   }
-  if (k.kind != StudyCompute::Kind::critical_speeds) {
+  {
     if (k.tether) j["tether"] = *k.tether;
     if (k.added_mass) j["added_mass"] = *k.added_mass;
     if (k.nodes) j["nodes"] = *k.nodes;
@@ -247,7 +248,14 @@ std::vector<std::string> compute_results(const StudyDefinition& s, const StudyCa
     case StudyCompute::Kind::critical_speeds: {
       c.axes = axes;
       validate_case(c);
-      return critical_cells(sweep_report_case(std::move(c)), axes);
+      if (k.model == "report") return critical_cells(sweep_report_case(std::move(c)), axes);
+      SweepRequest r;
+      r.input = s.base;
+      r.model = k.model;
+      r.tether = k.tether;
+      r.added_mass = k.added_mass;
+      r.nodes = k.nodes;
+      return critical_cells(sweep_case(std::move(c), r), axes);
     }
     case StudyCompute::Kind::crosscheck: {
       CrosscheckRequest r;

@@ -213,7 +213,7 @@ struct StudyReader : TomlReader {
     if (const auto* k = t.get("kind")) kind = string(*k, w + ".kind");
     if (kind == "critical-speeds") {
       c.kind = StudyCompute::Kind::critical_speeds;
-      check_keys(t, w, {"kind", "axes"});
+      check_keys(t, w, {"kind", "axes", "model", "tether", "added_mass", "nodes"});
     } else if (kind == "crosscheck") {
       c.kind = StudyCompute::Kind::crosscheck;
       check_keys(t, w, {"kind", "axes", "speeds", "mode", "tether", "added_mass", "nodes"});
@@ -262,6 +262,15 @@ struct StudyReader : TomlReader {
     choice("turbulence", {"light", "moderate", "severe"}, turbulence);
     c.turbulence = turbulence.value_or("");
     if (const auto* n = t.get("nodes")) c.nodes = static_cast<int>(integer(*n, w + ".nodes", 2, 200));
+    if (const auto* n = t.get("model")) {
+      c.model = string(*n, w + ".model");
+      if (c.model != "report" && c.model != "linearized")
+        fail(*n, w + ".model", fmt::format("expected \"report\" or \"linearized\", got \"{}\"", c.model));
+    }
+    if (c.kind == StudyCompute::Kind::critical_speeds && c.model == "report")
+      for (const char* k : {"tether", "added_mass", "nodes"})
+        if (const auto* n = t.get(k))
+          fail(*n, w + "." + k, "a setting of the nonlinear model: give model = \"linearized\"");
     if (const auto* n = t.get("seed"))
       c.seed = static_cast<std::uint64_t>(integer(*n, w + ".seed", 0, std::int64_t{1} << 53));
     // In the ranges `kytoon simulate` takes them in (app/simulate_command.cc).

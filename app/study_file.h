@@ -42,6 +42,9 @@ struct StudyParameter {
 struct StudyCompute {
   enum class Kind { critical_speeds, crosscheck, simulation } kind = Kind::critical_speeds;
   std::vector<linear::Axis> axes;   // critical speeds, crosscheck: empty: the base's axes
+  // critical speeds: the model swept, "report" (the 1973 equations) or "linearized" (the
+  // nonlinear model linearized at each speed, `kytoon sweep --model linearized`).
+  std::string model = "report";
   std::vector<double> speeds;       // crosscheck: the speeds, m/s
   std::string mode = "least-stable";  // crosscheck: a tracked name or least-stable
   // crosscheck, simulation; unset: quasi-static and report (crosscheck), the base's

@@ -219,6 +219,10 @@ CaseRun run_case(CaseConfig config, const ModelChoice& model) {
 
 CaseRun sweep_report_case(CaseConfig config) { return run_case(std::move(config), ModelChoice{}); }
 
+CaseRun sweep_case(CaseConfig config, const SweepRequest& request) {
+  return run_case(std::move(config), model_choice(request));
+}
+
 void run_sweep_command(const SweepRequest& request, std::ostream& out) {
   const ModelChoice model = model_choice(request);
   std::vector<CaseConfig> cases = load_input(request.input);

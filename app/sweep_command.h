@@ -40,6 +40,9 @@ void apply_parameter_override(const std::string& assignment, CaseConfig& c);
 // mode sets of its speeds, their tracking, physical names, stability events and margins
 // (what write_case writes). Throws as run_sweep_command does.
 CaseRun sweep_report_case(CaseConfig config);
+// The same through the model `request` names (its model, tether, added_mass, nodes and
+// aero_axes, checked as the command checks them; its input, out and sets are not used).
+CaseRun sweep_case(CaseConfig config, const SweepRequest& request);
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
 // or NumericalError (exit 1); writes nothing unless every case succeeded. The result folder

@@ -266,6 +266,30 @@ TEST(StudyCommand, CriticalSpeedsAreTheSweepsOwn) {
               5e-7);  // the printed 8 digits
 }
 
+// The linearized model's critical speed is `kytoon sweep --model linearized`'s, to the bit.
+TEST(StudyCommand, LinearizedCriticalSpeedsAreTheSweepsOwn) {
+  TempDir d;
+  CommandRun run(KYTOON_EXECUTABLE, d.path());
+  const fs::path s = study_file(d, "[[parameter]]\nname = \"CLC\"\nvalues = [61]\n[compute]\n"
+                                   "axes = \"longitudinal\"\nmodel = \"linearized\"\nnodes = 20\n");
+  ASSERT_EQ(run.status("study " + s.string() + " --out " + (d.path() / "st").string()), 0) << run.err();
+  ASSERT_EQ(run.status("sweep " + kScenarios + "/lrc-reference.toml --axis longitudinal --model "
+                       "linearized --nodes 20 --out " + (d.path() / "sw").string()),
+            0)
+      << run.err();
+  const CsvFile study = read_csv(d.path() / "st" / "study.csv", "", "");
+  const CsvFile crit = read_csv(d.path() / "sw" / "longitudinal" / "critical.csv", "", "");
+  ASSERT_EQ(study.rows.size(), 1u);
+  ASSERT_GE(crit.rows.size(), 1u);
+  EXPECT_EQ(study.rows[0][study.column("longitudinal.critical_speed")], crit.rows[0][crit.column("V")]);
+  EXPECT_EQ(study.rows[0][study.column("longitudinal.critical_mode")], crit.rows[0][crit.column("mode")]);
+  // The report's model has no tether segments to set.
+  const fs::path bad = study_file(d, "[[parameter]]\nname = \"CLC\"\nvalues = [61]\n[compute]\n"
+                                     "nodes = 20\n", "bad.toml");
+  EXPECT_EQ(run.status("study " + bad.string() + " --out " + (d.path() / "bad").string()), 2);
+  EXPECT_NE(run.err().find("compute.nodes"), std::string::npos) << run.err();
+}
+
 TEST(StudyCommand, SameRowsOnAnyNumberOfThreads) {
   TempDir d;
   CommandRun run(KYTOON_EXECUTABLE, d.path());
