@@ -212,10 +212,11 @@ py::list axes_list(const std::vector<linear::Axis>& axes) {
   return l;
 }
 
-// `kytoon sweep` of one case with the 1973 model, in memory (the tables as write_case writes
-// them, read back from a private folder).
-py::dict sweep_report(const Scenario& s, const std::optional<std::string>& axis,
-                      const std::vector<std::string>& extra_sets) {
+// `kytoon sweep` of one case, in memory (the tables as write_case writes them, read back from
+// a private folder): the 1973 model, or with `model` the one it names (app::sweep_case).
+py::dict sweep_tables(const Scenario& s, const std::optional<std::string>& axis,
+                      const std::vector<std::string>& extra_sets,
+                      const std::optional<app::SweepRequest>& model) {
   std::vector<std::string> sets = s.sets;
   sets.insert(sets.end(), extra_sets.begin(), extra_sets.end());
   std::optional<app::CaseRun> run;
@@ -225,10 +226,15 @@ py::dict sweep_report(const Scenario& s, const std::optional<std::string>& axis,
     app::CaseConfig c = s.base;
     for (const auto& x : sets) app::apply_parameter_override(x, c);
     c.axes = app::run_axes(c, axis);
-    app::check_overrides_used(sets, app::ParameterUse{c.axes, {}, sim::AddedMass::report, true},
+    // The 1973 model reads the axes' NAMELIST groups; the linearized one the nonlinear model's.
+    const sim::AddedMass added =
+        model && model->added_mass == "body" ? sim::AddedMass::body : sim::AddedMass::report;
+    app::check_overrides_used(sets,
+                              model ? app::ParameterUse{{}, c.axes, added, true}
+                                    : app::ParameterUse{c.axes, {}, sim::AddedMass::report, true},
                               s.input);
     app::validate_case(c);
-    run = app::sweep_report_case(std::move(c));
+    run = model ? app::sweep_case(std::move(c), *model) : app::sweep_report_case(std::move(c));
     app::write_case(*run, scratch.path(), false);
   }
   py::dict out;
@@ -241,55 +247,26 @@ py::dict sweep_report(const Scenario& s, const std::optional<std::string>& axis,
   return out;
 }
 
-// `kytoon sweep --model linearized`: the command into a private folder, its tables and
-// summaries read back. `input` is the file the command reads (the scenario's own, or its
-// text written to the private folder).
+py::dict sweep_report(const Scenario& s, const std::optional<std::string>& axis,
+                      const std::vector<std::string>& extra_sets) {
+  return sweep_tables(s, axis, extra_sets, std::nullopt);
+}
+
+// `kytoon sweep --model linearized` with its settings.
 py::dict sweep_linearized(const Scenario& s, const std::optional<std::string>& axis,
                           const std::vector<std::string>& extra_sets,
                           const std::optional<std::string>& tether,
                           const std::optional<std::string>& added_mass,
                           const std::optional<int>& nodes,
                           const std::optional<std::string>& aero_axes) {
-  ScratchFolder scratch;
   app::SweepRequest r;
   r.input = s.input;
-  if (!s.text.empty()) {
-    r.input = (scratch.path() / "dict.toml").string();  // named as in messages
-    app::write_text_file(r.input, s.text);
-  }
-  r.sets = s.sets;
-  r.sets.insert(r.sets.end(), extra_sets.begin(), extra_sets.end());
-  r.axis = axis;
   r.model = "linearized";
   r.tether = tether;
   r.added_mass = added_mass;
   r.nodes = nodes;
   r.aero_axes = aero_axes;
-  r.out = (scratch.path() / "result").string();
-  try {
-    py::gil_scoped_release release;
-    std::ostringstream quiet;
-    app::run_sweep_command(r, quiet);
-  } catch (const InputError& e) {
-    // A dict's scenario is named as given, not by the private file the command read.
-    if (s.text.empty() || e.file() != r.input) throw;
-    throw InputError(s.input, e.line(), e.key(), e.detail());
-  }
-  fs::path dir = scratch.path() / "result";
-  if (s.count > 1) dir /= app::case_folder_name(s.number, s.base.title);
-  py::dict out;
-  for (const char* name : {"longitudinal", "lateral"}) {
-    if (!fs::exists(dir / name)) continue;
-    py::dict d = tables_in(dir / name);
-    std::ifstream in(dir / name / "summary.json");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    json summary = json::parse(buffer.str());
-    if (!s.text.empty()) summary["case"]["source"] = s.input;
-    d["summary"] = to_python(summary);
-    out[py::str(name)] = d;
-  }
-  return out;
+  return sweep_tables(s, axis, extra_sets, r);
 }
 
 // The command line's options of `kytoon simulate` from Python's keyword arguments: `options`
