@@ -65,6 +65,14 @@ CsvFile parse_csv(std::string_view text, const std::filesystem::path& path) {
   return f;
 }
 
+std::string csv_cell(std::string_view text) {
+  std::string s(text);
+  for (char& c : s)
+    if (c == ',') c = ';';
+    else if (c == '\n' || c == '\r') c = ' ';
+  return s;
+}
+
 CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
                  const std::string& expected) {
   return parse_csv(read_input_file(path.string(), key, expected), path);

@@ -30,6 +30,10 @@ CsvFile read_csv(const std::filesystem::path& path, const std::string& key,
 // parses it with this). Same errors as read_csv, except that the file is not opened.
 CsvFile parse_csv(std::string_view text, const std::filesystem::path& path);
 
+// A text as a cell of kytoon's tables: a comma (the separator, which the readers split at
+// wherever it stands) becomes ';', a line break a space.
+std::string csv_cell(std::string_view text);
+
 // The number in a cell; InputError(file, line, column) if it is not a finite number.
 double csv_number(const CsvFile& f, std::size_t row, std::size_t col);
 

@@ -94,21 +94,11 @@ std::string number_text(double x) {
   return std::string(buf, write_shortest(buf, x));
 }
 
-// A cell as kytoon's tables write text (their readers split at every comma): a comma
-// becomes ';', a line break a space.
-std::string csv_text(const std::string& s) {
-  std::string out = s;
-  for (char& ch : out)
-    if (ch == ',') ch = ';';
-    else if (ch == '\n' || ch == '\r') ch = ' ';
-  return out;
-}
-
 std::string csv_line(const std::vector<std::string>& cells) {
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) line += ',';
-    line += csv_text(cells[i]);
+    line += csv_cell(cells[i]);
   }
   return line + "\n";
 }

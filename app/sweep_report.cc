@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "app/classic_listing.h"
+#include "app/csv_file.h"
 #include "app/hull_input.h"
 #include "app/json_writer.h"
 #include "app/output_files.h"
@@ -74,15 +75,6 @@ void write_mode_table_row(CsvTable& t, double V, const std::string& mode,
   if (r.real() < 0.0) t.number(std::log(2.0) / -r.real()); else t.text("");
   if (r.real() > 0.0) t.number(std::log(2.0) / r.real()); else t.text("");
   t.end_row();
-}
-
-// A free text in a CSV cell: the tables are read without quoting, so a comma becomes ';'.
-std::string csv_cell(std::string_view text) {
-  std::string s(text);
-  for (char& c : s)
-    if (c == ',') c = ';';
-    else if (c == '\n') c = ' ';
-  return s;
 }
 
 // How a branch's stability differs on the two sides of an event.
