@@ -385,16 +385,16 @@ std::map<std::size_t, std::string> finished_rows(const fs::path& dir, const Stud
 // MPI loop; each finished case goes to the journal at once (one write of one line).
 class Ledger {
  public:
-  Ledger(std::deque<std::size_t> todo, int journal_fd, std::size_t total, std::size_t already,
+  Ledger(std::deque<std::size_t> pending, int journal_fd, std::size_t total, std::size_t already,
          bool show_progress)
-      : todo_(std::move(todo)), fd_(journal_fd), total_(total), done_(already),
+      : pending_(std::move(pending)), fd_(journal_fd), total_(total), done_(already),
         progress_(show_progress), start_(Clock::now()) {}
 
   std::optional<std::size_t> next() {
     std::lock_guard lock(mutex_);
-    if (todo_.empty()) return std::nullopt;
-    const std::size_t i = todo_.front();
-    todo_.pop_front();
+    if (pending_.empty()) return std::nullopt;
+    const std::size_t i = pending_.front();
+    pending_.pop_front();
     return i;
   }
 
@@ -437,7 +437,7 @@ class Ledger {
 
  private:
   std::mutex mutex_;
-  std::deque<std::size_t> todo_;
+  std::deque<std::size_t> pending_;
   int fd_;
   std::size_t total_, done_, run_ = 0, failed_ = 0;
   bool progress_;
@@ -695,10 +695,10 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
   }
   for (int r = 1; r < ranks; ++r) mpi->send(r, kGo, "");
 
-  std::deque<std::size_t> todo;
+  std::deque<std::size_t> pending;
   for (std::size_t i = 0; i < cases.size(); ++i)
-    if (!done.count(i)) todo.push_back(i);
-  const std::size_t to_run = todo.size();
+    if (!done.count(i)) pending.push_back(i);
+  const std::size_t to_run = pending.size();
   if (!mpi) threads = static_cast<unsigned>(std::clamp<std::size_t>(to_run, 1, threads));
   out << fmt::format("{}\n  study {}; base {}; {} case{}{}, {} to run on {}{} thread{}\n", study.title,
                      request.file, study.base, cases.size(), cases.size() == 1 ? "" : "s",
@@ -707,7 +707,7 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
                      threads == 1 ? "" : "s")
       << std::flush;
   allow_thread_heaps(threads + (mpi ? 1 : 0));
-  Ledger ledger(std::move(todo), fd, cases.size(), done.size(), show_progress);
+  Ledger ledger(std::move(pending), fd, cases.size(), done.size(), show_progress);
   ledger.show();
   {
     std::vector<std::jthread> pool;
