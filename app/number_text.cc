@@ -125,6 +125,11 @@ char* write_shortest(char* out, double x) {
   return out + 2 + zeros + n;
 }
 
+std::string shortest_text(double x) {
+  char buf[kNumberTextBytes];
+  return std::string(buf, write_shortest(buf, x));
+}
+
 char* write_json_number(char* out, double x) {
   if (!std::isfinite(x)) {
     std::memcpy(out, "null", 4);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 namespace kytoon::app {
 
@@ -14,6 +15,9 @@ inline constexpr int kNumberTextBytes = 56;
 // Shortest round-trip decimal form of a finite `x`, exactly as fmt::format("{}", x) writes
 // it: "0.25", "-3", "1e-05", "1.2345e+20". Returns the end of the text.
 char* write_shortest(char* out, double x);
+
+// The same as a string.
+std::string shortest_text(double x);
 
 // The JSON form of a double as nlohmann::json's dump writes it: "1.0", "0.25", "1e-05",
 // "null" when not finite.

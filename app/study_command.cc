@@ -89,11 +89,6 @@ enum Tag : int { kReady = 1, kResult = 2, kCase = 3, kStop = 4, kHello = 5, kGo 
 
 constexpr const char* kInputs = "inputs.json";  // the study and base texts of the folder
 
-std::string number_text(double x) {
-  char buf[kNumberTextBytes];
-  return std::string(buf, write_shortest(buf, x));
-}
-
 std::string csv_line(const std::vector<std::string>& cells) {
   std::string line;
   for (std::size_t i = 0; i < cells.size(); ++i) {
@@ -114,7 +109,20 @@ const char* const kCrosscheckColumns[] = {"mode", "name", "report_re", "report_i
                                           "linearized_re", "linearized_im", "fitted_re",
                                           "fitted_im", "mac", "level1", "level2"};
 
-std::vector<std::string> result_columns(const StudyDefinition& s, const std::vector<linear::Axis>& axes) {
+// How many result columns a case has (result_columns' count, without their names).
+std::size_t result_count(const StudyDefinition& s) {
+  switch (s.compute.kind) {
+    case StudyCompute::Kind::critical_speeds: return s.axes.size() * std::size(kCriticalColumns);
+    case StudyCompute::Kind::crosscheck:
+      return s.axes.size() * s.compute.speeds.size() * std::size(kCrosscheckColumns);
+    case StudyCompute::Kind::simulation:
+      return std::size(kSimulationQuantities) * std::size(kStatistics);
+  }
+  return 0;
+}
+
+std::vector<std::string> result_columns(const StudyDefinition& s) {
+  const std::vector<linear::Axis>& axes = s.axes;
   std::vector<std::string> cols;
   switch (s.compute.kind) {
     case StudyCompute::Kind::critical_speeds:
@@ -126,7 +134,7 @@ std::vector<std::string> result_columns(const StudyDefinition& s, const std::vec
       for (auto a : axes)
         for (double v : s.compute.speeds)
           for (const char* c : kCrosscheckColumns)
-            cols.push_back(fmt::format("{}.V{}.{}", linear::axis_name(a), number_text(v), c));
+            cols.push_back(fmt::format("{}.V{}.{}", linear::axis_name(a), shortest_text(v), c));
       break;
     case StudyCompute::Kind::simulation:
       for (const char* q : kSimulationQuantities)
@@ -155,10 +163,10 @@ std::vector<std::string> critical_cells(const CaseRun& run, const std::vector<li
         break;
       }
     if (first) {
-      cells.push_back(number_text(first->V));
+      cells.push_back(shortest_text(first->V));
       cells.push_back(first->branches.front().mode);
       cells.push_back(first->branches.front().name);
-      cells.push_back(number_text(first->root.imag()));
+      cells.push_back(shortest_text(first->root.imag()));
     } else {
       cells.insert(cells.end(), 4, "");
     }
@@ -173,11 +181,11 @@ std::vector<std::string> critical_cells(const CaseRun& run, const std::vector<li
           (!best || m.least_stable.lambda.real() > best->least_stable.lambda.real()))
         best = &m;
     if (best) {
-      cells.push_back(number_text(best->V));
+      cells.push_back(shortest_text(best->V));
       cells.push_back(best->least_stable.mode);
       cells.push_back(best->least_stable.name);
-      cells.push_back(number_text(best->least_stable.lambda.real()));
-      cells.push_back(number_text(best->least_stable.lambda.imag()));
+      cells.push_back(shortest_text(best->least_stable.lambda.real()));
+      cells.push_back(shortest_text(best->least_stable.lambda.imag()));
     } else {
       cells.insert(cells.end(), 5, "");
     }
@@ -187,7 +195,7 @@ std::vector<std::string> critical_cells(const CaseRun& run, const std::vector<li
 
 std::string json_number_cell(const nlohmann::json& j, const char* key) {
   if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "";
-  return number_text(j[key].get<double>());
+  return shortest_text(j[key].get<double>());
 }
 
 std::vector<std::string> crosscheck_cells(const StudyDefinition& s, const nlohmann::json& doc,
@@ -301,7 +309,7 @@ std::vector<std::string> study_columns(const StudyDefinition& study) {
   for (const auto& p : study.parameters) cols.push_back(p.name);
   cols.push_back("status");
   cols.push_back("error");
-  for (auto& c : result_columns(study, study.axes)) cols.push_back(std::move(c));
+  for (auto& c : result_columns(study)) cols.push_back(std::move(c));
   return cols;
 }
 
@@ -309,7 +317,7 @@ std::vector<std::string> run_study_case(const StudyDefinition& study, std::size_
                                         const StudyCase& c) {
   std::vector<std::string> row = {std::to_string(index + 1)};
   for (const auto& v : c.values) row.push_back(study_value_text(v));
-  const std::size_t results = result_columns(study, study.axes).size();
+  const std::size_t results = result_count(study);
   const models::LoopThreadLimit one(1);  // the cases run side by side, each on its thread
   std::string error;
   try {
@@ -338,9 +346,12 @@ namespace {
 
 // The finished rows of a study folder (journal.csv, or study.csv of a finished study),
 // checked against the study: same columns, and each row's parameter values those of its case.
+// `complete`, if given, receives the length of the table's complete rows (without a last row
+// cut short).
 std::map<std::size_t, std::string> finished_rows(const fs::path& dir, const StudyDefinition& study,
                                                  const std::vector<StudyCase>& cases,
-                                                 const std::vector<std::string>& columns) {
+                                                 const std::vector<std::string>& columns,
+                                                 std::uintmax_t* complete = nullptr) {
   std::map<std::size_t, std::string> rows;
   const bool journal = fs::exists(dir / kJournal);
   const fs::path file = journal ? dir / kJournal : dir / "study.csv";
@@ -349,6 +360,7 @@ std::map<std::size_t, std::string> finished_rows(const fs::path& dir, const Stud
   // A row cut short when the process was killed while writing it: not a finished case.
   if (const auto end = text.rfind('\n'); end != std::string::npos) text.resize(end + 1);
   else text.clear();
+  if (complete) *complete = text.size();
   if (text.empty()) return rows;
   const CsvFile csv = parse_csv(text, file);
   std::vector<std::string> expected = columns;
@@ -657,15 +669,11 @@ void run_study_command(const StudyRequest& request, std::ostream& out, bool show
                          fmt::format("the study file or its base changed since this folder was "
                                      "written ({} holds what it ran): start again with --force",
                                      kInputs));
-      done = finished_rows(dir, study, cases, columns);
+      std::uintmax_t complete = 0;
+      done = finished_rows(dir, study, cases, columns, &complete);
       // A row cut short by a kill is dropped from the journal before rows are added to it.
-      if (fs::exists(dir / kJournal)) {
-        const std::string text =
-            read_input_file((dir / kJournal).string(), "--resume", "the study's journal");
-        const auto end = text.rfind('\n');
-        const std::uintmax_t keep = end == std::string::npos ? 0 : end + 1;
-        if (keep < text.size()) fs::resize_file(dir / kJournal, keep);
-      }
+      if (fs::exists(dir / kJournal) && fs::file_size(dir / kJournal) > complete)
+        fs::resize_file(dir / kJournal, complete);
     } else {
       check_output_folder(dir, ResultKind::study, request.force);
       if (unfinished && !request.force)

@@ -537,10 +537,7 @@ CaseConfig study_case_config(const StudyDefinition& s, const StudyCase& c) {
 }
 
 std::string study_value_text(const StudyValue& v) {
-  if (const double* x = std::get_if<double>(&v)) {
-    char buf[kNumberTextBytes];
-    return std::string(buf, write_shortest(buf, *x));
-  }
+  if (const double* x = std::get_if<double>(&v)) return shortest_text(*x);
   return std::get<std::string>(v);
 }
 
