@@ -1,5 +1,6 @@
 add_library(kytoon_linear
   quadratic_eigen.cc
+  real_schur6.cc
   axis_model.cc
   sweep.cc
   mode_tracking.cc

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <numbers>
 
+#include "linear/real_schur6.h"
 #include "models/errors.h"
 
 namespace kytoon::linear {
@@ -36,15 +37,21 @@ QuadraticEigenSolution solve_quadratic_eigen(const SecondOrderSystem& s) {
   E.topLeftCorner<3, 3>() = -Ainv * s.B;
   E.topRightCorner<3, 3>() = -Ainv * s.C;
   E.bottomLeftCorner<3, 3>().setIdentity();
-  // The companion matrix's in storage of its own size: the same operations as on a
-  // MatrixXd (sizes known at run time), without allocating.
-  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-  out.cond_companion = turing_condition_of(Companion(E));
+  // Turing's condition number of E from its blocks, without inverting the 6 x 6 matrix:
+  // E [x; y] = [u; v] gives x = v and y = -C^-1 (A u + B v), so E^-1 = [0, I; -C^-1 A,
+  // -C^-1 B] and ||E^-1||^2 = 3 + ||C^-1 A||^2 + ||C^-1 B||^2 (Frobenius norms). E is
+  // singular where C is.
+  const Eigen::FullPivLU<Eigen::Matrix3d> clu(s.C);
+  if (!clu.isInvertible()) {
+    out.cond_companion = std::numeric_limits<double>::infinity();
+  } else {
+    const double inverse_norm2 =
+        3.0 + clu.solve(s.A).squaredNorm() + clu.solve(s.B).squaredNorm();
+    out.cond_companion = E.norm() * std::sqrt(inverse_norm2) / 6.0;
+  }
 
-  Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> solver(E, /*computeEigenvectors=*/false);
-  if (solver.info() != Eigen::Success)
+  if (!real_schur_eigenvalues(E, out.roots))
     throw NumericalError("the QR iteration for the eigenvalues did not converge");
-  for (int i = 0; i < 6; ++i) out.roots[i] = solver.eigenvalues()[i];
   std::sort(out.roots.begin(), out.roots.end(), [](Complex a, Complex b) {
     return a.imag() != b.imag() ? a.imag() < b.imag() : a.real() > b.real();
   });

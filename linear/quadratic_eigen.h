@@ -2,7 +2,8 @@
 //   A q'' + B q' + C q = 0,  q = q_bar e^(lambda t),  det(A lambda^2 + B lambda + C) = 0,
 // through the 2n x 2n first-order form of the report's subroutine QUADET,
 //   lambda [lambda q; q] = [-A^-1 B, -A^-1 C; I, 0] [lambda q; q],
-// solved with Eigen's real eigenvalue solver (Hessenberg + shifted QR, as the report's REIG).
+// solved by the Hessenberg reduction and the shifted QR iteration (as the report's REIG) of
+// Eigen's real eigenvalue solver, to the bit (linear/real_schur6.h).
 #pragma once
 
 #include <Eigen/Core>

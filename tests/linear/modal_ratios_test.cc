@@ -2,6 +2,7 @@
 // and the quadratic eigenproblem against its defining equations.
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -117,6 +118,32 @@ TEST(QuadraticEigen, DecoupledSystemGivesTheUncoupledRoots) {
     EXPECT_LT(best, 1e-12) << u;  // a decoupled system is exact to rounding
   }
   EXPECT_NEAR(sol.cond_mass, 1.0 / 3.0 * 3.0, 1e-15);  // ||I|| ||I^-1|| / n = 3/3
+}
+
+TEST(QuadraticEigen, CompanionConditionIsTuringsOfTheCompanionMatrix) {
+  // cond_companion comes from the blocks of E = [-A^-1 B, -A^-1 C; I, 0] (its inverse is
+  // [0, I; -C^-1 A, -C^-1 B]); it must be Turing's number of E itself. Tolerance 1e-12
+  // relative: the two differ by the rounding of two ways to the same inverse, each
+  // accurate to about cond * 1e-16, and these systems have cond below 1e4.
+  for (int c = 0; c < 6; ++c) {
+    SecondOrderSystem s;
+    s.A << 2.0 + c, 0.3, -0.1, 0.2, 1.5, 0.05 * c, -0.4, 0.1, 3.0;
+    s.B << 0.1 * c, -1.0, 0.4, 0.7, 0.2, -0.3, 0.05, 0.6, 1.0 + c;
+    s.C << 9.0, 1.0 + c, -2.0, 0.5, 4.0 + 2.0 * c, 0.3, -1.0, 0.2, 0.5 + c;
+    const auto sol = solve_quadratic_eigen(s);
+    const Eigen::Matrix3d Ainv = s.A.inverse();
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);
+    E.topLeftCorner(3, 3) = -Ainv * s.B;
+    E.topRightCorner(3, 3) = -Ainv * s.C;
+    E.bottomLeftCorner(3, 3).setIdentity();
+    const double expected = turing_condition(E);
+    EXPECT_NEAR(sol.cond_companion, expected, 1e-12 * expected) << "case " << c;
+  }
+  // C singular: so is E.
+  SecondOrderSystem s;
+  s.B.diagonal() << 0.2, 3.0, -0.1;
+  s.C.diagonal() << 4.0, 0.0, 9.0;
+  EXPECT_TRUE(std::isinf(solve_quadratic_eigen(s).cond_companion));
 }
 
 TEST(QuadraticEigen, TuringConditionNumberOfTheReport) {
