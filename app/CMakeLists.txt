@@ -33,7 +33,8 @@ add_library(kytoon_app
   study_plot.cc
   study_command.cc
   mpi_transport.cc
-  heap_tuning.cc)
+  heap_tuning.cc
+  process_end.cc)
 add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app

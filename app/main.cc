@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 #include "app/crosscheck_command.h"
 #include "app/dynalist_command.h"
@@ -17,6 +18,7 @@
 #include "app/modeplot_command.h"
 #include "app/output_files.h"
 #include "app/plot_command.h"
+#include "app/process_end.h"
 #include "app/render_command.h"
 #include "app/simulate_command.h"
 #include "app/simulation_plot.h"
@@ -597,6 +599,8 @@ int main(int argc, char** argv) {
   std::string doing = "running kytoon";
   for (const auto* sub : app.get_subcommands()) doing = "running kytoon " + sub->get_name();
   try {
+    // Kept to the end of the process (app/process_end.h).
+    std::vector<kytoon::app::CaseRun> sweep_runs;
     if (*modeplot_cmd) {
       if (modeplot.cards.has_value() == modeplot.case_dir.has_value())
         throw kytoon::InputError("command line", 0, "modeplot",
@@ -606,7 +610,7 @@ int main(int argc, char** argv) {
                                  "needs --mode NAME and --speed V as well");
       kytoon::app::run_modeplot_command(modeplot, std::cout);
     }
-    if (*cmd) kytoon::app::run_sweep_command(sweep, std::cout);
+    if (*cmd) sweep_runs = kytoon::app::run_sweep_command(sweep, std::cout);
     if (*sim_cmd) {
       if (offset.size() == 3) sc.disturbance.offset = {offset[0], offset[1], offset[2]};
       sc.hull_contact = !no_hull_contact;
@@ -644,6 +648,9 @@ int main(int argc, char** argv) {
       else if (render_case) render.case_dir = render_case;
       kytoon::app::run_render_command(render, std::cout, ::isatty(STDERR_FILENO) != 0);
     }
+    // Everything is written and closed: the process ends without freeing the results or
+    // joining the worker threads.
+    if constexpr (kytoon::app::kQuickEnd) kytoon::app::end_process(0);
     return 0;
   } catch (const kytoon::app::QuietExit& e) {
     return e.code;  // a rank of an MPI study: rank 0 reports

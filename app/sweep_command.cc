@@ -223,7 +223,7 @@ CaseRun sweep_case(CaseConfig config, const SweepRequest& request) {
   return run_case(std::move(config), model_choice(request));
 }
 
-void run_sweep_command(const SweepRequest& request, std::ostream& out) {
+std::vector<CaseRun> run_sweep_command(const SweepRequest& request, std::ostream& out) {
   const ModelChoice model = model_choice(request);
   std::vector<CaseConfig> cases = load_input(request.input);
   // An explicit --axis only among the axes the input has data for; a --set only of a
@@ -271,6 +271,7 @@ void run_sweep_command(const SweepRequest& request, std::ostream& out) {
     out << terminal_summary(runs[i], case_dirs[i].lexically_normal());
   if (request.plots)
     out << "  plots: speed_plot.png/.svg and root_locus.png/.svg in each axis folder\n";
+  return runs;
 }
 
 }  // namespace kytoon::app

@@ -46,7 +46,9 @@ CaseRun sweep_case(CaseConfig config, const SweepRequest& request);
 
 // Runs the request and prints the summary to `out`. Throws InputError (bad input: exit 2)
 // or NumericalError (exit 1); writes nothing unless every case succeeded. The result folder
-// is staged from the start, so that an interrupted sweep leaves nothing behind.
-void run_sweep_command(const SweepRequest& request, std::ostream& out);
+// is staged from the start, so that an interrupted sweep leaves nothing behind. Returns the
+// cases' results as written (the command line keeps them until the process ends rather
+// than freeing them: app/process_end.h).
+std::vector<CaseRun> run_sweep_command(const SweepRequest& request, std::ostream& out);
 
 }  // namespace kytoon::app
