@@ -6,7 +6,6 @@
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
-#include <cstdio>
 
 namespace kytoon::app {
 
