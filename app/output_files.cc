@@ -21,7 +21,6 @@
 #include "app/number_text.h"
 #include "app/version.h"
 #include "models/errors.h"
-#include "models/parallel.h"
 
 namespace kytoon::app {
 
@@ -187,23 +186,6 @@ void write_marker(const fs::path& file, ResultKind kind, const std::vector<std::
                             {"kytoon", kVersion},
                             {"files", files}};
   write_text_file(file, j.dump(1) + "\n");
-}
-
-// Removes the folder `dir` and everything in it, its files unlinked on every core: most of
-// the cost of removing a result that was written a moment before (an earlier result
-// replaced) is the kernel's release of each file's pages, which runs in parallel for files
-// unlinked on different threads. Errors are ignored, as remove_all's with an error_code.
-void remove_tree(const fs::path& dir) {
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec);
-       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-    if (!it->is_directory(ec) || it->is_symlink(ec)) files.push_back(it->path());
-  models::parallel_for(files.size(), 0, [&](std::size_t i) {
-    std::error_code ignored;
-    fs::remove(files[i], ignored);
-  });
-  fs::remove_all(dir, ec);  // the emptied folders
 }
 
 }  // namespace
@@ -441,7 +423,7 @@ void StagedDirectory::commit() {
   }
   committed_ = true;
   unregister_staging(slot_);
-  if (had) remove_tree(old);
+  if (had) fs::remove_all(old, ec);
 }
 
 void install_staging_cleanup_handlers() {
@@ -608,6 +590,12 @@ void write_text_file(const fs::path& file, std::string_view content) {
   const int write_errno = errno;
   const bool closed = ::close(fd) == 0;
   if (!written || !closed) cannot_write(file, !written ? write_errno : errno);
+}
+
+void write_second_name(const fs::path& original, const fs::path& copy, std::string_view content) {
+  std::error_code ec;
+  fs::create_hard_link(original, copy, ec);
+  if (ec) write_text_file(copy, content);
 }
 
 nlohmann::json read_result_json(const fs::path& file, const std::string& key,

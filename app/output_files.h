@@ -150,6 +150,12 @@ void write_result_marker(const std::filesystem::path& dir, ResultKind kind,
 // on failure.
 void write_text_file(const std::filesystem::path& file, std::string_view content);
 
+// A second file `copy` with the content of `original`, which was just written with
+// `content`: another name of the same file where the file system has hard links (the bytes
+// are not written twice), else `content` written again.
+void write_second_name(const std::filesystem::path& original, const std::filesystem::path& copy,
+                       std::string_view content);
+
 // Reads a JSON file of an earlier result (summary.json, manifest.json, ...): a regular file
 // of bounded size, UTF-8, valid JSON. InputError(file, 0, key, ...) otherwise, saying what
 // the file was expected to be.

@@ -606,7 +606,7 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
   // Every table and every summary is independent of the others: each is a task, and the
   // tasks are shared out over the machine's cores, the largest first (by the bytes a speed
   // of each writes), so that those that end last are small. With one axis the axis's summary
-  // is the case's (the same axes, the same diagnostics): one text, two files.
+  // is the case's (the same axes, the same diagnostics): one text, one file of two names.
   const bool report = is_report_model(run);
   const double n = static_cast<double>(run.speeds.size());
   const std::size_t axes = run.sweep.axes.size();
@@ -638,8 +638,9 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
   }
   tasks.push_back({700.0 * n * static_cast<double>(axes), [&] {
                      const std::string whole = summary_text(run, nullptr);
-                     if (axes == 1) write_text_file(subs[0] / "summary.json", whole);
                      write_text_file(dir / "summary.json", whole);
+                     if (axes == 1)
+                       write_second_name(dir / "summary.json", subs[0] / "summary.json", whole);
                    }});
   std::vector<std::size_t> order(tasks.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
