@@ -194,7 +194,11 @@ std::vector<int> link(const TrackingProblem& problem, const Solved& a, const Sol
 
 }  // namespace
 
-Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double length) {
+namespace {
+
+// mode_vector(), and whether it took the SVD (a rank-1 M) rather than a cross product.
+Eigen::Vector3cd mode_vector_of(const SecondOrderSystem& s, Complex lambda, double length,
+                                bool& by_svd) {
   const Eigen::Matrix3cd M = s.A.cast<Complex>() * (lambda * lambda) +
                              s.B.cast<Complex>() * lambda + s.C.cast<Complex>();
   // M has rank 2 at a simple root: its null vector is the cross product of two independent
@@ -211,12 +215,20 @@ Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double 
         M.row(a).transpose().cross(M.row((a + 1) % 3).transpose()).conjugate();
     if (const double r = c.norm() / scale; r > best) best = r, v = c;
   }
-  if (best < 1e-8) {
+  by_svd = best < 1e-8;
+  if (by_svd) {
     Eigen::JacobiSVD<Eigen::Matrix3cd> svd(M, Eigen::ComputeFullV);
     v = svd.matrixV().col(2);
   }
   v(2) *= length;
   return v.normalized();
+}
+
+}  // namespace
+
+Eigen::Vector3cd mode_vector(const SecondOrderSystem& s, Complex lambda, double length) {
+  bool by_svd = false;
+  return mode_vector_of(s, lambda, length, by_svd);
 }
 
 double mac(const Eigen::Vector3cd& a, const Eigen::Vector3cd& b) {
@@ -237,9 +249,28 @@ ModeSet second_order_modes(double V, const SecondOrderSystem& s,
   m.V = V;
   m.roots.resize(6);
   m.vectors.resize(3, 6);
-  for (int k = 0; k < 6; ++k) {
-    m.roots(k) = roots[static_cast<std::size_t>(k)];
-    m.vectors.col(k) = mode_vector(s, m.roots(k), 1.0).cwiseProduct(weights.cast<Complex>()).normalized();
+  for (int k = 0; k < 6; ++k) m.roots(k) = roots[static_cast<std::size_t>(k)];
+  // The roots ascend in Im, so the conjugate of root k (Im < 0) is root 5 - k. Its vector is
+  // the conjugate of that root's (A, B, C are real): the same arithmetic with the signs of
+  // the imaginary parts changed, which gives the conjugate bits except where a result is an
+  // exact zero (whose sign may differ). So the conjugate is taken where the partner's vector
+  // came from a cross product and has no zero part; else the vector is computed.
+  std::array<bool, 6> reusable{};
+  const auto compute = [&](int k) {
+    bool by_svd = false;
+    m.vectors.col(k) =
+        mode_vector_of(s, m.roots(k), 1.0, by_svd).cwiseProduct(weights.cast<Complex>()).normalized();
+    reusable[static_cast<std::size_t>(k)] =
+        !by_svd && (m.vectors.col(k).real().array() != 0.0).all() &&
+        (m.vectors.col(k).imag().array() != 0.0).all();
+  };
+  for (int k = 5; k >= 0; --k) {
+    const int p = 5 - k;
+    if (m.roots(k).imag() < 0.0 && p > k && reusable[static_cast<std::size_t>(p)] &&
+        m.roots(p) == std::conj(m.roots(k)))
+      m.vectors.col(k) = m.vectors.col(p).conjugate();
+    else
+      compute(k);
   }
   return m;
 }

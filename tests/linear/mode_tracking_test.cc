@@ -8,12 +8,15 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <map>
 #include <numeric>
 
 #include "linear/mode_names.h"
 #include "linear/mode_tracking.h"
+#include "linear/quadratic_eigen.h"
+#include "linear/sweep.h"
 #include "linear/stability_events.h"
 
 namespace kytoon::linear {
@@ -180,6 +183,36 @@ TEST(ModeVector, IsANullVectorOfTheComplexPencil) {
       const Eigen::Vector3cd v = mode_vector(s, r, 1.0);
       EXPECT_LT((M * v).norm(), 1e-12 * M.norm()) << axis_name(ax.axis) << " root " << r;
     }
+}
+
+TEST(ModeVector, ModeSetsHoldTheVectorOfEveryRootToTheBit) {
+  // second_order_modes takes the conjugate of a root's vector for its conjugate root; it
+  // must hold exactly what mode_vector() gives for that root (compared bit for bit), on
+  // both axes over the sweep, and for a decoupled pencil, whose vectors have exact zeros.
+  const auto same_bits = [](const Eigen::Vector3cd& a, const Eigen::Vector3cd& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(Complex) * 3) == 0;
+  };
+  const models::BalloonParameters p;
+  std::vector<double> speeds;
+  for (double V = 0.5; V <= 60.0; V += 0.5) speeds.push_back(V);
+  const auto sweep = run_sweep(p, models::AeroModel::lrc_reference(), speeds,
+                               {Axis::longitudinal, Axis::lateral}, {});
+  std::vector<std::pair<SecondOrderSystem, std::array<Complex, 6>>> systems;
+  for (const auto& ax : sweep.axes)
+    for (const auto& pt : ax.points) systems.emplace_back(pt.model.system, pt.eigen.roots);
+  SecondOrderSystem decoupled;
+  decoupled.B.diagonal() << 0.2, 3.0, -0.1;
+  decoupled.C.diagonal() << 4.0, 1.0, 9.0;
+  systems.emplace_back(decoupled, solve_quadratic_eigen(decoupled).roots);
+  const Eigen::Vector3d w(1.0, 1.0, 7.5);
+  for (const auto& [system, roots] : systems) {
+    const ModeSet m = second_order_modes(1.0, system, roots, w);
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Vector3cd direct =
+          mode_vector(system, roots[static_cast<std::size_t>(k)], 1.0).cwiseProduct(w.cast<Complex>()).normalized();
+      EXPECT_TRUE(same_bits(m.vectors.col(k), direct)) << "root " << roots[static_cast<std::size_t>(k)];
+    }
+  }
 }
 
 // Which coordinate a root moves: the largest component of its mode vector.
