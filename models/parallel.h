@@ -200,7 +200,7 @@ class WorkerPool {
 }  // namespace detail
 
 // Runs task(i) for every i in [0, n) on thread_count(n, threads) threads (the calling thread
-// is one of them); the next free thread takes the next index. When tasks throw, every
+// is one of them); the next free thread takes the next indices. When tasks throw, every
 // other task still runs and the exception of the lowest index is rethrown at the end: the
 // error a loop in index order would have stopped at.
 template <class Task>
@@ -212,12 +212,19 @@ void parallel_for(std::size_t n, unsigned threads, Task&& task) {
   }
   std::vector<std::exception_ptr> errors(n);
   std::atomic<std::size_t> next{0};
+  // A thread takes up to 16 consecutive indices at a time (about 32 takes per thread): fewer
+  // atomic operations, and neighbouring results, often smaller than a cache line, are then
+  // written by one core rather than by two in turn.
+  const std::size_t chunk = std::clamp<std::size_t>(n / (32 * k), 1, 16);
   auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < n;) {
-      try {
-        task(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
+    for (std::size_t first; (first = next.fetch_add(chunk, std::memory_order_relaxed)) < n;) {
+      const std::size_t last = std::min(n, first + chunk);
+      for (std::size_t i = first; i < last; ++i) {
+        try {
+          task(i);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
       }
     }
   };
