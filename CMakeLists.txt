@@ -26,6 +26,32 @@ if(KYTOON_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer; fuzz/ links its main
 endif()
 
+# The kytoon executable loads no shared C++ library: libstdc++, libgcc, ODE and SUNDIALS are
+# linked into it (fmt and toml++ are compiled in everywhere), so that it needs only C
+# libraries. Each shared C++ library cost every command about a millisecond in the dynamic
+# loader (symbol lookups, relocations) before main; tests/app/startup_libraries_test.cc.
+# The tests, benchmarks and modules keep the shared libraries (gtest, Google Benchmark and
+# pybind11 need libstdc++.so anyway). Off under the sanitizers, whose runtimes need the
+# shared C++ runtime.
+if(KYTOON_SANITIZE OR KYTOON_FUZZ)
+  set(KYTOON_STATIC_RUNTIME_DEFAULT OFF)
+else()
+  set(KYTOON_STATIC_RUNTIME_DEFAULT ON)
+endif()
+option(KYTOON_STATIC_RUNTIME "Link the kytoon executable's C++ libraries statically (start-up time)"
+       ${KYTOON_STATIC_RUNTIME_DEFAULT})
+if(KYTOON_STATIC_RUNTIME AND (KYTOON_SANITIZE OR KYTOON_FUZZ))
+  message(FATAL_ERROR "KYTOON_STATIC_RUNTIME does not go with KYTOON_SANITIZE or KYTOON_FUZZ "
+                      "(the sanitizers' runtimes need the shared libstdc++): -DKYTOON_STATIC_RUNTIME=OFF")
+endif()
+# A program that links the static C++ libraries: the libraries that offer both (sim/:
+# kytoon_ode, kytoon_sundials) choose their archives by this property of the program being
+# linked, and the C++ runtime comes from the compiler's archives.
+function(kytoon_static_runtime program)
+  set_target_properties(${program} PROPERTIES KYTOON_STATIC_LINK ON)
+  target_link_options(${program} PRIVATE -static-libstdc++ -static-libgcc)
+endfunction()
+
 # Warnings for every kytoon target (not for third-party headers, which come in as SYSTEM).
 add_library(kytoon_warnings INTERFACE)
 target_compile_options(kytoon_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

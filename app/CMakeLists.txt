@@ -1,5 +1,14 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h @ONLY)
 
+# toml++ compiled into kytoon rather than loaded as libtomlplusplus.so (a shared C++ library
+# costs every command about a millisecond in the dynamic loader): its headers only, with its
+# implementation compiled once, in toml_reader.cc (TOML_IMPLEMENTATION), not in every source
+# that includes it. Its headers come in as SYSTEM, like those of the imported target.
+add_library(kytoon_toml INTERFACE)
+target_include_directories(kytoon_toml SYSTEM INTERFACE
+  $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(kytoon_toml INTERFACE TOML_HEADER_ONLY=0 TOML_SHARED_LIB=0)
+
 add_library(kytoon_app
   case_config.cc
   case_selection.cc
@@ -38,10 +47,13 @@ add_library(kytoon::app ALIAS kytoon_app)
 target_include_directories(kytoon_app PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(kytoon_app
   PUBLIC kytoon::linear kytoon::render kytoon::render_gl kytoon::sim nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus kytoon_warnings ${CMAKE_DL_LIBS})
+  PRIVATE kytoon_toml kytoon_warnings ${CMAKE_DL_LIBS})
 
 add_executable(kytoon main.cc)
 target_link_libraries(kytoon PRIVATE kytoon::app CLI11::CLI11 kytoon_warnings)
+if(KYTOON_STATIC_RUNTIME)
+  kytoon_static_runtime(kytoon)
+endif()
 
 # The MPI module of `kytoon study` (app/mpi_module.h), loaded by the executable only when an
 # MPI launcher started it; built beside it when MPI is installed.

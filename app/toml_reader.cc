@@ -1,3 +1,6 @@
+// The one source that compiles toml++'s implementation (app/CMakeLists.txt: the other
+// readers include its declarations only).
+#define TOML_IMPLEMENTATION
 #include "app/toml_reader.h"
 
 #include <cmath>

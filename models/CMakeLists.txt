@@ -10,5 +10,5 @@ add_library(kytoon_models
 add_library(kytoon::models ALIAS kytoon_models)
 target_include_directories(kytoon_models PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt Eigen3::Eigen Threads::Threads
+target_link_libraries(kytoon_models PUBLIC Boost::headers fmt::fmt-header-only Eigen3::Eigen Threads::Threads
                       PRIVATE kytoon_warnings)

@@ -52,7 +52,7 @@ set_source_files_properties(cairo_library.cc PROPERTIES
   COMPILE_DEFINITIONS KYTOON_CAIRO_SONAME="${KYTOON_CAIRO_SONAME}")
 set_source_files_properties(png_library.cc PROPERTIES
   COMPILE_DEFINITIONS KYTOON_PNG_SONAME="${KYTOON_PNG_SONAME}")
-target_link_libraries(kytoon_render PUBLIC fmt::fmt Eigen3::Eigen Threads::Threads
+target_link_libraries(kytoon_render PUBLIC fmt::fmt-header-only Eigen3::Eigen Threads::Threads
   PRIVATE ${CMAKE_DL_LIBS} kytoon_warnings)
 
 # The OSMesa backend. Never link (or load) libGL as well (STYLE.md):
