@@ -61,7 +61,8 @@ kytoon_test(app_simulation_plot_test app/simulation_plot_test.cc)
 target_compile_definitions(app_simulation_plot_test PRIVATE KYTOON_EXECUTABLE="$<TARGET_FILE:kytoon>")
 add_dependencies(app_simulation_plot_test kytoon)
 kytoon_test(app_startup_libraries_test app/startup_libraries_test.cc)
-target_compile_definitions(app_startup_libraries_test PRIVATE KYTOON_EXECUTABLE="$<TARGET_FILE:kytoon>")
+target_compile_definitions(app_startup_libraries_test PRIVATE KYTOON_EXECUTABLE="$<TARGET_FILE:kytoon>"
+  KYTOON_STATIC_RUNTIME=$<BOOL:${KYTOON_STATIC_RUNTIME}>)
 add_dependencies(app_startup_libraries_test kytoon)
 
 set(KYTOON_TEST_LIBS kytoon::models)

@@ -8,6 +8,12 @@
 // command ~50 ms before main, several times what `kytoon --help` or a sweep needs. They are now
 // opened on first use (render/lazy_library.h); a link line that brought one back, or a
 // library that depends on them, would be caught here and nowhere else.
+//
+// And the executable loads no shared C++ library (libstdc++, libgcc_s, fmt, ODE, toml++,
+// SUNDIALS): each cost every command about a millisecond in the dynamic loader (symbol
+// lookups and relocations before main; `kytoon --version` took ~3.5 ms with them), so they
+// are linked into it (KYTOON_STATIC_RUNTIME, top-level CMakeLists.txt) and it needs only C
+// libraries.
 #include <dlfcn.h>
 #include <link.h>
 #include <sys/wait.h>
@@ -41,6 +47,11 @@ const std::string kScenario = std::string(KYTOON_SOURCE_DIR) + "/scenarios/lrc-r
 constexpr std::array<const char*, 13> kDrawingLibraries = {
     "libcairo",  "libOSMesa", "libpng", "libLLVM", "libglapi", "libfontconfig", "libfreetype",
     "libpixman", "libX11",    "libxcb", "libz3",   "libicu",   "libxml2"};
+
+// The C++ libraries the executable links statically (or compiles in): none of them may be
+// loaded as a shared object.
+constexpr std::array<const char*, 6> kSharedCppLibraries = {
+    "libstdc++", "libgcc_s", "libfmt", "libode", "libtomlplusplus", "libsundials"};
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p);
@@ -109,6 +120,15 @@ class StartupLibraries : public ::testing::Test {
         EXPECT_EQ(name.find(lib), std::string::npos)
             << what << " loaded " << name << "; all it loaded: " << joined(loaded);
   }
+  // Expects that no shared C++ library was loaded (skipped when the build links them shared:
+  // KYTOON_STATIC_RUNTIME=OFF, the sanitizer builds, whose runtimes need them).
+  static void expect_no_shared_cpp_library(const LoaderRun& r, const std::string& what) {
+    const std::set<std::string> loaded = r.loaded();
+    for (const char* lib : kSharedCppLibraries)
+      for (const auto& name : loaded)
+        EXPECT_EQ(name.find(lib), std::string::npos)
+            << what << " loaded " << name << "; all it loaded: " << joined(loaded);
+  }
   testing::TempDir dir_;
   int runs_ = 0;
 };
@@ -117,12 +137,34 @@ TEST_F(StartupLibraries, TheExecutableNeedsNoDrawingLibrary) {
   const LoaderRun r = run("--help");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::set<std::string> needed = r.needed_by_executable();
-  ASSERT_FALSE(needed.empty()) << r.log;  // libstdc++ at least: the log's format is understood
+  ASSERT_FALSE(needed.empty()) << r.log;  // libc at least: the log's format is understood
   for (const char* lib : kDrawingLibraries)
     for (const auto& name : needed)
       EXPECT_EQ(name.find(lib), std::string::npos) << "DT_NEEDED " << name << "; all: "
                                                    << joined(needed);
   expect_no_drawing_library(r, "kytoon --help");
+}
+
+TEST_F(StartupLibraries, TheExecutableNeedsAndLoadsNoSharedCppLibrary) {
+  if (!KYTOON_STATIC_RUNTIME) GTEST_SKIP() << "built with KYTOON_STATIC_RUNTIME=OFF";
+  const LoaderRun r = run("--help");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::set<std::string> needed = r.needed_by_executable();
+  ASSERT_FALSE(needed.empty()) << r.log;  // libc at least: the log's format is understood
+  for (const char* lib : kSharedCppLibraries)
+    for (const auto& name : needed)
+      EXPECT_EQ(name.find(lib), std::string::npos) << "DT_NEEDED " << name << "; all: "
+                                                   << joined(needed);
+  expect_no_shared_cpp_library(r, "kytoon --help");
+}
+
+TEST_F(StartupLibraries, ASweepLoadsNoSharedCppLibrary) {
+  if (!KYTOON_STATIC_RUNTIME) GTEST_SKIP() << "built with KYTOON_STATIC_RUNTIME=OFF";
+  const fs::path out = dir_.path() / "sweep";
+  const LoaderRun r = run("sweep " + kScenario + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out / "longitudinal" / "roots.csv"));
+  expect_no_shared_cpp_library(r, "kytoon sweep");
 }
 
 TEST_F(StartupLibraries, ASweepWithoutPlotsLoadsNoDrawingLibrary) {
