@@ -41,8 +41,11 @@ endif()
 option(KYTOON_STATIC_RUNTIME "Link the kytoon executable's C++ libraries statically (start-up time)"
        ${KYTOON_STATIC_RUNTIME_DEFAULT})
 if(KYTOON_STATIC_RUNTIME AND (KYTOON_SANITIZE OR KYTOON_FUZZ))
-  message(FATAL_ERROR "KYTOON_STATIC_RUNTIME does not go with KYTOON_SANITIZE or KYTOON_FUZZ "
-                      "(the sanitizers' runtimes need the shared libstdc++): -DKYTOON_STATIC_RUNTIME=OFF")
+  # A build folder first configured without the sanitizers keeps ON in its cache: off for
+  # this configuration, the cache untouched.
+  message(STATUS "KYTOON_STATIC_RUNTIME is off under KYTOON_SANITIZE and KYTOON_FUZZ (their "
+                 "runtimes need the shared libstdc++)")
+  set(KYTOON_STATIC_RUNTIME OFF)
 endif()
 # A program that links the static C++ libraries: the libraries that offer both (sim/:
 # kytoon_ode, kytoon_sundials) choose their archives by this property of the program being
