@@ -3,11 +3,18 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/version.h 
 # toml++ compiled into kytoon rather than loaded as libtomlplusplus.so (a shared C++ library
 # costs every command about a millisecond in the dynamic loader): its headers only, with its
 # implementation compiled once, in toml_reader.cc (TOML_IMPLEMENTATION), not in every source
-# that includes it. Its headers come in as SYSTEM, like those of the imported target.
+# that includes it. Its headers come in as SYSTEM, like those of the imported target. The
+# sanitizer and fuzz builds link the packaged library, uninstrumented, as the other libraries:
+# what they check and fuzz is kytoon's own code.
 add_library(kytoon_toml INTERFACE)
-target_include_directories(kytoon_toml SYSTEM INTERFACE
-  $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
-target_compile_definitions(kytoon_toml INTERFACE TOML_HEADER_ONLY=0 TOML_SHARED_LIB=0)
+if(KYTOON_SANITIZE OR KYTOON_FUZZ)
+  target_link_libraries(kytoon_toml INTERFACE tomlplusplus::tomlplusplus)
+else()
+  target_include_directories(kytoon_toml SYSTEM INTERFACE
+    $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(kytoon_toml INTERFACE TOML_HEADER_ONLY=0 TOML_SHARED_LIB=0)
+  set_source_files_properties(toml_reader.cc PROPERTIES COMPILE_DEFINITIONS TOML_IMPLEMENTATION)
+endif()
 
 add_library(kytoon_app
   case_config.cc

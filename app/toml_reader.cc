@@ -1,6 +1,14 @@
-// The one source that compiles toml++'s implementation (app/CMakeLists.txt: the other
-// readers include its declarations only).
-#define TOML_IMPLEMENTATION
+// In the builds that compile toml++'s implementation into kytoon, this is the one source
+// that does (TOML_IMPLEMENTATION, app/CMakeLists.txt: the other readers include its
+// declarations only). Its parser states some preconditions as assertions that an input can
+// break (a table header such as "[a.`"): they would abort a build without NDEBUG, and under
+// NDEBUG clang takes them as assumptions to optimize with. Neither: the parser goes on to
+// report such an input as a syntax error, as the packaged library does.
+#ifdef TOML_IMPLEMENTATION
+#include <toml++/impl/preprocessor.h>
+#undef TOML_ASSERT_ASSUME
+#define TOML_ASSERT_ASSUME(expr) static_assert(true)
+#endif
 #include "app/toml_reader.h"
 
 #include <cmath>
