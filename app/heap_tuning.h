@@ -8,11 +8,21 @@
 // its next allocations instead of going back to the kernel and faulting in again.
 #pragma once
 
+#include <cstddef>
+
 namespace kytoon::app {
 
 // Called once at the start of main(), before any thread exists. Best effort: if the
 // allocator or the kernel declines a setting, the command runs as it would without it.
 void tune_heap();
+
+// Faults in, on a thread of its own, the huge pages that the next `bytes` of the heap's
+// allocations will take, while the calling thread goes on (reading the input, checking the
+// output folder): the first touch of a 2 MB page costs this kind of machine 0.1 to 0.4 ms of
+// the kernel's time, which then falls outside the computation. For a command that knows
+// early how much it will hold (a sweep: its speeds); nothing for less than a huge page.
+// Best effort, as tune_heap.
+void prepare_heap(std::size_t bytes);
 
 // For a command whose threads each allocate and free at a high rate for a long time (the
 // cases of a parameter study, each a whole sweep or simulation): up to one heap per thread,

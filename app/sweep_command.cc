@@ -7,6 +7,7 @@
 
 #include "app/case_selection.h"
 #include "app/namelist_deck.h"
+#include "app/heap_tuning.h"
 #include "app/output_files.h"
 #include "app/parameter_use.h"
 #include "app/plot_command.h"
@@ -239,6 +240,11 @@ std::vector<CaseRun> run_sweep_command(const SweepRequest& request, std::ostream
   }
   check_overrides_used(request.sets, use, request.input);
   for (const auto& c : cases) validate_case(c);
+  // The results take about 4 kB a speed and axis (roots, modes, names, margins, tracking),
+  // and the writing as much again: the pages for them are faulted in meanwhile.
+  std::size_t points = 0;
+  for (const auto& c : cases) points += case_speeds(c).size() * c.axes.size();
+  prepare_heap(points * 4096);
   const fs::path dir = request.out ? fs::path(*request.out)
                                    : fs::path("kytoon-results") / fs::path(request.input).stem();
   // Before any work: a bad --out is bad input.
