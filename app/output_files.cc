@@ -500,7 +500,24 @@ void CsvTable::not_finite(double x) const {
                                    x));
 }
 
-CsvTable& CsvTable::number(double x) {
+NumberText NumberText::of(double x) {
+  NumberText t;
+  if (!std::isfinite(x)) return t;
+  char buf[kNumberTextBytes];
+  const char* const end = write_shortest(buf, x);
+  t.bits = std::bit_cast<std::uint64_t>(x);
+  t.length = static_cast<unsigned char>(end - buf);
+  std::memcpy(t.text, buf, t.length);
+  return t;
+}
+
+CsvTable& CsvTable::number(double x) { return number_of(x, nullptr); }
+
+CsvTable& CsvTable::number(double x, const NumberText& formatted) {
+  return number_of(x, &formatted);
+}
+
+CsvTable& CsvTable::number_of(double x, const NumberText* formatted) {
   if (!std::isfinite(x)) not_finite(x);
   // Shortest round-trip form, formatted in place (no string per number), or the text of the
   // column's previous number when it is the same or its negative.
@@ -525,7 +542,12 @@ CsvTable& CsvTable::number(double x) {
     std::memcpy(p, last->text + from, sizeof last->text - 1);
     end = p + (last->length - from);
   } else {
-    end = write_shortest(p, x);
+    if (formatted && formatted->bits == bits) {
+      std::memcpy(p, formatted->text, sizeof formatted->text);
+      end = p + formatted->length;
+    } else {
+      end = write_shortest(p, x);
+    }
     if (last) {
       last->bits = bits;
       last->length = static_cast<unsigned char>(end - p);

@@ -99,6 +99,16 @@ class StagedDirectory {
 // folders and then end the process by the same signal. Called once by main().
 void install_staging_cleanup_handlers();
 
+// A number and its shortest round-trip text, formatted once for the several tables that
+// write it (CsvTable::number(x, text)).
+struct NumberText {
+  std::uint64_t bits = ~std::uint64_t{0};  // the number's bits; a NaN: no text
+  unsigned char length = 0;
+  char text[31];
+  // The text of x (none if x is not finite).
+  static NumberText of(double x);
+};
+
 // A CSV table: a header row, then rows of numbers (shortest round-trip form) or text.
 // Refuses a non-finite number with a NumericalError naming the file, the row's first cell
 // and the column. Rows are kept in a buffer of kFlushBytes that is written to the file
@@ -114,22 +124,21 @@ class CsvTable {
   CsvTable(const CsvTable&) = delete;
   CsvTable& operator=(const CsvTable&) = delete;
   CsvTable& number(double x);
+  // The same, with the text of x taken from `formatted` when that is x's (else formatted).
+  CsvTable& number(double x, const NumberText& formatted);
   CsvTable& text(std::string_view s);
   void end_row();
   void write();  // throws InputError naming the file if it cannot be written
 
  private:
+  CsvTable& number_of(double x, const NumberText* formatted);
   void flush();                      // the complete rows of the buffer to the file
   char* room(std::size_t bytes);     // where to write `bytes` more (the buffer grows)
   [[noreturn]] void not_finite(double x) const;
   // The last number formatted in a column and its text: a column that repeats its value from
   // row to row (the speed of the rows of one speed, a constant coefficient) or negates it
   // (the imaginary parts of a complex pair) reuses it.
-  struct LastNumber {
-    std::uint64_t bits = ~std::uint64_t{0};  // a NaN: never a number written
-    unsigned char length = 0;
-    char text[31];
-  };
+  using LastNumber = NumberText;
   std::filesystem::path file_;
   std::vector<std::string> columns_;
   std::vector<LastNumber> last_;

@@ -2,8 +2,11 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <boost/version.hpp>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fmt/format.h>
 #include <exception>
 #include <functional>
@@ -63,12 +66,71 @@ std::vector<std::string> with_v(const std::vector<std::string_view>& names) {
   return c;
 }
 
+// The texts of a speed's V and of the real and imaginary parts of its six roots, which
+// roots.csv, modes.csv, mode_table.csv and margins.csv all write (and the other tables V):
+// formatted once, before the tables. A root's conjugate takes its partner's texts, the
+// imaginary part negated. (A model with more roots has its others formatted where written.)
+class SpeedTexts {
+ public:
+  NumberText V;
+  const NumberText& re(std::size_t k) const { return k < 6 ? re_[k] : none_; }
+  const NumberText& im(std::size_t k) const { return k < 6 ? im_[k] : none_; }
+
+  static SpeedTexts of(const linear::ModeSet& set) {
+    SpeedTexts t;
+    t.V = NumberText::of(set.V);
+    if (set.size() != 6) return t;
+    // Ascending Im: the conjugate of root k (Im < 0) is root 5 - k.
+    for (int k = 5; k >= 0; --k) {
+      const Complex r = set.roots(k);
+      const auto i = static_cast<std::size_t>(k), p = static_cast<std::size_t>(5 - k);
+      if (r.imag() < 0.0 && p > i && set.roots(5 - k) == std::conj(r)) {
+        t.re_[i] = t.re_[p];
+        t.im_[i] = negated(t.im_[p]);
+      } else {
+        t.re_[i] = NumberText::of(r.real());
+        t.im_[i] = NumberText::of(r.imag());
+      }
+    }
+    return t;
+  }
+
+ private:
+  // The shortest text of -x is '-' and that of x.
+  static NumberText negated(const NumberText& t) {
+    NumberText n;
+    if (t.length == 0) return n;
+    n.bits = t.bits ^ (std::uint64_t{1} << 63);
+    if (t.text[0] == '-') {
+      n.length = static_cast<unsigned char>(t.length - 1);
+      std::memcpy(n.text, t.text + 1, n.length);
+    } else {
+      n.text[0] = '-';
+      std::memcpy(n.text + 1, t.text, t.length);
+      n.length = static_cast<unsigned char>(t.length + 1);
+    }
+    return n;
+  }
+  std::array<NumberText, 6> re_, im_;
+  static inline const NumberText none_{};
+};
+
+// The SpeedTexts of every speed of axis a, on every core.
+std::vector<SpeedTexts> speed_texts(const CaseRun& run, std::size_t a) {
+  std::vector<SpeedTexts> texts(run.modes[a].size());
+  models::parallel_for(texts.size(), 0,
+                       [&](std::size_t i) { texts[i] = SpeedTexts::of(run.modes[a][i]); });
+  return texts;
+}
+
 // One row of mode_table.csv: frequencies, damping ratio, period, and the time to half or
 // double amplitude (empty where not defined: period of a real root, halving of a growth).
 void write_mode_table_row(CsvTable& t, double V, const std::string& mode,
-                          const std::string& name, Complex r) {
+                          const std::string& name, Complex r, const SpeedTexts& texts,
+                          std::size_t k) {
   const double wn = std::abs(r), two_pi = 2.0 * std::numbers::pi;
-  t.number(V).text(mode).text(name).number(r.real()).number(r.imag());
+  t.number(V, texts.V).text(mode).text(name);
+  t.number(r.real(), texts.re(k)).number(r.imag(), texts.im(k));
   t.number(r.imag() / two_pi).number(wn / two_pi);
   if (wn > 0.0) t.number(-r.real() / wn); else t.text("");
   if (r.imag() > 0.0) t.number(two_pi / r.imag()); else t.text("");
@@ -141,21 +203,31 @@ void write_critical_and_events(const linear::AxisStability& st, const fs::path& 
   events.write();
 }
 
-void write_margins(const std::vector<linear::SpeedMargin>& margins, const fs::path& dir) {
+void write_margins(const std::vector<linear::SpeedMargin>& margins,
+                   const std::vector<SpeedTexts>& texts, const fs::path& dir) {
   CsvTable t(dir / "margins.csv",
              {"V", "mode", "name", "re", "im", "damping_ratio", "time_to_double_s",
               "time_to_half_s", "nearest_neutral_mode", "nearest_neutral_name",
               "nearest_neutral_re", "nearest_neutral_im", "nearest_neutral_damping_ratio",
               "near_neutral", "valid", "reason"});
-  for (const auto& m : margins) {
+  for (std::size_t i = 0; i < margins.size(); ++i) {
+    const auto& m = margins[i];
+    // The root's texts where it is one of the speed's six.
+    static const SpeedTexts kNone{};
+    const SpeedTexts& tx = i < texts.size() ? texts[i] : kNone;
+    const auto root = [](const linear::MarginMode& r) {
+      return r.root >= 0 ? static_cast<std::size_t>(r.root) : std::size_t{6};
+    };
     const auto& l = m.least_stable;
-    t.number(m.V).text(l.mode).text(l.name).number(l.lambda.real()).number(l.lambda.imag());
+    t.number(m.V, tx.V).text(l.mode).text(l.name);
+    t.number(l.lambda.real(), tx.re(root(l))).number(l.lambda.imag(), tx.im(root(l)));
     number_or_empty(t, l.damping_ratio);
     number_or_empty(t, m.time_to_double);
     number_or_empty(t, m.time_to_half);
     const auto& nn = m.nearest_neutral;
     if (nn.root >= 0) {
-      t.text(nn.mode).text(nn.name).number(nn.lambda.real()).number(nn.lambda.imag());
+      t.text(nn.mode).text(nn.name);
+      t.number(nn.lambda.real(), tx.re(root(nn))).number(nn.lambda.imag(), tx.im(root(nn)));
       number_or_empty(t, nn.damping_ratio);
     } else {
       t.text("").text("").text("").text("").text("");
@@ -173,13 +245,15 @@ const std::string& branch_name(const CaseRun& run, std::size_t a, std::size_t i,
 }
 
 // roots.csv: every root of every speed.
-void write_roots(const CaseRun& run, std::size_t a, const fs::path& dir) {
+void write_roots(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                 const fs::path& dir) {
   CsvTable roots(dir / "roots.csv", {"V", "re", "im", "mode", "name"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const linear::ModeSet& set = run.modes[a][i];
     for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
       const Complex r = set.roots(static_cast<Eigen::Index>(k));
-      roots.number(set.V).number(r.real()).number(r.imag());
+      roots.number(set.V, texts[i].V);
+      roots.number(r.real(), texts[i].re(k)).number(r.imag(), texts[i].im(k));
       roots.text(branch_name(run, a, i, k)).text(run.names[a][i][k]);
       roots.end_row();
     }
@@ -188,7 +262,8 @@ void write_roots(const CaseRun& run, std::size_t a, const fs::path& dir) {
 }
 
 // modes.csv: the roots with Im >= 0, their modal ratios and the shares of the motion.
-void write_modes(const CaseRun& run, std::size_t a, const fs::path& dir) {
+void write_modes(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                 const fs::path& dir) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
   const auto& coords = linear::coordinates(ax.axis);
   const std::string q1(coords[0]), q2(coords[1]);
@@ -211,7 +286,8 @@ void write_modes(const CaseRun& run, std::size_t a, const fs::path& dir) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
       const Complex r = set.roots(static_cast<Eigen::Index>(k));
       if (r.imag() < 0.0) continue;
-      modes.number(V).number(r.real()).number(r.imag());
+      modes.number(V, texts[i].V);
+      modes.number(r.real(), texts[i].re(k)).number(r.imag(), texts[i].im(k));
       if (report) {
         const auto& m = ax.points[i].modes.at(next_mode++);
         modes.number(m.ratio(0).real()).number(m.ratio(0).imag());
@@ -234,7 +310,8 @@ void write_modes(const CaseRun& run, std::size_t a, const fs::path& dir) {
 }
 
 // mode_table.csv: frequencies, damping and times of the roots with Im >= 0.
-void write_mode_table(const CaseRun& run, std::size_t a, const fs::path& dir) {
+void write_mode_table(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                      const fs::path& dir) {
   CsvTable table(dir / "mode_table.csv",
                  {"V", "mode", "name", "re", "im", "damped_freq_hz", "natural_freq_hz",
                   "damping_ratio", "period_s", "time_to_half_s", "time_to_double_s"});
@@ -243,21 +320,23 @@ void write_mode_table(const CaseRun& run, std::size_t a, const fs::path& dir) {
     for (std::size_t k = 0; k < static_cast<std::size_t>(set.size()); ++k) {
       const Complex r = set.roots(static_cast<Eigen::Index>(k));
       if (r.imag() < 0.0) continue;
-      write_mode_table_row(table, set.V, branch_name(run, a, i, k), run.names[a][i][k], r);
+      write_mode_table_row(table, set.V, branch_name(run, a, i, k), run.names[a][i][k], r,
+                           texts[i], k);
     }
   }
   table.write();
 }
 
 // tether.csv: the tether's equilibrium at each speed.
-void write_tether(const CaseRun& run, std::size_t a, const fs::path& dir) {
+void write_tether(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                  const fs::path& dir) {
   CsvTable tether(dir / "tether.csv",
                   {"V", "x1", "z1", "gamma0_deg", "T0", "gamma1_deg", "T1", "cable_drag"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const double V = run.modes[a][i].V;
     const auto& eq = run.sweep.equilibria[i];
     const auto& t = eq.tether;
-    tether.number(V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
+    tether.number(V, texts[i].V).number(t.x1).number(t.z1).number(t.gamma0 * kDeg).number(t.T0);
     tether.number(t.gamma1 * kDeg).number(t.T1).number(eq.cable.drag_per_length);
     tether.end_row();
   }
@@ -268,37 +347,41 @@ void write_tether(const CaseRun& run, std::size_t a, const fs::path& dir) {
 // aero.csv, springs.csv, uncoupled.csv.
 // aero.csv or springs.csv: V and one of the model's value lists at each speed.
 template <class Values>
-void write_point_table(const CaseRun& run, std::size_t a, const fs::path& file,
-                       const std::vector<std::string_view>& columns, Values values) {
+void write_point_table(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                       const fs::path& file, const std::vector<std::string_view>& columns,
+                       Values values) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
   CsvTable table(file, with_v(columns));
   for (std::size_t i = 0; i < run.modes[a].size(); ++i) {
     const auto& pt = ax.points[i];
-    table.number(pt.V);
+    table.number(pt.V, texts[i].V);
     for (double v : values(pt.model)) table.number(v);
     table.end_row();
   }
   table.write();
 }
 
-void write_aero(const CaseRun& run, std::size_t a, const fs::path& dir) {
-  write_point_table(run, a, dir / "aero.csv", linear::aero_columns(run.sweep.axes[a].axis),
+void write_aero(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                const fs::path& dir) {
+  write_point_table(run, a, texts, dir / "aero.csv", linear::aero_columns(run.sweep.axes[a].axis),
                     [](const linear::AxisModel& m) -> const auto& { return m.aero; });
 }
 
-void write_springs(const CaseRun& run, std::size_t a, const fs::path& dir) {
-  write_point_table(run, a, dir / "springs.csv", linear::spring_columns(run.sweep.axes[a].axis),
+void write_springs(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                   const fs::path& dir) {
+  write_point_table(run, a, texts, dir / "springs.csv", linear::spring_columns(run.sweep.axes[a].axis),
                     [](const linear::AxisModel& m) -> const auto& { return m.springs; });
 }
 
-void write_uncoupled(const CaseRun& run, std::size_t a, const fs::path& dir) {
+void write_uncoupled(const CaseRun& run, std::size_t a, const std::vector<SpeedTexts>& texts,
+                     const fs::path& dir) {
   const linear::AxisSweep& ax = run.sweep.axes[a];
   const auto& coords = linear::coordinates(ax.axis);
   CsvTable uncoupled(dir / "uncoupled.csv", {"V", "eq", "re", "im"});
   for (std::size_t i = 0; i < run.modes[a].size(); ++i)
     for (std::size_t k = 0; k < 6; ++k) {
       const auto& pt = ax.points[i];
-      uncoupled.number(pt.V).text(coords[k / 2]);
+      uncoupled.number(pt.V, texts[i].V).text(coords[k / 2]);
       uncoupled.number(pt.uncoupled[k].real()).number(pt.uncoupled[k].imag());
       uncoupled.end_row();
     }
@@ -610,21 +693,24 @@ void write_case(const CaseRun& run, const fs::path& dir, bool classic) {
   const bool report = is_report_model(run);
   const double n = static_cast<double>(run.speeds.size());
   const std::size_t axes = run.sweep.axes.size();
+  std::vector<std::vector<SpeedTexts>> all_texts;
+  for (std::size_t a = 0; a < axes; ++a) all_texts.push_back(speed_texts(run, a));
   std::vector<WriteTask> tasks;  // in the order of the files: that of their errors
   for (std::size_t a = 0; a < axes; ++a) {
     const fs::path& sub = subs[a];
-    tasks.push_back({360.0 * n, [&run, &sub, a] { write_roots(run, a, sub); }});
-    tasks.push_back({700.0 * n, [&run, &sub, a] { write_modes(run, a, sub); }});
-    tasks.push_back({500.0 * n, [&run, &sub, a] { write_mode_table(run, a, sub); }});
-    tasks.push_back({180.0 * n + 1000.0, [&run, &sub, a] {
+    const std::vector<SpeedTexts>& tx = all_texts[a];
+    tasks.push_back({360.0 * n, [&run, &sub, &tx, a] { write_roots(run, a, tx, sub); }});
+    tasks.push_back({700.0 * n, [&run, &sub, &tx, a] { write_modes(run, a, tx, sub); }});
+    tasks.push_back({500.0 * n, [&run, &sub, &tx, a] { write_mode_table(run, a, tx, sub); }});
+    tasks.push_back({180.0 * n + 1000.0, [&run, &sub, &tx, a] {
                        write_critical_and_events(run.stability[a], sub);
-                       write_margins(run.margins[a], sub);
+                       write_margins(run.margins[a], tx, sub);
                      }});
-    tasks.push_back({140.0 * n, [&run, &sub, a] { write_tether(run, a, sub); }});
+    tasks.push_back({140.0 * n, [&run, &sub, &tx, a] { write_tether(run, a, tx, sub); }});
     if (report) {
-      tasks.push_back({210.0 * n, [&run, &sub, a] { write_aero(run, a, sub); }});
-      tasks.push_back({200.0 * n, [&run, &sub, a] { write_springs(run, a, sub); }});
-      tasks.push_back({290.0 * n, [&run, &sub, a] { write_uncoupled(run, a, sub); }});
+      tasks.push_back({210.0 * n, [&run, &sub, &tx, a] { write_aero(run, a, tx, sub); }});
+      tasks.push_back({200.0 * n, [&run, &sub, &tx, a] { write_springs(run, a, tx, sub); }});
+      tasks.push_back({290.0 * n, [&run, &sub, &tx, a] { write_uncoupled(run, a, tx, sub); }});
     }
     if (classic)
       tasks.push_back({1000.0 * n, [&run, &sub, a] {
