@@ -133,15 +133,21 @@ class StartupLibraries : public ::testing::Test {
   int runs_ = 0;
 };
 
-TEST_F(StartupLibraries, TheExecutableNeedsNoDrawingLibrary) {
-  const LoaderRun r = run("--help");
-  ASSERT_EQ(r.status, 0) << r.err;
+// None of `libraries` (prefixes of file names) among the executable's DT_NEEDED entries.
+template <class Libraries>
+void expect_not_needed(const LoaderRun& r, const Libraries& libraries) {
   const std::set<std::string> needed = r.needed_by_executable();
   ASSERT_FALSE(needed.empty()) << r.log;  // libc at least: the log's format is understood
-  for (const char* lib : kDrawingLibraries)
+  for (const char* lib : libraries)
     for (const auto& name : needed)
       EXPECT_EQ(name.find(lib), std::string::npos) << "DT_NEEDED " << name << "; all: "
                                                    << joined(needed);
+}
+
+TEST_F(StartupLibraries, TheExecutableNeedsNoDrawingLibrary) {
+  const LoaderRun r = run("--help");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_not_needed(r, kDrawingLibraries);
   expect_no_drawing_library(r, "kytoon --help");
 }
 
@@ -149,12 +155,7 @@ TEST_F(StartupLibraries, TheExecutableNeedsAndLoadsNoSharedCppLibrary) {
   if (!KYTOON_STATIC_RUNTIME) GTEST_SKIP() << "built with KYTOON_STATIC_RUNTIME=OFF";
   const LoaderRun r = run("--help");
   ASSERT_EQ(r.status, 0) << r.err;
-  const std::set<std::string> needed = r.needed_by_executable();
-  ASSERT_FALSE(needed.empty()) << r.log;  // libc at least: the log's format is understood
-  for (const char* lib : kSharedCppLibraries)
-    for (const auto& name : needed)
-      EXPECT_EQ(name.find(lib), std::string::npos) << "DT_NEEDED " << name << "; all: "
-                                                   << joined(needed);
+  expect_not_needed(r, kSharedCppLibraries);
   expect_no_shared_cpp_library(r, "kytoon --help");
 }
 
