@@ -10,14 +10,17 @@
 
 namespace kytoon::app {
 
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr bool kQuickEnd = false;
+// Address, thread and memory sanitizers (GCC's macros, clang's features).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define KYTOON_SANITIZED 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-inline constexpr bool kQuickEnd = false;
-#else
-inline constexpr bool kQuickEnd = true;
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define KYTOON_SANITIZED 1
 #endif
+#endif
+#ifdef KYTOON_SANITIZED
+inline constexpr bool kQuickEnd = false;
 #else
 inline constexpr bool kQuickEnd = true;
 #endif

@@ -39,16 +39,22 @@ QuadraticEigenSolution solve_quadratic_eigen(const SecondOrderSystem& s) {
   E.bottomLeftCorner<3, 3>().setIdentity();
   // Turing's condition number of E from its blocks, without inverting the 6 x 6 matrix:
   // E [x; y] = [u; v] gives x = v and y = -C^-1 (A u + B v), so E^-1 = [0, I; -C^-1 A,
-  // -C^-1 B] and ||E^-1||^2 = 3 + ||C^-1 A||^2 + ||C^-1 B||^2 (Frobenius norms). E is
-  // singular where C is.
+  // -C^-1 B] and ||E^-1||^2 = 3 + ||C^-1 A||^2 + ||C^-1 B||^2 (Frobenius norms). It differs
+  // from the number of E's own LU inverse by rounding, about cond * 1e-16 relative, and only
+  // its comparison with the sweep's limit (1e6, linear/sweep.h) uses it. Near that limit, and
+  // where C is singular or nearly so, E's LU gives the number, as the sweep reports it (and
+  // its test of singularity, E's rather than C's).
+  constexpr double kFromBlocksBelow = 1e5;
   const Eigen::FullPivLU<Eigen::Matrix3d> clu(s.C);
-  if (!clu.isInvertible()) {
-    out.cond_companion = std::numeric_limits<double>::infinity();
-  } else {
-    const double inverse_norm2 =
-        3.0 + clu.solve(s.A).squaredNorm() + clu.solve(s.B).squaredNorm();
-    out.cond_companion = E.norm() * std::sqrt(inverse_norm2) / 6.0;
-  }
+  double from_blocks = std::numeric_limits<double>::infinity();
+  if (clu.isInvertible())
+    from_blocks = E.norm() *
+                  std::sqrt(3.0 + clu.solve(s.A).squaredNorm() + clu.solve(s.B).squaredNorm()) / 6.0;
+  // The companion matrix in storage of its own size: the same operations as on a MatrixXd
+  // (sizes known at run time), without allocating.
+  using Companion = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+  out.cond_companion =
+      from_blocks < kFromBlocksBelow ? from_blocks : turing_condition_of(Companion(E));
 
   if (!real_schur_eigenvalues(E, out.roots))
     throw NumericalError("the QR iteration for the eigenvalues did not converge");

@@ -144,6 +144,19 @@ TEST(QuadraticEigen, CompanionConditionIsTuringsOfTheCompanionMatrix) {
   s.B.diagonal() << 0.2, 3.0, -0.1;
   s.C.diagonal() << 4.0, 0.0, 9.0;
   EXPECT_TRUE(std::isinf(solve_quadratic_eigen(s).cond_companion));
+  // C nearly singular (its last row the sum of the others but for 1e-14): large enough to be
+  // reported, so E's own LU gives it, to the bit (the same computation).
+  SecondOrderSystem n;
+  n.B.diagonal() << 0.2, 3.0, -0.1;
+  n.C << 4.0, 1.0, 0.5, 0.3, 2.0, 0.1, 4.3, 3.0, 0.6 + 1e-14;
+  const Eigen::Matrix3d Ainv = n.A.inverse();
+  Eigen::MatrixXd E = Eigen::MatrixXd::Zero(6, 6);
+  E.topLeftCorner(3, 3) = -Ainv * n.B;
+  E.topRightCorner(3, 3) = -Ainv * n.C;
+  E.bottomLeftCorner(3, 3).setIdentity();
+  const double cond = solve_quadratic_eigen(n).cond_companion;
+  EXPECT_GT(cond, kCompanionConditionLimit);
+  EXPECT_EQ(cond, turing_condition(E));
 }
 
 TEST(QuadraticEigen, TuringConditionNumberOfTheReport) {
