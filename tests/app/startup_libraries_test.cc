@@ -120,8 +120,7 @@ class StartupLibraries : public ::testing::Test {
         EXPECT_EQ(name.find(lib), std::string::npos)
             << what << " loaded " << name << "; all it loaded: " << joined(loaded);
   }
-  // Expects that no shared C++ library was loaded (skipped when the build links them shared:
-  // KYTOON_STATIC_RUNTIME=OFF, the sanitizer builds, whose runtimes need them).
+  // Expects that no shared C++ library was loaded.
   static void expect_no_shared_cpp_library(const LoaderRun& r, const std::string& what) {
     const std::set<std::string> loaded = r.loaded();
     for (const char* lib : kSharedCppLibraries)
@@ -151,8 +150,11 @@ TEST_F(StartupLibraries, TheExecutableNeedsNoDrawingLibrary) {
   expect_no_drawing_library(r, "kytoon --help");
 }
 
+// Only where the executable links its C++ libraries statically: a build with
+// KYTOON_STATIC_RUNTIME off (the sanitizer builds, whose runtimes need the shared ones) has
+// no such property.
+#if KYTOON_STATIC_RUNTIME
 TEST_F(StartupLibraries, TheExecutableNeedsAndLoadsNoSharedCppLibrary) {
-  if (!KYTOON_STATIC_RUNTIME) GTEST_SKIP() << "built with KYTOON_STATIC_RUNTIME=OFF";
   const LoaderRun r = run("--help");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_not_needed(r, kSharedCppLibraries);
@@ -160,13 +162,13 @@ TEST_F(StartupLibraries, TheExecutableNeedsAndLoadsNoSharedCppLibrary) {
 }
 
 TEST_F(StartupLibraries, ASweepLoadsNoSharedCppLibrary) {
-  if (!KYTOON_STATIC_RUNTIME) GTEST_SKIP() << "built with KYTOON_STATIC_RUNTIME=OFF";
   const fs::path out = dir_.path() / "sweep";
   const LoaderRun r = run("sweep " + kScenario + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "longitudinal" / "roots.csv"));
   expect_no_shared_cpp_library(r, "kytoon sweep");
 }
+#endif
 
 TEST_F(StartupLibraries, ASweepWithoutPlotsLoadsNoDrawingLibrary) {
   const fs::path out = dir_.path() / "sweep";
