@@ -511,6 +511,21 @@ NumberText NumberText::of(double x) {
   return t;
 }
 
+NumberText NumberText::negated() const {
+  NumberText n;
+  if (length == 0) return n;
+  n.bits = bits ^ (std::uint64_t{1} << 63);
+  if (text[0] == '-') {
+    n.length = static_cast<unsigned char>(length - 1);
+    std::memcpy(n.text, text + 1, n.length);
+  } else {
+    n.text[0] = '-';
+    std::memcpy(n.text + 1, text, length);
+    n.length = static_cast<unsigned char>(length + 1);
+  }
+  return n;
+}
+
 CsvTable& CsvTable::number(double x) { return number_of(x, nullptr); }
 
 CsvTable& CsvTable::number(double x, const NumberText& formatted) {

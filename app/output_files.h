@@ -107,6 +107,8 @@ struct NumberText {
   char text[31];
   // The text of x (none if x is not finite).
   static NumberText of(double x);
+  // The text of -x: the shortest text of -x is '-' and that of x.
+  NumberText negated() const;
 };
 
 // A CSV table: a header row, then rows of numbers (shortest round-trip form) or text.

@@ -240,8 +240,8 @@ std::vector<CaseRun> run_sweep_command(const SweepRequest& request, std::ostream
   }
   check_overrides_used(request.sets, use, request.input);
   for (const auto& c : cases) validate_case(c);
-  // The results take about 4 kB a speed and axis (roots, modes, names, margins, tracking),
-  // and the writing as much again: the pages for them are faulted in meanwhile.
+  // The results take about 4 kB a speed and axis (roots, modes, names, margins, tracking):
+  // the pages for them are faulted in meanwhile.
   std::size_t points = 0;
   for (const auto& c : cases) points += case_speeds(c).size() * c.axes.size();
   prepare_heap(points * 4096);

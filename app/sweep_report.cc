@@ -86,7 +86,7 @@ class SpeedTexts {
       const auto i = static_cast<std::size_t>(k), p = static_cast<std::size_t>(5 - k);
       if (r.imag() < 0.0 && p > i && set.roots(5 - k) == std::conj(r)) {
         t.re_[i] = t.re_[p];
-        t.im_[i] = negated(t.im_[p]);
+        t.im_[i] = t.im_[p].negated();
       } else {
         t.re_[i] = NumberText::of(r.real());
         t.im_[i] = NumberText::of(r.imag());
@@ -96,21 +96,6 @@ class SpeedTexts {
   }
 
  private:
-  // The shortest text of -x is '-' and that of x.
-  static NumberText negated(const NumberText& t) {
-    NumberText n;
-    if (t.length == 0) return n;
-    n.bits = t.bits ^ (std::uint64_t{1} << 63);
-    if (t.text[0] == '-') {
-      n.length = static_cast<unsigned char>(t.length - 1);
-      std::memcpy(n.text, t.text + 1, n.length);
-    } else {
-      n.text[0] = '-';
-      std::memcpy(n.text + 1, t.text, t.length);
-      n.length = static_cast<unsigned char>(t.length + 1);
-    }
-    return n;
-  }
   std::array<NumberText, 6> re_, im_;
   static inline const NumberText none_{};
 };

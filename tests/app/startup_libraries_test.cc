@@ -112,18 +112,12 @@ class StartupLibraries : public ::testing::Test {
     EXPECT_FALSE(r.log.empty()) << "no loader log for: " << command;
     return r;
   }
-  // Expects that none of the drawing libraries was loaded.
-  static void expect_no_drawing_library(const LoaderRun& r, const std::string& what) {
+  // Expects that none of `libraries` (prefixes of file names) was loaded.
+  template <class Libraries>
+  static void expect_not_loaded(const LoaderRun& r, const Libraries& libraries,
+                                const std::string& what) {
     const std::set<std::string> loaded = r.loaded();
-    for (const char* lib : kDrawingLibraries)
-      for (const auto& name : loaded)
-        EXPECT_EQ(name.find(lib), std::string::npos)
-            << what << " loaded " << name << "; all it loaded: " << joined(loaded);
-  }
-  // Expects that no shared C++ library was loaded.
-  static void expect_no_shared_cpp_library(const LoaderRun& r, const std::string& what) {
-    const std::set<std::string> loaded = r.loaded();
-    for (const char* lib : kSharedCppLibraries)
+    for (const char* lib : libraries)
       for (const auto& name : loaded)
         EXPECT_EQ(name.find(lib), std::string::npos)
             << what << " loaded " << name << "; all it loaded: " << joined(loaded);
@@ -147,7 +141,7 @@ TEST_F(StartupLibraries, TheExecutableNeedsNoDrawingLibrary) {
   const LoaderRun r = run("--help");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_not_needed(r, kDrawingLibraries);
-  expect_no_drawing_library(r, "kytoon --help");
+  expect_not_loaded(r, kDrawingLibraries, "kytoon --help");
 }
 
 // Only where the executable links its C++ libraries statically: a build with
@@ -158,7 +152,7 @@ TEST_F(StartupLibraries, TheExecutableNeedsAndLoadsNoSharedCppLibrary) {
   const LoaderRun r = run("--help");
   ASSERT_EQ(r.status, 0) << r.err;
   expect_not_needed(r, kSharedCppLibraries);
-  expect_no_shared_cpp_library(r, "kytoon --help");
+  expect_not_loaded(r, kSharedCppLibraries, "kytoon --help");
 }
 
 TEST_F(StartupLibraries, ASweepLoadsNoSharedCppLibrary) {
@@ -166,7 +160,7 @@ TEST_F(StartupLibraries, ASweepLoadsNoSharedCppLibrary) {
   const LoaderRun r = run("sweep " + kScenario + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "longitudinal" / "roots.csv"));
-  expect_no_shared_cpp_library(r, "kytoon sweep");
+  expect_not_loaded(r, kSharedCppLibraries, "kytoon sweep");
 }
 #endif
 
@@ -175,7 +169,7 @@ TEST_F(StartupLibraries, ASweepWithoutPlotsLoadsNoDrawingLibrary) {
   const LoaderRun r = run("sweep " + kScenario + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(out / "longitudinal" / "roots.csv"));
-  expect_no_drawing_library(r, "kytoon sweep (no --plots)");
+  expect_not_loaded(r, kDrawingLibraries, "kytoon sweep (no --plots)");
 }
 
 TEST_F(StartupLibraries, ASweepWithPlotsLoadsCairoOnFirstUseAndWritesValidImages) {
